@@ -1,0 +1,14 @@
+# Scripted push of the ice tea box, slightly off its centre line so that it also turns; the
+# predictor integrates fingertip data between camera poses (Sec. VI, Fig. 6).
+name: predict-icetea
+task: predict
+object: ../objects/icetea.yaml
+robot: ../robots/rosie.yaml
+belief: nominal
+start: [0.55, 0.05, 0.0]
+seed: 0
+time_limit: 30.0                       # s
+finger_path:                           # from the arm's home fingertip position (0.449, -0.299)
+  - {to: [0.47, 0.07], speed: 0.05}    # m, m/s: behind the box's -x face, not touching it
+  - {to: [0.68, 0.07], speed: 0.02}    # push through, 2 cm left of the centre line
+predictor: {type: paper}

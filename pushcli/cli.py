@@ -1,0 +1,243 @@
+"""The ``pushcli`` command line: thin wrappers over the package, and the only typer importer.
+
+Exit codes (DESIGN §3): 0 done; 1 runtime failure; 2 bad input (one line per problem, no
+traceback); 130 interrupted. Heavy modules (numpy, pydantic, pymunk, mcap, matplotlib) are
+imported inside the commands, so ``pushcli --help`` starts fast.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any, NoReturn
+
+import typer
+
+from pushcli import __version__
+
+if TYPE_CHECKING:
+    from pushcli.config.overrides import Override
+
+PANEL_CONFIG = "Configs and the model"
+
+app = typer.Typer(
+    name="pushcli",
+    help=(
+        "Effect-aware robot pushing after Ruiz-Ugalde, Cheng and Beetz, [i]Fast Adaptation for "
+        "Effect-aware Pushing[/i]: the paper's sliding model, in a simulated world of YAML configs."
+    ),
+    rich_markup_mode="rich",
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    context_settings={"help_option_names": ["-h", "--help"]},
+)
+
+SetOption = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--set",
+        metavar="KEY.PATH=VALUE",
+        help="Override a config value before validation (value parsed as YAML; list indices allowed). Repeatable.",
+    ),
+]
+JsonOption = Annotated[bool, typer.Option("--json", help="Print one JSON object on stdout; human output goes to stderr.")]
+
+
+def _say(message: str) -> None:
+    print(message, file=sys.stderr)
+
+
+def _fail(message: str, code: int) -> NoReturn:
+    for line in message.splitlines() or [""]:
+        _say(f"error: {line}" if code != 2 else line)
+    raise typer.Exit(code)
+
+
+@contextmanager
+def _errors() -> Iterator[None]:
+    """Turn pushcli's exceptions into one-line messages and DESIGN §3 exit codes."""
+    from pushcli.errors import InputError, PushcliError
+
+    try:
+        yield
+    except typer.Exit:
+        raise
+    except InputError as exc:
+        _fail(str(exc), 2)
+    except PushcliError as exc:
+        _fail(str(exc), 1)
+    except KeyboardInterrupt:
+        _say("interrupted")
+        raise typer.Exit(130) from None
+    except Exception as exc:
+        if os.environ.get("PUSHCLI_DEBUG"):
+            raise
+        _fail(f"internal error: {type(exc).__name__}: {exc} (set PUSHCLI_DEBUG=1 for a traceback)", 1)
+
+
+def _overrides(values: list[str] | None) -> list[Override]:
+    from pushcli.config import parse_override
+
+    return [parse_override(text) for text in values or []]
+
+
+def _version(value: bool) -> None:
+    if value:
+        print(f"pushcli {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: Annotated[
+        bool, typer.Option("--version", callback=_version, is_eager=True, help="Print the version and exit.")
+    ] = False,
+) -> None:
+    """Effect-aware robot pushing (Ruiz-Ugalde, Cheng, Beetz): model, configs and tools."""
+
+
+# --- validate -------------------------------------------------------------------------------
+
+
+def _config_files(paths: list[Path]) -> Iterator[tuple[Path, str | None]]:
+    """Yield each YAML file to check, or (path, problem) for a path that gives none."""
+    for path in paths:
+        if path.is_dir():
+            found = sorted(p for p in path.rglob("*") if p.suffix in (".yaml", ".yml") and p.is_file())
+            if not found:
+                yield path, "no config files (*.yaml, *.yml) in this folder"
+            for file in found:
+                yield file, None
+        elif path.exists():
+            yield path, None
+        else:
+            yield path, "no such file or folder"
+
+
+@app.command(rich_help_panel=PANEL_CONFIG)
+def validate(
+    paths: Annotated[list[Path], typer.Argument(help="Config files or folders (searched for *.yaml, *.yml).")],
+    set_: SetOption = None,
+    json_out: JsonOption = False,
+) -> None:
+    """Load and check configs; print [b]file:line:col: key.path: message[/b] for each problem."""
+    with _errors():
+        from pushcli.config import load
+        from pushcli.config.document import display_path
+        from pushcli.errors import ConfigError
+
+        overrides = _overrides(set_)
+        results: list[dict[str, Any]] = []
+        for path, problem in _config_files(paths):
+            shown = display_path(path)
+            if problem is not None:
+                results.append({"path": shown, "kind": None, "ok": False, "errors": [f"{shown}: {problem}"]})
+                continue
+            try:
+                spec = load(path, overrides)
+            except ConfigError as exc:
+                results.append({"path": shown, "kind": None, "ok": False, "errors": [str(i) for i in exc.issues]})
+                continue
+            kind = type(spec).__name__.removesuffix("Spec").lower()
+            name = getattr(spec, "name", None) or ""
+            results.append({"path": shown, "kind": kind, "name": name, "ok": True, "errors": []})
+        bad = [r for r in results if not r["ok"]]
+        for r in results:
+            if r["ok"]:
+                _say(f"ok    {r['path']}  ({r['kind']}{' ' + r['name'] if r['name'] else ''})")
+            for line in r["errors"]:
+                _say(line)
+        _say(f"{len(results) - len(bad)} of {len(results)} config files valid")
+        if json_out:
+            print(json.dumps({"command": "validate", "ok": not bad, "files": results}, indent=2))
+        if bad:
+            raise typer.Exit(2)
+
+
+# --- model ----------------------------------------------------------------------------------
+
+
+def _fmt(values: tuple[float, ...] | list[float], digits: int = 5) -> str:
+    return "(" + ", ".join(f"{v:.{digits}g}" for v in values) + ")"
+
+
+@app.command(rich_help_panel=PANEL_CONFIG)
+def model(
+    object_file: Annotated[Path, typer.Argument(metavar="OBJECT.yaml", help="Object config.")],
+    contact: Annotated[
+        tuple[float, float],
+        typer.Option(metavar="CX CY", help="Where the finger touches, object frame (m); projected onto the closest face."),
+    ],
+    push: Annotated[tuple[float, float], typer.Option(metavar="VX VY", help="Finger velocity, object frame (m/s).")],
+    force: Annotated[
+        tuple[float, float] | None,
+        typer.Option(metavar="FX FY", help="Finger force on the object, object frame (N): does it start motion?"),
+    ] = None,
+    pose: Annotated[
+        tuple[float, float, float],
+        typer.Option(metavar="X Y THETA", help="Object pose in the table frame (m, m, rad), for the table-frame twist."),
+    ] = (0.0, 0.0, 0.0),
+    set_: SetOption = None,
+    json_out: JsonOption = False,
+) -> None:
+    """Ask the model what a push does: f_max, m_max, the object twist, stick or slip, and start/stop.
+
+    Example: [b]pushcli model configs/objects/icetea.yaml --contact -0.045 0.01 --push 0.02 0 --force 1.3 0[/b]
+    """
+    with _errors():
+        from pushcli.config import load_object
+        from pushcli.model.query import query_push
+
+        spec = load_object(object_file, _overrides(set_))
+        obj = spec.nominal_model()
+        answer = query_push(obj, contact, push, pose, force)
+        limits = {
+            "f_max_n": {"static": obj.f_max(), "kinetic": obj.f_max(kinetic=True)},
+            "m_max_nm": {"static": obj.m_max(), "kinetic": obj.m_max(kinetic=True)},
+            "m_max_over_f_max_m": obj.rho,
+        }
+        summary = {"command": "model", "object": spec.name, **limits, **answer.to_dict()}
+        _print_model(spec.name, limits, answer, to_stderr=json_out)
+        if json_out:
+            print(json.dumps(summary, indent=2))
+
+
+def _print_model(name: str, limits: dict[str, Any], answer: Any, to_stderr: bool) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    console = Console(stderr=to_stderr, highlight=False)
+    table = Table(title=f"model of {name}", show_header=False, box=None, pad_edge=False)
+    table.add_column(style="bold")
+    table.add_column()
+    f, m = limits["f_max_n"], limits["m_max_nm"]
+    table.add_row("f_max (N)", f"static {f['static']:.5g}   kinetic {f['kinetic']:.5g}   (eq. 2b)")
+    table.add_row("m_max (N m)", f"static {m['static']:.5g}   kinetic {m['kinetic']:.5g}   (eq. 2a, corrected)")
+    table.add_row("m_max / f_max (m)", f"{limits['m_max_over_f_max_m']:.6g}")
+    note = "" if abs(answer.distance) < 1e-9 else f"   (given {_fmt(answer.given_contact)}, {answer.distance * 1000:+.3g} mm off)"
+    table.add_row("contact (m)", f"{_fmt(answer.contact)} on face {answer.face}, normal {_fmt(answer.normal, 3)}{note}")
+    table.add_row("finger (m/s)", f"{_fmt(answer.v_finger)}  ->  [b]{answer.state.name.lower().replace('_', '-')}[/b]")
+    table.add_row("contact velocity (m/s)", _fmt(answer.v_contact))
+    table.add_row("slip velocity (m/s)", f"{_fmt(answer.v_slide)}   (eq. 20)")
+    table.add_row("twist, object frame", f"{_fmt(answer.twist)}  m/s, m/s, rad/s   (eq. 16)")
+    table.add_row("twist, table frame", f"{_fmt(answer.twist_table)}  at pose {_fmt(answer.pose)}   (eq. 17)")
+    if answer.force is not None:
+        fa = answer.force
+        start = "starts moving" if fa.starts_motion else "stays at rest"
+        keep = "keeps sliding" if fa.sustains_motion else "stops"
+        cone = "inside" if fa.inside_friction_cone else "outside"
+        table.add_row("force (N)", f"{_fmt(fa.F_C)}: {cone} the finger's friction cone")
+        table.add_row("eq. 8 ratio", f"static {fa.ratio_static:.4g} -> at rest it {start}; kinetic {fa.ratio_kinetic:.4g} -> sliding it {keep}")
+    console.print(table)
+
+
+def main() -> None:
+    """Entry point of the ``pushcli`` console script."""
+    app()
+
+
+

@@ -1,0 +1,105 @@
+"""Turn checked pydantic configs into the frozen dataclasses of :mod:`pushcli.config.types`."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from pushcli.config import types as t
+from pushcli.config.checks import shape_of
+from pushcli.config.schema import (
+    BeliefConfig,
+    ChoiceVary,
+    GridVary,
+    ObjectConfig,
+    RobotConfig,
+    SweepConfig,
+    TrialConfig,
+)
+from pushcli.model.params import FrictionPair
+
+
+def _vec2(values: list[float]) -> t.Vec2:
+    return (float(values[0]), float(values[1]))
+
+
+def _pose(values: list[float]) -> t.Pose:
+    return (float(values[0]), float(values[1]), float(values[2]))
+
+
+def object_spec(c: ObjectConfig) -> t.ObjectSpec:
+    """Build an :class:`~pushcli.config.types.ObjectSpec`."""
+    return t.ObjectSpec(
+        name=c.name,
+        shape=shape_of(c.shape),
+        height=c.height,
+        mass=c.mass,
+        com_offset=_vec2(c.com_offset),
+        table=FrictionPair(c.friction.table.static, c.friction.table.kinetic),
+        finger=FrictionPair(c.friction.finger.static, c.friction.finger.kinetic),
+    )
+
+
+def robot_spec(c: RobotConfig) -> t.RobotSpec:
+    """Build a :class:`~pushcli.config.types.RobotSpec`."""
+    arm, tip, cam = c.arm, c.sensors.fingertip, c.sensors.camera
+    return t.RobotSpec(
+        name=c.name,
+        arm=t.ArmSpec(
+            base=_pose(arm.base),
+            links=tuple(arm.links),
+            joint_limits=tuple(_vec2(limit) for limit in arm.joint_limits),
+            joint_speed_limits=tuple(arm.joint_speed_limits),
+            home=tuple(arm.home),
+        ),
+        finger=t.FingerSpec(c.finger.radius, c.finger.stiffness, c.finger.damping),
+        sensors=t.SensorsSpec(
+            fingertip=t.FingertipSensorSpec(tip.rate, tip.force_noise, tip.position_noise),
+            camera=t.CameraSpec(cam.rate, cam.position_noise, cam.angle_noise, cam.latency, cam.dropout, _pose(cam.bias)),
+        ),
+    )
+
+
+def belief_spec(belief: str | BeliefConfig) -> t.BeliefSpec:
+    """Build a :class:`~pushcli.config.types.BeliefSpec` (a path is already absolute here)."""
+    if isinstance(belief, BeliefConfig):
+        return t.BeliefSpec("inline", None, **belief.model_dump())
+    if belief == "nominal":
+        return t.BeliefSpec("nominal")
+    return t.BeliefSpec("file", Path(belief))
+
+
+def trial_spec(c: TrialConfig, source: Path | None, resolved_yaml: str) -> t.TrialSpec:
+    """Build a :class:`~pushcli.config.types.TrialSpec`."""
+    return t.TrialSpec(
+        name=c.name,
+        task=c.task,
+        object=object_spec(c.object),
+        robot=robot_spec(c.robot),
+        belief=belief_spec(c.belief),
+        table=t.TableSpec(_vec2(c.table.min), _vec2(c.table.max)),
+        start=_pose(c.start),
+        goal=None if c.goal is None else _pose(c.goal),
+        seed=c.seed,
+        time_limit=c.time_limit,
+        sim=t.SimSpec(c.sim.rate, (c.sim.support_grid[0], c.sim.support_grid[1])),
+        perturbations=tuple(t.PerturbationSpec(p.time, _vec2(p.impulse), _vec2(p.point)) for p in c.perturbations),
+        controller=t.ControllerSpec(c.controller.s1, c.controller.s2, c.controller.b, c.controller.speed),
+        finger_path=tuple(t.WaypointSpec(_vec2(w.to), w.speed) for w in c.finger_path),
+        predictor=t.PredictorSpec(c.predictor.type),
+        repetitions=c.repetitions,
+        source=source,
+        resolved_yaml=resolved_yaml,
+    )
+
+
+def sweep_spec(c: SweepConfig, source: Path | None) -> t.SweepSpec:
+    """Build a :class:`~pushcli.config.types.SweepSpec` (the base path is already absolute)."""
+    vary = []
+    for key, v in c.vary.items():
+        if isinstance(v, GridVary):
+            vary.append(t.VarySpec(key, "grid", tuple(v.grid)))
+        elif isinstance(v, ChoiceVary):
+            vary.append(t.VarySpec(key, "choice", tuple(v.choice)))
+        else:
+            vary.append(t.VarySpec(key, "uniform", low=v.uniform.low, high=v.uniform.high))
+    return t.SweepSpec(Path(c.base), c.trials, c.seed, tuple(vary), source)

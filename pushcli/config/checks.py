@@ -1,0 +1,127 @@
+"""Physical checks that relate several config values, each reported at the exact key.
+
+They run after the schema has accepted the types, so every value here is present and typed.
+Each function returns ``(key path, message)`` pairs; messages give expected and received values.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from pushcli.config.document import Key
+from pushcli.config.schema import (
+    BeliefConfig,
+    FrictionPairConfig,
+    ObjectConfig,
+    PolygonShape,
+    RectangleShape,
+    RobotConfig,
+    TrialConfig,
+)
+from pushcli.model.se2 import transform_points
+from pushcli.model.shapes import Polygon, Rectangle, Shape
+
+Problems = list[tuple[Key, str]]
+
+#: How far (m) a polygon's centroid may sit from the origin of its frame.
+CENTROID_TOLERANCE = 1e-4
+
+
+def shape_of(config: RectangleShape | PolygonShape) -> Shape:
+    """Build the model's shape from a (schema-checked) shape config."""
+    if isinstance(config, RectangleShape):
+        return Rectangle((config.size[0], config.size[1]))
+    return Polygon(tuple((x, y) for x, y in config.vertices))
+
+
+def _friction_pair(pair: FrictionPairConfig, key: Key) -> Problems:
+    if pair.kinetic > pair.static:
+        return [((*key, "kinetic"), f"kinetic {pair.kinetic} > static {pair.static}; need 0 <= kinetic <= static")]
+    return []
+
+
+def check_object(obj: ObjectConfig, key: Key = ()) -> Problems:
+    """Friction order, a centred polygon, and a centre of pressure inside the footprint."""
+    problems = _friction_pair(obj.friction.table, (*key, "friction", "table"))
+    problems += _friction_pair(obj.friction.finger, (*key, "friction", "finger"))
+    shape = shape_of(obj.shape)
+    if isinstance(shape, Polygon):
+        cx, cy = shape.centroid
+        if np.hypot(cx, cy) > CENTROID_TOLERANCE:
+            problems.append(
+                (
+                    (*key, "shape", "vertices"),
+                    f"the footprint's centroid is at ({cx:.6g}, {cy:.6g}) m; give the corners relative to the "
+                    "centroid (the object frame's origin, where the model puts the centre of mass)",
+                )
+            )
+    if shape.closest_boundary_point(obj.com_offset).distance >= 0.0:
+        problems.append(((*key, "com_offset"), f"{obj.com_offset} m is not inside the footprint"))
+    return problems
+
+
+def check_robot(robot: RobotConfig, key: Key = ()) -> Problems:
+    """One limit, speed limit and home angle per link; home inside the joint limits."""
+    arm, here = robot.arm, (*key, "arm")
+    n = len(arm.links)
+    problems: Problems = []
+    for name in ("joint_limits", "joint_speed_limits", "home"):
+        count = len(getattr(arm, name))
+        if count != n:
+            problems.append(((*here, name), f"needs one value per link: {n} links, got {count}"))
+    for i, (lo, hi) in enumerate(arm.joint_limits):
+        if not lo < hi:
+            problems.append(((*here, "joint_limits", i), f"needs lower < upper, got [{lo}, {hi}]"))
+    for i, (q, limits) in enumerate(zip(arm.home, arm.joint_limits, strict=False)):
+        lo, hi = limits
+        if lo < hi and not lo <= q <= hi:
+            problems.append(((*here, "home", i), f"{q} rad is outside joint {i}'s limits [{lo}, {hi}]"))
+    return problems
+
+
+def _footprint_on_table(shape: Shape, pose: list[float], lo: list[float], hi: list[float]) -> bool:
+    corners = transform_points(np.asarray(pose), shape.vertices)
+    return bool(np.all(corners >= np.asarray(lo)) and np.all(corners <= np.asarray(hi)))
+
+
+def _belief(belief: BeliefConfig, obj: ObjectConfig) -> Problems:
+    problems: Problems = []
+    for surface in ("table", "finger"):
+        nominal = getattr(obj.friction, surface)
+        static = getattr(belief, f"{surface}_static")
+        kinetic = getattr(belief, f"{surface}_kinetic")
+        static = nominal.static if static is None else static
+        kinetic = nominal.kinetic if kinetic is None else kinetic
+        if kinetic > static:
+            problems.append(
+                (("belief", f"{surface}_kinetic"), f"believed kinetic {kinetic} > static {static}; need kinetic <= static")
+            )
+    return problems
+
+
+def check_trial(trial: TrialConfig) -> Problems:
+    """Object and robot checks, the task's required keys, and poses and points on the table."""
+    problems = check_object(trial.object, ("object",)) + check_robot(trial.robot, ("robot",))
+    lo, hi = trial.table.min, trial.table.max
+    if not (lo[0] < hi[0] and lo[1] < hi[1]):
+        return [*problems, (("table",), f"needs min < max on both axes, got min {lo} and max {hi}")]
+    shape = shape_of(trial.object.shape)
+    if not _footprint_on_table(shape, trial.start, lo, hi):
+        problems.append((("start",), f"the object at {trial.start} does not lie on the table (min {lo}, max {hi})"))
+    if trial.task == "push" and trial.goal is None:
+        problems.append((("goal",), "a push trial needs a goal pose [x, y, theta]"))
+    if trial.goal is not None and not _footprint_on_table(shape, trial.goal, lo, hi):
+        problems.append((("goal",), f"the object at {trial.goal} does not lie on the table (min {lo}, max {hi})"))
+    if trial.task == "predict" and not trial.finger_path:
+        problems.append((("finger_path",), "a predict trial needs a finger_path (a list of {to: [x, y], speed})"))
+    for i, waypoint in enumerate(trial.finger_path):
+        if not (lo[0] <= waypoint.to[0] <= hi[0] and lo[1] <= waypoint.to[1] <= hi[1]):
+            problems.append((("finger_path", i, "to"), f"{waypoint.to} is off the table (min {lo}, max {hi})"))
+    for i, poke in enumerate(trial.perturbations):
+        if shape.closest_boundary_point(poke.point).distance > 0.0:
+            problems.append((("perturbations", i, "point"), f"{poke.point} m (object frame) is outside the object"))
+        if poke.time > trial.time_limit:
+            problems.append((("perturbations", i, "time"), f"{poke.time} s is after the time limit {trial.time_limit} s"))
+    if isinstance(trial.belief, BeliefConfig):
+        problems += _belief(trial.belief, trial.object)
+    return problems

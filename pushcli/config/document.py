@@ -1,0 +1,231 @@
+"""YAML documents that remember where every value came from.
+
+A :class:`Document` is the plain data of a config (dicts, lists, scalars) plus an
+:class:`Origin` for every node: the file, line and column it was written at (or the ``--set``
+override that put it there) and the folder relative paths in it resolve against. Included
+files (a trial's ``object:`` and ``robot:``) are grafted in with their own origins, so an error
+deep inside an included object file still names that file and line.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from pushcli.errors import ConfigError, ConfigIssue
+
+Key = tuple[str | int, ...]
+
+
+class _Loader(yaml.SafeLoader):
+    """Safe loader that also reads ``1e-3`` as a float (YAML 1.1 insists on ``1.0e-3``)."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(
+        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+        |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+        |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+        |[-+]?\.(?:inf|Inf|INF)
+        |\.(?:nan|NaN|NAN))$""",
+        re.X,
+    ),
+    list("-+0123456789."),
+)
+
+
+def display_path(path: Path) -> str:
+    """Return ``path`` relative to the working directory when it lies below it, else absolute."""
+    try:
+        return os.path.relpath(path) if Path.cwd() in path.resolve().parents else str(path)
+    except ValueError:
+        return str(path)
+
+
+@dataclass(frozen=True)
+class Origin:
+    """Where a node of a document came from.
+
+    Parameters
+    ----------
+    source : str
+        A file as the user should read it, or the ``--set KEY=VALUE`` text.
+    base_dir : Path
+        Folder that relative paths written at this node resolve against.
+    root : tuple
+        Key path, in the whole document, of the top of this source (its keys are printed
+        relative to it).
+    line, col : int or None
+        1-based position in ``source`` when it is a file.
+    """
+
+    source: str
+    base_dir: Path
+    root: Key = ()
+    line: int | None = None
+    col: int | None = None
+
+    @property
+    def where(self) -> str:
+        """``file:line:col``, or just the source when it has no position."""
+        return f"{self.source}:{self.line}:{self.col}" if self.line is not None else self.source
+
+    def at(self, line: int, col: int) -> Origin:
+        """Return the same source at another position."""
+        return Origin(self.source, self.base_dir, self.root, line, col)
+
+
+def format_key(key: Key) -> str:
+    """Dotted key path, list indices as numbers: ``shape.vertices.2.0`` (the ``--set`` syntax)."""
+    return ".".join(str(k) for k in key)
+
+
+@dataclass
+class Document:
+    """Config data with an origin for each node, keyed by its path from the top."""
+
+    data: Any
+    origins: dict[Key, Origin]
+
+    def origin(self, key: Key) -> Origin:
+        """Return the origin of the deepest node on ``key`` that exists."""
+        for n in range(len(key), -1, -1):
+            if key[:n] in self.origins:
+                return self.origins[key[:n]]
+        return next(iter(self.origins.values()))
+
+    def issue(self, key: Key, message: str) -> ConfigIssue:
+        """Build a :class:`ConfigIssue` located at ``key``, its key printed relative to its file."""
+        origin = self.origin(key)
+        inner = key[len(origin.root) :] if key[: len(origin.root)] == origin.root else key
+        return ConfigIssue(origin.where, format_key(inner), message)
+
+    def get(self, key: Key, default: Any = None) -> Any:
+        """Return the value at ``key``, or ``default`` when a step is missing."""
+        node = self.data
+        for k in key:
+            if isinstance(node, dict) and k in node:
+                node = node[k]
+            elif isinstance(node, list) and isinstance(k, int) and 0 <= k < len(node):
+                node = node[k]
+            else:
+                return default
+        return node
+
+    def graft(self, key: Key, other: Document) -> None:
+        """Replace the node at ``key`` by another document (an included file or an override)."""
+        self._put(key, other.data)
+        for old in [k for k in self.origins if k[: len(key)] == key]:
+            del self.origins[old]
+        for sub, origin in other.origins.items():
+            self.origins[key + sub] = origin
+
+    def _put(self, key: Key, value: Any) -> None:
+        if not key:
+            self.data = value
+            return
+        parent = self.get(key[:-1])
+        parent[key[-1]] = value
+
+
+def _to_data(node: yaml.Node, loader: _Loader, origin: Origin, key: Key, origins: dict[Key, Origin]) -> Any:
+    """Turn a composed YAML node into plain data, recording each node's position."""
+    if isinstance(node, yaml.MappingNode):
+        result: dict[str, Any] = {}
+        seen: dict[str, int] = {}
+        for key_node, value_node in node.value:
+            name = loader.construct_object(key_node, deep=True)
+            mark = key_node.start_mark
+            here = origin.at(mark.line + 1, mark.column + 1)
+            if not isinstance(name, str):
+                raise ConfigError([ConfigIssue(here.where, format_key(key), f"keys must be text, got {name!r}")])
+            if name in seen:
+                raise ConfigError(
+                    [ConfigIssue(here.where, format_key((*key, name)), f"duplicate key (first given on line {seen[name]})")]
+                )
+            seen[name] = mark.line + 1
+            origins[(*key, name)] = here
+            result[name] = _to_data(value_node, loader, origin, (*key, name), origins)
+        return result
+    if isinstance(node, yaml.SequenceNode):
+        items = []
+        for i, item in enumerate(node.value):
+            mark = item.start_mark
+            origins[(*key, i)] = origin.at(mark.line + 1, mark.column + 1)
+            items.append(_to_data(item, loader, origin, (*key, i), origins))
+        return items
+    return loader.construct_object(node, deep=True)
+
+
+def parse_yaml(text: str, origin: Origin) -> Document:
+    """Parse YAML text into a :class:`Document`.
+
+    Parameters
+    ----------
+    text : str
+        One YAML document.
+    origin : Origin
+        Source name, base folder and key root of the text; positions are filled in per node.
+
+    Raises
+    ------
+    ConfigError
+        On a syntax error (with its line and column), several documents in one text, or a
+        duplicate key.
+    """
+    loader = _Loader(text)
+    try:
+        node = loader.get_single_node()
+        origins: dict[Key, Origin] = {(): origin.at(1, 1)}
+        data = None if node is None else _to_data(node, loader, origin, (), origins)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        where = origin.at(mark.line + 1, mark.column + 1).where if mark else origin.where
+        problem = str(exc.problem or exc.context or "unreadable YAML")
+        if exc.context and exc.context_mark is not None and exc.problem:
+            problem += f" ({exc.context} on line {exc.context_mark.line + 1})"
+        raise ConfigError([ConfigIssue(where, "", f"YAML syntax error: {problem}")]) from None
+    except yaml.YAMLError as exc:
+        raise ConfigError([ConfigIssue(origin.where, "", f"YAML error: {exc}")]) from None
+    finally:
+        loader.dispose()
+    return Document(data, origins)
+
+
+def read_yaml(path: Path, root: Key = ()) -> Document:
+    """Read a YAML file into a :class:`Document`; a missing or unreadable file is a :class:`ConfigError`."""
+    source = display_path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ConfigError([ConfigIssue(source, "", "file not found")]) from None
+    except IsADirectoryError:
+        raise ConfigError([ConfigIssue(source, "", "is a folder, not a config file")]) from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError([ConfigIssue(source, "", f"not a text file ({exc.reason} at byte {exc.start})")]) from None
+    except OSError as exc:
+        raise ConfigError([ConfigIssue(source, "", f"cannot read: {exc.strerror}")]) from None
+    return parse_yaml(text, Origin(source, path.resolve().parent, root))
+
+
+def dump_yaml(data: Any) -> str:
+    """Write plain config data as block-style YAML, keys in their given order."""
+    return yaml.safe_dump(data, sort_keys=False, default_flow_style=None, allow_unicode=True)
+
+
+def walk(data: Any, key: Key = ()) -> Iterator[tuple[Key, Any]]:
+    """Yield every (key path, value) of plain data, parents before children."""
+    yield key, data
+    if isinstance(data, dict):
+        for k, v in data.items():
+            yield from walk(v, (*key, k))
+    elif isinstance(data, list):
+        for i, v in enumerate(data):
+            yield from walk(v, (*key, i))

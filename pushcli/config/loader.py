@@ -1,0 +1,315 @@
+"""Load configs: read YAML, graft included files, apply overrides, validate, build dataclasses.
+
+Every problem becomes a :class:`~pushcli.errors.ConfigIssue` that names the file, line and
+column of the offending value and its dotted key, so ``pushcli validate`` can print them all.
+"""
+
+from __future__ import annotations
+
+import difflib
+import typing
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+from typing import Any, Literal, TypeVar
+
+from pydantic import BaseModel, ValidationError
+
+from pushcli.config import build
+from pushcli.config.checks import check_object, check_robot, check_trial
+from pushcli.config.document import Document, Key, display_path, dump_yaml, read_yaml
+from pushcli.config.overrides import Override, apply_override, make_override
+from pushcli.config.schema import ObjectConfig, RobotConfig, SweepConfig, TrialConfig
+from pushcli.config.types import ConfigSpec, ObjectSpec, RobotSpec, SweepSpec, TrialSpec
+from pushcli.errors import ConfigError, ConfigIssue
+
+Kind = Literal["object", "robot", "trial", "sweep"]
+SCHEMAS: dict[Kind, type[BaseModel]] = {
+    "object": ObjectConfig,
+    "robot": RobotConfig,
+    "trial": TrialConfig,
+    "sweep": SweepConfig,
+}
+#: Keys of a trial that may name another config file, and the kind that file must be.
+INCLUDES: dict[str, Kind] = {"object": "object", "robot": "robot"}
+T = TypeVar("T", bound=BaseModel)
+
+
+def detect_kind(data: Any) -> Kind | None:
+    """Tell a config's kind from its keys: ``task`` trial, ``vary``/``base`` sweep, ``arm`` robot, ``shape`` object."""
+    if not isinstance(data, dict):
+        return None
+    for key, kind in (("task", "trial"), ("vary", "sweep"), ("base", "sweep"), ("arm", "robot"), ("shape", "object")):
+        if key in data:
+            return typing.cast(Kind, kind)
+    return None
+
+
+def _kind_or_fail(doc: Document, expect: Kind | None) -> Kind:
+    if not isinstance(doc.data, dict):
+        got = "empty" if doc.data is None else f"a {type(doc.data).__name__}"
+        raise ConfigError([doc.issue((), f"a config must be a mapping of keys, this file is {got}")])
+    kind = detect_kind(doc.data)
+    if kind is None:
+        raise ConfigError(
+            [
+                doc.issue(
+                    (),
+                    "cannot tell what config this is: a trial has 'task', a sweep 'base' and 'vary', "
+                    "a robot 'arm', an object 'shape'",
+                )
+            ]
+        )
+    if expect is not None and kind != expect:
+        raise ConfigError([doc.issue((), f"this is {_a(kind)} config, expected {_a(expect)} config")])
+    return kind
+
+
+def _a(kind: str) -> str:
+    return f"an {kind}" if kind[0] in "aeiou" else f"a {kind}"
+
+
+def _resolve(doc: Document, key: Key) -> Path:
+    value = doc.get(key)
+    path = Path(value).expanduser()
+    return path if path.is_absolute() else (doc.origin(key).base_dir / path).resolve()
+
+
+def _expand_includes(doc: Document, issues: list[ConfigIssue]) -> None:
+    """Replace ``object:`` and ``robot:`` paths by the files they name."""
+    for key, kind in INCLUDES.items():
+        if not isinstance(doc.get((key,)), str):
+            continue
+        path = _resolve(doc, (key,))
+        if not path.is_file():
+            issues.append(doc.issue((key,), f"no {kind} config at {display_path(path)}"))
+            continue
+        included = read_yaml(path, root=(key,))
+        found = detect_kind(included.data)
+        if found != kind:
+            what = _a(found) + " config" if found else "not a recognisable config"
+            issues.append(doc.issue((key,), f"{display_path(path)} is {what}, expected {_a(kind)} config"))
+            continue
+        doc.graft((key,), included)
+
+
+def _resolve_paths(doc: Document, kind: Kind, issues: list[ConfigIssue]) -> None:
+    """Make file paths absolute (relative to the file that wrote them) and check they exist."""
+    if kind == "trial" and isinstance(doc.get(("belief",)), str) and doc.get(("belief",)) != "nominal":
+        path = _resolve(doc, ("belief",))
+        if not path.is_file():
+            issues.append(doc.issue(("belief",), f"no estimates file at {display_path(path)} (or use 'nominal')"))
+        doc.data["belief"] = str(path)
+    if kind == "sweep" and isinstance(doc.get(("base",)), str):
+        path = _resolve(doc, ("base",))
+        if not path.is_file():
+            issues.append(doc.issue(("base",), f"no trial config at {display_path(path)}"))
+        doc.data["base"] = str(path)
+
+
+# --- pydantic errors to located issues ------------------------------------------------------
+
+
+def _match(doc: Document, loc: Sequence[str | int]) -> Key:
+    """Follow a pydantic error location through the data, skipping union tags it inserts."""
+    node, key = doc.data, []
+    for part in loc:
+        if isinstance(node, dict) and part in node:
+            node = node[part]
+        elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+            node = node[part]
+        else:
+            continue
+        key.append(part)
+    return tuple(key)
+
+
+def _models_in(annotation: Any) -> list[type[BaseModel]]:
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return [annotation]
+    found: list[type[BaseModel]] = []
+    if typing.get_origin(annotation) is typing.Annotated:
+        return _models_in(typing.get_args(annotation)[0])
+    for arg in typing.get_args(annotation):
+        found += _models_in(arg)
+    return found
+
+
+def _allowed_keys(schema: type[BaseModel], loc: Sequence[str | int]) -> list[str]:
+    models = [schema]
+    for part in loc:
+        inner = [m for model in models if part in model.model_fields for m in _models_in(model.model_fields[str(part)].annotation)]
+        if inner or any(part in model.model_fields for model in models):
+            models = inner
+    return sorted({name for model in models for name in model.model_fields})
+
+
+def _describe(value: Any) -> str:
+    if isinstance(value, dict):
+        return "a mapping"
+    if isinstance(value, list):
+        return f"a list of {len(value)}"
+    return repr(value)
+
+
+def _message(error: Any, schema: type[BaseModel]) -> str:
+    kind, loc, value = error["type"], error["loc"], error.get("input")
+    if kind == "missing":
+        return "missing required key"
+    if kind == "extra_forbidden":
+        name = str(loc[-1])
+        allowed = _allowed_keys(schema, loc[:-1])
+        close = difflib.get_close_matches(name, allowed, n=1, cutoff=0.6)
+        hint = f" (did you mean '{close[0]}'?)" if close else f"; allowed keys: {', '.join(allowed)}"
+        return f"unknown key{hint}"
+    if kind == "union_tag_invalid":
+        return f"unknown type {error['ctx']['tag']}; expected one of {error['ctx']['expected_tags']}"
+    if kind == "union_tag_not_found":
+        return f"missing key {error['ctx']['discriminator']} (which kind of value this is)"
+    message = str(error["msg"]).removeprefix("Value error, ")
+    if kind == "value_error" or isinstance(value, dict):
+        return message
+    return f"{message} (got {_describe(value)})"
+
+
+def _validate(doc: Document, schema: type[T]) -> T:
+    try:
+        return schema.model_validate(doc.data)
+    except ValidationError as exc:
+        issues = []
+        for error in exc.errors(include_url=False):
+            key = _match(doc, error["loc"])
+            if error["type"] == "missing":
+                key = (*key, error["loc"][-1])
+            issues.append((doc.origin(key), doc.issue(key, _message(error, schema))))
+        issues.sort(key=lambda pair: (pair[0].source, pair[0].line or 0, pair[0].col or 0))
+        raise ConfigError([issue for _, issue in issues]) from None
+
+
+# --- the pipeline ---------------------------------------------------------------------------
+
+
+def load_document(path: Path | str, overrides: Iterable[Override] = (), expect: Kind | None = None) -> tuple[Kind, Document]:
+    """Read a config file, graft its includes and apply overrides (not yet validated).
+
+    Raises
+    ------
+    ConfigError
+        For an unreadable file, a syntax error, an unknown kind, a missing include or an
+        override that cannot be placed.
+    """
+    doc = read_yaml(Path(path))
+    kind = _kind_or_fail(doc, expect)
+    issues: list[ConfigIssue] = []
+    if kind == "trial":
+        _expand_includes(doc, issues)
+    for override in overrides:
+        apply_override(doc, override)
+        if kind == "trial":
+            _expand_includes(doc, issues)
+    if issues:
+        raise ConfigError(issues)
+    return kind, doc
+
+
+def validate_document(kind: Kind, doc: Document, source: Path | None = None) -> ConfigSpec:
+    """Validate a loaded document and build its frozen dataclass.
+
+    Raises
+    ------
+    ConfigError
+        With one located issue per problem found.
+    """
+    issues: list[ConfigIssue] = []
+    _resolve_paths(doc, kind, issues)
+    if issues:
+        raise ConfigError(issues)
+    config = _validate(doc, SCHEMAS[kind])
+    if isinstance(config, ObjectConfig):
+        problems = check_object(config)
+    elif isinstance(config, RobotConfig):
+        problems = check_robot(config)
+    elif isinstance(config, TrialConfig):
+        problems = check_trial(config)
+    else:
+        problems = []
+    if problems:
+        raise ConfigError([doc.issue(key, message) for key, message in problems])
+    if isinstance(config, ObjectConfig):
+        return build.object_spec(config)
+    if isinstance(config, RobotConfig):
+        return build.robot_spec(config)
+    if isinstance(config, TrialConfig):
+        return build.trial_spec(config, source, dump_yaml(doc.data))
+    assert isinstance(config, SweepConfig)
+    return _sweep(config, doc, source)
+
+
+def _sweep(config: SweepConfig, doc: Document, source: Path | None) -> SweepSpec:
+    """Check that the base is a valid trial and that every varied value keeps it valid."""
+    base = Path(config.base)
+    load_trial(base)
+    spec = build.sweep_spec(config, source)
+    issues: list[ConfigIssue] = []
+    for vary in spec.vary:
+        origin = doc.origin(("vary", vary.key))
+        if vary.kind == "uniform":
+            lows = vary.low if isinstance(vary.low, list) else [vary.low]
+            highs = vary.high if isinstance(vary.high, list) else [vary.high]
+            if isinstance(vary.low, list) != isinstance(vary.high, list) or len(lows) != len(highs):
+                issues.append(doc.issue(("vary", vary.key, "uniform"), f"low {vary.low} and high {vary.high} differ in shape"))
+                continue
+            if any(lo > hi for lo, hi in zip(lows, highs, strict=True)):
+                issues.append(doc.issue(("vary", vary.key, "uniform", "high"), f"low {vary.low} > high {vary.high}"))
+                continue
+        for value in vary.values if vary.kind != "uniform" else (vary.low, vary.high):
+            override = make_override(vary.key, value, f"{origin.where} (vary {vary.key} = {value!r})", origin.base_dir)
+            try:
+                load_trial(base, [override])
+            except ConfigError as exc:
+                issues += exc.issues
+                break
+    if issues:
+        raise ConfigError(issues)
+    return spec
+
+
+def load(path: Path | str, overrides: Iterable[Override] = (), expect: Kind | None = None) -> ConfigSpec:
+    """Load, check and build any config file; its kind is told from its keys.
+
+    Parameters
+    ----------
+    path : Path or str
+        The YAML file.
+    overrides : iterable of Override
+        Applied in order before validation (``--set``).
+    expect : str, optional
+        Require this kind (``object``, ``robot``, ``trial``, ``sweep``).
+
+    Raises
+    ------
+    ConfigError
+        With every problem found, each at its file, line, column and key.
+    """
+    kind, doc = load_document(path, overrides, expect)
+    return validate_document(kind, doc, Path(path).resolve())
+
+
+def load_object(path: Path | str, overrides: Iterable[Override] = ()) -> ObjectSpec:
+    """Load an object config (see :func:`load`)."""
+    return typing.cast(ObjectSpec, load(path, overrides, "object"))
+
+
+def load_robot(path: Path | str, overrides: Iterable[Override] = ()) -> RobotSpec:
+    """Load a robot config (see :func:`load`)."""
+    return typing.cast(RobotSpec, load(path, overrides, "robot"))
+
+
+def load_trial(path: Path | str, overrides: Iterable[Override] = ()) -> TrialSpec:
+    """Load a trial config with its object and robot (see :func:`load`)."""
+    return typing.cast(TrialSpec, load(path, overrides, "trial"))
+
+
+def load_sweep(path: Path | str, overrides: Iterable[Override] = ()) -> SweepSpec:
+    """Load a sweep config and check its base trial and varied values (see :func:`load`)."""
+    return typing.cast(SweepSpec, load(path, overrides, "sweep"))
+

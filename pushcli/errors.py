@@ -1,0 +1,60 @@
+"""Exceptions raised by pushcli.
+
+Every error pushcli raises on purpose derives from :class:`PushcliError`, and each subclass also
+derives from the builtin it refines (``ConfigError`` is a ``ValueError``), so callers can catch
+either. Only the command line (``pushcli.cli``) turns them into exit codes: bad input (a
+:class:`InputError`) exits 2, anything else 1.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+class PushcliError(Exception):
+    """Base class of every error pushcli raises deliberately."""
+
+
+class InputError(PushcliError, ValueError):
+    """The user's input (arguments, a config, a file) is unusable; the message says why."""
+
+
+class GeometryError(InputError):
+    """A shape, point or array argument does not fit the geometry it is used with."""
+
+
+@dataclass(frozen=True)
+class ConfigIssue:
+    """One problem found in a config.
+
+    Parameters
+    ----------
+    where : str
+        ``file:line:col`` of the offending YAML node (1-based), or the ``--set`` text that put
+        the value there.
+    key : str
+        Dotted key path inside that file (``friction.table.kinetic``); empty for the whole file.
+    message : str
+        What is wrong, with the expected and the received value.
+    """
+
+    where: str
+    key: str
+    message: str
+
+    def __str__(self) -> str:
+        return f"{self.where}: {self.key}: {self.message}" if self.key else f"{self.where}: {self.message}"
+
+
+class ConfigError(InputError):
+    """A config file (or an override) failed to parse or validate.
+
+    Parameters
+    ----------
+    issues : list of ConfigIssue
+        Every problem found, in file order; ``str(error)`` gives one line per issue.
+    """
+
+    def __init__(self, issues: list[ConfigIssue]) -> None:
+        self.issues = list(issues)
+        super().__init__("\n".join(str(issue) for issue in self.issues))

@@ -1,0 +1,176 @@
+"""Kinematics of a planar serial arm: forward kinematics, Jacobian and reachability.
+
+The arm's base stands at pose ``X_TB`` in the table frame T; joint ``k`` turns link ``k`` by
+``q[k]`` relative to link ``k - 1`` (the first relative to the base's x axis); the fingertip is
+the end of the last link. The robot moves its fingertip by these kinematics (Sec. III: "inverse
+/ forward kinematics of position, velocity and force").
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from pushcli.errors import GeometryError
+from pushcli.model.se2 import invert, transform_points, wrap_angle
+
+Array = NDArray[np.float64]
+
+#: Links beyond the first two are scanned on a grid of absolute angles by :func:`reachable`;
+#: more than this many links would make the scan too large.
+MAX_LINKS = 4
+
+
+@dataclass(frozen=True)
+class ArmGeometry:
+    """A planar serial arm.
+
+    Parameters
+    ----------
+    base : tuple of float
+        Base pose in the table frame ``(x, y, theta)`` (m, m, rad).
+    links : tuple of float
+        Link lengths (m), 2 to :data:`MAX_LINKS` of them, each > 0.
+    joint_limits : tuple of (float, float)
+        ``(lower, upper)`` per joint (rad), lower < upper.
+    """
+
+    base: tuple[float, float, float]
+    links: tuple[float, ...]
+    joint_limits: tuple[tuple[float, float], ...]
+
+    def __post_init__(self) -> None:
+        if not 2 <= len(self.links) <= MAX_LINKS:
+            raise GeometryError(f"an arm needs 2 to {MAX_LINKS} links, got {len(self.links)}")
+        if len(self.joint_limits) != len(self.links):
+            raise GeometryError(f"need one joint limit per link: {len(self.links)} links, {len(self.joint_limits)} limits")
+        if any(not length > 0 for length in self.links):
+            raise GeometryError(f"link lengths must be > 0 m, got {list(self.links)}")
+        if any(not lo < hi for lo, hi in self.joint_limits):
+            raise GeometryError(f"each joint limit needs lower < upper, got {[list(j) for j in self.joint_limits]}")
+
+    @property
+    def lower(self) -> Array:
+        """Lower joint limits (rad), shape (n,)."""
+        return np.array([lo for lo, _ in self.joint_limits])
+
+    @property
+    def upper(self) -> Array:
+        """Upper joint limits (rad), shape (n,)."""
+        return np.array([hi for _, hi in self.joint_limits])
+
+    @property
+    def reach(self) -> float:
+        """Fully stretched length (m): no point farther from the base is reachable."""
+        return float(sum(self.links))
+
+
+def link_angles(arm: ArmGeometry, q: ArrayLike) -> Array:
+    """Return each link's absolute angle in the table frame (rad), shape (..., n)."""
+    return np.asarray(arm.base[2] + np.cumsum(np.asarray(q, dtype=float), axis=-1))
+
+
+def link_points(arm: ArmGeometry, q: ArrayLike) -> Array:
+    """Return the base, every joint and the fingertip in the table frame.
+
+    Parameters
+    ----------
+    arm : ArmGeometry
+    q : array_like, shape (..., n)
+        Joint angles (rad).
+
+    Returns
+    -------
+    ndarray, shape (..., n + 1, 2)
+        Point 0 is the base, point ``n`` the fingertip (m, table frame).
+    """
+    phi = link_angles(arm, q)
+    steps = np.asarray(arm.links) * np.stack([np.cos(phi), np.sin(phi)], axis=-1).swapaxes(-1, -2)
+    offsets = np.cumsum(steps.swapaxes(-1, -2), axis=-2)
+    base = np.broadcast_to(np.asarray(arm.base[:2], dtype=float), offsets.shape[:-2] + (1, 2))
+    return np.concatenate([base, base + offsets], axis=-2)
+
+
+def fingertip(arm: ArmGeometry, q: ArrayLike) -> Array:
+    """Return the fingertip position in the table frame (m), shape (..., 2): forward kinematics."""
+    return np.asarray(link_points(arm, q)[..., -1, :])
+
+
+def jacobian(arm: ArmGeometry, q: ArrayLike) -> Array:
+    """Return the fingertip Jacobian ``d p_T / d q`` (m/rad), shape (..., 2, n)."""
+    phi = link_angles(arm, q)
+    lx = np.asarray(arm.links) * -np.sin(phi)
+    ly = np.asarray(arm.links) * np.cos(phi)
+    # Joint j moves every link from j on: reverse cumulative sums.
+    jx = np.flip(np.cumsum(np.flip(lx, -1), -1), -1)
+    jy = np.flip(np.cumsum(np.flip(ly, -1), -1), -1)
+    return np.stack([jx, jy], axis=-2)
+
+
+def within_limits(arm: ArmGeometry, q: ArrayLike, tol: float = 0.0) -> NDArray[np.bool_]:
+    """Whether joint angles lie inside the limits (all joints), shape (...)."""
+    q = np.asarray(q, dtype=float)
+    return np.asarray(np.all((q >= arm.lower - tol) & (q <= arm.upper + tol), axis=-1))
+
+
+def _fit_limits(q: Array, lo: float, hi: float) -> tuple[Array, Array]:
+    """Shift angles by multiples of 2 pi into [lo, hi] where possible; return (q, ok)."""
+    q = wrap_angle(q)
+    best, ok = q, (q >= lo) & (q <= hi)
+    for shift in (-2.0 * np.pi, 2.0 * np.pi):
+        shifted = q + shift
+        fits = ~ok & (shifted >= lo) & (shifted <= hi)
+        best, ok = np.where(fits, shifted, best), ok | fits
+    return best, ok
+
+
+def reachable(arm: ArmGeometry, p_T: ArrayLike, angle_steps: int = 360) -> NDArray[np.bool_]:
+    """Whether the fingertip can be placed at each point with every joint inside its limits.
+
+    The first two joints are solved in closed form (both elbow branches); the absolute angles
+    of further links are scanned on a grid of ``angle_steps`` values each, so a point counts
+    as reachable when some grid posture reaches it exactly.
+
+    Parameters
+    ----------
+    arm : ArmGeometry
+    p_T : array_like, shape (..., 2)
+        Points in the table frame (m).
+    angle_steps : int
+        Grid size per link beyond the second (360 is a 1 degree grid).
+
+    Returns
+    -------
+    ndarray of bool, shape (...)
+    """
+    p = np.asarray(p_T, dtype=float)
+    if p.ndim == 0 or p.shape[-1] != 2:
+        raise GeometryError(f"points must have shape (..., 2), got {p.shape}")
+    p_B = transform_points(invert(np.asarray(arm.base, dtype=float)), p).reshape(-1, 2)
+    l1, l2 = arm.links[0], arm.links[1]
+    extra = np.asarray(arm.links[2:])
+    grid = np.linspace(-np.pi, np.pi, angle_steps, endpoint=False)
+    # Absolute angles of the extra links, one row per posture: shape (K, n - 2).
+    absolute = np.array(list(itertools.product(grid, repeat=len(extra)))) if len(extra) else np.zeros((1, 0))
+    offset = (extra * np.stack([np.cos(absolute), np.sin(absolute)], axis=-1).swapaxes(-1, -2)).sum(-1)  # (K, 2)
+    relative = np.diff(absolute, axis=1)  # joints 4.. relative to the previous link
+    ok_relative = np.ones(len(absolute), dtype=bool)
+    for k in range(relative.shape[1]):
+        ok_relative &= _fit_limits(relative[:, k], *arm.joint_limits[k + 3])[1]
+    result = np.zeros(len(p_B), dtype=bool)
+    chunk = max(1, 2_000_000 // len(absolute))
+    for start in range(0, len(p_B), chunk):
+        wrist = p_B[start : start + chunk, None, :] - offset  # (P, K, 2)
+        cos_q2 = (np.sum(wrist**2, axis=-1) - l1**2 - l2**2) / (2.0 * l1 * l2)
+        feasible = (np.abs(cos_q2) <= 1.0) & ok_relative
+        for sign in (1.0, -1.0):
+            q2 = sign * np.arccos(np.clip(cos_q2, -1.0, 1.0))
+            q1 = np.arctan2(wrist[..., 1], wrist[..., 0]) - np.arctan2(l2 * np.sin(q2), l1 + l2 * np.cos(q2))
+            ok = feasible & _fit_limits(q1, *arm.joint_limits[0])[1] & _fit_limits(q2, *arm.joint_limits[1])[1]
+            if len(extra):
+                ok &= _fit_limits(absolute[:, 0] - q1 - q2, *arm.joint_limits[2])[1]
+            result[start : start + chunk] |= ok.any(axis=-1)
+    return result.reshape(p.shape[:-1])

@@ -1,0 +1,219 @@
+"""Finger-object contact: friction cone, velocity cone, stick or slip (paper eqs. 18-21).
+
+A point finger touches a face with outward unit normal ``n`` (frame O). It can push along the
+inward normal ``x_in = -n`` and, by friction, sideways up to ``mu`` times the normal force: the
+friction cone (18). Through ``B`` (eq. 10a) that cone of forces maps to a cone of contact-point
+velocities (19). A finger moving inside the velocity cone sticks and drives the object's point
+with its own velocity; outside it, the finger slides, the force lies on the cone edge of that
+side and the object's point moves along that edge's velocity; the difference is the slip (20).
+
+"Left" and "right" are as seen from the finger looking into the object along ``x_in``: left is
+``t_left = rot90(x_in)`` (counter-clockwise). ``SLIDE_LEFT`` means the finger slips towards
+``t_left`` relative to the object.
+"""
+
+from __future__ import annotations
+
+from enum import IntEnum
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from pushcli.model.kinematics import velocity_direction
+
+Array = NDArray[np.float64]
+
+#: Approach speeds (m/s) at or below this count as not pushing into the face.
+_SPEED_EPS = 1e-12
+
+
+class ContactState(IntEnum):
+    """How the finger moves relative to the face it touches."""
+
+    SEPARATE = 0  # not moving into the face: no push, the object does not move
+    STICK = 1  # inside the velocity cone: v_c = v_finger (eq. 20 with zero slip)
+    SLIDE_LEFT = 2  # beyond the left cone edge
+    SLIDE_RIGHT = 3  # beyond the right cone edge
+
+
+class ContactMotion(NamedTuple):
+    """Result of :func:`finger_contact` (arrays broadcast over the batch)."""
+
+    state: NDArray[np.intp]  # (...,) ContactState values
+    v_C: Array  # (..., 2) velocity of the object's contact point, frame O (m/s)
+    v_slide: Array  # (..., 2) finger velocity relative to that point, frame O (m/s), eq. (20)
+
+
+def _cross(a: Array, b: Array) -> Array:
+    return np.asarray(a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0])
+
+
+def _dot(a: Array, b: Array) -> Array:
+    return np.asarray(np.sum(a * b, axis=-1))
+
+
+def contact_axes(n_O: ArrayLike) -> tuple[Array, Array]:
+    """Return the inward normal and the finger's left tangent of a face.
+
+    Parameters
+    ----------
+    n_O : array_like, shape (..., 2)
+        Outward unit normal of the face, frame O.
+
+    Returns
+    -------
+    x_in, t_left : ndarray, shape (..., 2)
+        ``-n`` and ``-n`` turned by +90 degrees.
+    """
+    n = np.asarray(n_O, dtype=float)
+    x_in = -n
+    return x_in, np.stack([-x_in[..., 1], x_in[..., 0]], axis=-1)
+
+
+def friction_cone_edges(n_O: ArrayLike, mu: ArrayLike) -> tuple[Array, Array]:
+    """Return the extreme finger forces per unit normal force: ``[F_perp, +-mu F_perp]``. Eq. (18).
+
+    Parameters
+    ----------
+    n_O : array_like, shape (..., 2)
+        Outward unit normal of the touched face, frame O.
+    mu : array_like, shape (...)
+        Finger-object friction coefficient.
+
+    Returns
+    -------
+    F_left, F_right : ndarray, shape (..., 2)
+        ``x_in + mu t_left`` and ``x_in - mu t_left`` (N per N of normal force), frame O.
+    """
+    x_in, t_left = contact_axes(n_O)
+    m = np.asarray(mu, dtype=float)[..., None]
+    return x_in + m * t_left, x_in - m * t_left
+
+
+def inside_friction_cone(F_C: ArrayLike, n_O: ArrayLike, mu: ArrayLike) -> NDArray[np.bool_]:
+    """Whether a finger force lies inside the friction cone: ``|F_par| <= mu F_perp``. Eq. (18).
+
+    Parameters
+    ----------
+    F_C : array_like, shape (..., 2)
+        Force the finger applies to the object, frame O (N).
+    n_O : array_like, shape (..., 2)
+        Outward unit normal of the touched face, frame O.
+    mu : array_like, shape (...)
+        Finger-object friction coefficient.
+
+    Returns
+    -------
+    ndarray of bool, shape (...)
+        False also when the force does not press into the face.
+    """
+    F = np.asarray(F_C, dtype=float)
+    x_in, t_left = contact_axes(n_O)
+    normal = _dot(F, x_in)
+    return np.asarray((normal > 0.0) & (np.abs(_dot(F, t_left)) <= np.asarray(mu, dtype=float) * normal))
+
+
+def velocity_cone_edges(p_OC: ArrayLike, n_O: ArrayLike, rho: ArrayLike, mu: ArrayLike) -> tuple[Array, Array]:
+    """Return the contact velocity directions at the friction cone's edges, ``B F_{max,min}``. Eq. (19).
+
+    Parameters
+    ----------
+    p_OC : array_like, shape (..., 2)
+        Contact point, frame O (m).
+    n_O : array_like, shape (..., 2)
+        Outward unit normal of the touched face, frame O.
+    rho : array_like, shape (...)
+        ``m_max / f_max`` (m).
+    mu : array_like, shape (...)
+        Finger-object friction coefficient.
+
+    Returns
+    -------
+    n_left, n_right : ndarray, shape (..., 2)
+        Velocity directions (unnormalised) for the left and right cone edges, frame O.
+    """
+    F_left, F_right = friction_cone_edges(n_O, mu)
+    return velocity_direction(F_left, p_OC, rho), velocity_direction(F_right, p_OC, rho)
+
+
+def scale_to_finger(n_C: ArrayLike, n_O: ArrayLike, v_F: ArrayLike) -> Array:
+    """Scale a contact velocity direction so its normal part equals the finger's. Eq. (21).
+
+    ``alpha = v_finger_perp / n_c_perp`` (21a), ``v_c = alpha n_c`` (21b): the object's contact
+    point moves into the face exactly as fast as the finger.
+
+    Parameters
+    ----------
+    n_C : array_like, shape (..., 2)
+        Velocity direction at the contact (eq. 9 or 19), frame O.
+    n_O : array_like, shape (..., 2)
+        Outward unit normal of the touched face, frame O.
+    v_F : array_like, shape (..., 2)
+        Finger velocity, frame O (m/s).
+
+    Returns
+    -------
+    ndarray, shape (..., 2)
+        ``v_c`` (m/s); zero where ``n_c`` has no inward part.
+    """
+    n_c = np.asarray(n_C, dtype=float)
+    x_in, _ = contact_axes(n_O)
+    den = _dot(n_c, x_in)
+    safe = np.abs(den) > _SPEED_EPS
+    alpha = np.where(safe, _dot(np.asarray(v_F, dtype=float), x_in) / np.where(safe, den, 1.0), 0.0)
+    return np.asarray(alpha[..., None] * n_c)
+
+
+def finger_contact(
+    p_OC: ArrayLike,
+    n_O: ArrayLike,
+    v_F: ArrayLike,
+    rho: ArrayLike,
+    mu_stick: ArrayLike,
+    mu_slide: ArrayLike | None = None,
+) -> ContactMotion:
+    """Decide stick or slip for a finger moving at ``v_F`` on a face, and the resulting motion. Eqs. (19-20).
+
+    Parameters
+    ----------
+    p_OC : array_like, shape (..., 2)
+        Contact point, frame O (m).
+    n_O : array_like, shape (..., 2)
+        Outward unit normal of the touched face, frame O.
+    v_F : array_like, shape (..., 2)
+        Finger velocity, frame O (m/s).
+    rho : array_like, shape (...)
+        ``m_max / f_max`` of the object (m).
+    mu_stick : array_like, shape (...)
+        Finger-object coefficient that decides whether the finger sticks (static).
+    mu_slide : array_like, shape (...), optional
+        Coefficient on the cone edge while sliding (kinetic); defaults to ``mu_stick``.
+
+    Returns
+    -------
+    ContactMotion
+        State, the velocity of the object's contact point (``v_F`` when sticking, the scaled
+        edge of eq. 19 when sliding, zero when separating) and the slip velocity ``v_F - v_c``.
+    """
+    v = np.asarray(v_F, dtype=float)
+    x_in, _ = contact_axes(n_O)
+    left, right = velocity_cone_edges(p_OC, n_O, rho, mu_stick)
+    v, left, right, x_in = np.broadcast_arrays(v, left, right, x_in)
+    pushing = _dot(v, x_in) > _SPEED_EPS
+    beyond_left = pushing & (_cross(v, left) < 0.0)
+    beyond_right = pushing & ~beyond_left & (_cross(right, v) < 0.0)
+    state = np.select(
+        [~pushing, beyond_left, beyond_right],
+        [ContactState.SEPARATE, ContactState.SLIDE_LEFT, ContactState.SLIDE_RIGHT],
+        default=ContactState.STICK,
+    ).astype(np.intp)
+    if mu_slide is not None:
+        left, right = velocity_cone_edges(p_OC, n_O, rho, mu_slide)
+        left, right = np.broadcast_arrays(left, right, v)[:2]
+    edge = np.where(beyond_left[..., None], left, right)
+    v_edge = scale_to_finger(edge, -x_in, v)
+    sliding = (beyond_left | beyond_right)[..., None]
+    v_C = np.where(sliding, v_edge, np.where(pushing[..., None], v, 0.0))
+    v_slide = np.where(pushing[..., None], v - v_C, 0.0)
+    return ContactMotion(state, np.asarray(v_C), np.asarray(v_slide))

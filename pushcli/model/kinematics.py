@@ -1,0 +1,238 @@
+"""Pushing kinematics: from the contact-point velocity to the object's twist (paper eqs. 6-17, 22).
+
+All quantities are in the object frame O (origin at the centre of friction) unless a name says
+otherwise. ``rho = m_max / f_max`` (m) is the only object parameter the motion depends on: the
+friction coefficient and the normal force cancel (end of Sec. IV). With the finger sticking at
+``c`` and moving at ``v_c``, the object moves with ``V_O = M v_c`` (16), and ``D M = I`` (14d):
+the object's contact point moves exactly as the finger does.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from pushcli.errors import GeometryError
+from pushcli.model.se2 import rotate_twist
+
+Array = NDArray[np.float64]
+
+
+def _xy(name: str, value: ArrayLike) -> tuple[Array, Array]:
+    array = np.asarray(value, dtype=float)
+    if array.ndim == 0 or array.shape[-1] != 2:
+        raise GeometryError(f"{name} must have shape (..., 2), got {array.shape}")
+    return array[..., 0], array[..., 1]
+
+
+def C_matrix(p_OC: ArrayLike) -> Array:
+    """Return ``C``, mapping a contact force to the wrench at the centre of friction. Eq. (6).
+
+    Parameters
+    ----------
+    p_OC : array_like, shape (..., 2)
+        Contact point, frame O (m).
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 2)
+        ``[[1, 0], [0, 1], [-c_y, c_x]]``: a point finger applies no torque (eq. 5).
+    """
+    cx, cy = _xy("p_OC", p_OC)
+    one, zero = np.ones_like(cx), np.zeros_like(cx)
+    return np.stack([np.stack([one, zero], -1), np.stack([zero, one], -1), np.stack([-cy, cx], -1)], -2)
+
+
+def contact_wrench(F_C: ArrayLike, p_OC: ArrayLike) -> Array:
+    """Return the wrench ``F_o = C F_c`` that a finger force applies at the centre. Eqs. (4-6).
+
+    Parameters
+    ----------
+    F_C : array_like, shape (..., 2)
+        Force at the contact, frame O (N).
+    p_OC : array_like, shape (..., 2)
+        Contact point, frame O (m).
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        ``[Fx, Fy, c_x Fy - c_y Fx]`` (N, N, N m).
+    """
+    fx, fy = _xy("F_C", F_C)
+    cx, cy = _xy("p_OC", p_OC)
+    fx, fy, cx, cy = np.broadcast_arrays(fx, fy, cx, cy)
+    return np.stack([fx, fy, cx * fy - cy * fx], axis=-1)
+
+
+def B_matrix(p_OC: ArrayLike, rho: ArrayLike) -> Array:
+    """Return ``B``, mapping a contact force to the contact velocity direction ``n_c``. Eq. (10a).
+
+    ``B`` is the gradient of the limit surface moved to the contact point (eqs. 8-9); it is
+    symmetric positive definite, so it keeps the angular order of force directions.
+
+    Parameters
+    ----------
+    p_OC : array_like, shape (..., 2)
+        Contact point, frame O (m).
+    rho : array_like, shape (...)
+        ``m_max / f_max`` (m).
+
+    Returns
+    -------
+    ndarray, shape (..., 2, 2)
+        ``2 [[rho^2 + c_y^2, -c_x c_y], [-c_x c_y, rho^2 + c_x^2]]``.
+    """
+    cx, cy = _xy("p_OC", p_OC)
+    r2 = np.asarray(rho, dtype=float) ** 2
+    cx, cy, r2 = np.broadcast_arrays(cx, cy, r2)
+    row0 = np.stack([r2 + cy**2, -cx * cy], -1)
+    row1 = np.stack([-cx * cy, r2 + cx**2], -1)
+    return 2.0 * np.stack([row0, row1], -2)
+
+
+def D_matrix(p_OC: ArrayLike) -> Array:
+    """Return ``D``, mapping the object twist to the velocity of the contact point. Eq. (12).
+
+    Parameters
+    ----------
+    p_OC : array_like, shape (..., 2)
+        Contact point, frame O (m).
+
+    Returns
+    -------
+    ndarray, shape (..., 2, 3)
+        ``[[1, 0, -c_y], [0, 1, c_x]]`` (eq. 11: ``v_c = v_o + omega x c``).
+    """
+    cx, cy = _xy("p_OC", p_OC)
+    one, zero = np.ones_like(cx), np.zeros_like(cx)
+    return np.stack([np.stack([one, zero, -cy], -1), np.stack([zero, one, cx], -1)], -2)
+
+
+def M_matrix(p_OC: ArrayLike, rho: ArrayLike) -> Array:
+    """Return ``M``, mapping the contact velocity to the object twist: ``V_O = M v_c``. Eq. (16).
+
+    ``M = m_max^2 A C B^-1``. With ``m_max^2 A = 2 diag(rho^2, rho^2, 1)`` and
+    ``det(B / 2) = rho^2 (rho^2 + c_x^2 + c_y^2)`` this is, in closed form,
+    ``M = [[rho^2 + c_x^2, c_x c_y], [c_x c_y, rho^2 + c_y^2], [-c_y, c_x]] / (rho^2 + |c|^2)``.
+
+    Parameters
+    ----------
+    p_OC : array_like, shape (..., 2)
+        Contact point, frame O (m).
+    rho : array_like, shape (...)
+        ``m_max / f_max`` (m), > 0.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 2)
+    """
+    cx, cy = _xy("p_OC", p_OC)
+    r2 = np.asarray(rho, dtype=float) ** 2
+    cx, cy, r2 = np.broadcast_arrays(cx, cy, r2)
+    den = r2 + cx**2 + cy**2
+    rows = [np.stack([r2 + cx**2, cx * cy], -1), np.stack([cx * cy, r2 + cy**2], -1), np.stack([-cy, cx], -1)]
+    return np.stack(rows, -2) / den[..., None, None]
+
+
+def object_twist(p_OC: ArrayLike, v_C: ArrayLike, rho: ArrayLike) -> Array:
+    """Return the object's twist when the contact point moves at ``v_c``. Eq. (16).
+
+    Parameters
+    ----------
+    p_OC : array_like, shape (..., 2)
+        Contact point, frame O (m).
+    v_C : array_like, shape (..., 2)
+        Velocity of the object's contact point, frame O (m/s): the finger velocity when it
+        sticks, the cone edge of eq. (19) when it slides.
+    rho : array_like, shape (...)
+        ``m_max / f_max`` (m).
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        ``V_O = [vx, vy, omega]`` of the centre of friction, frame O (m/s, rad/s).
+    """
+    v = np.asarray(v_C, dtype=float)
+    return np.asarray(np.einsum("...ij,...j->...i", M_matrix(p_OC, rho), v))
+
+
+def table_twist(theta_TO: ArrayLike, V_O: ArrayLike) -> Array:
+    """Express the object twist in the table frame: ``V_T = R(theta) V_O``. Eq. (17).
+
+    Parameters
+    ----------
+    theta_TO : array_like, shape (...)
+        Object orientation in the table frame (rad).
+    V_O : array_like, shape (..., 3)
+        Object twist with its linear part in frame O.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        The twist with its linear part in the table frame (m/s, rad/s).
+    """
+    return rotate_twist(theta_TO, V_O)
+
+
+def contact_point_velocity(V_O: ArrayLike, p_OC: ArrayLike) -> Array:
+    """Return the velocity of the object's point ``c``: ``v_c = D V_O``. Eqs. (11-12).
+
+    Parameters
+    ----------
+    V_O : array_like, shape (..., 3)
+        Object twist, frame O (m/s, rad/s).
+    p_OC : array_like, shape (..., 2)
+        Point of the object, frame O (m).
+
+    Returns
+    -------
+    ndarray, shape (..., 2)
+        Velocity of that point, frame O (m/s).
+    """
+    return np.asarray(np.einsum("...ij,...j->...i", D_matrix(p_OC), np.asarray(V_O, dtype=float)))
+
+
+def velocity_direction(F_C: ArrayLike, p_OC: ArrayLike, rho: ArrayLike) -> Array:
+    """Return the contact velocity direction ``n_c = B F_c`` that a finger force causes. Eq. (9).
+
+    Parameters
+    ----------
+    F_C : array_like, shape (..., 2)
+        Force applied at the contact, frame O (N).
+    p_OC : array_like, shape (..., 2)
+        Contact point, frame O (m).
+    rho : array_like, shape (...)
+        ``m_max / f_max`` (m).
+
+    Returns
+    -------
+    ndarray, shape (..., 2)
+        ``n_c`` (not normalised; scale it with eq. 21).
+    """
+    return np.asarray(np.einsum("...ij,...j->...i", B_matrix(p_OC, rho), np.asarray(F_C, dtype=float)))
+
+
+def pushing_frame_gains(c_x: ArrayLike, rho: ArrayLike) -> tuple[Array, Array]:
+    """Return ``t1``, ``t2`` of the simplified model in the pushing frame of Fig. 9. Eq. (22b).
+
+    In a frame turned so that the contact lies on its x axis at ``(c_x, 0)``, eq. (16) becomes
+    ``M = [[1, 0], [0, t1], [0, t2]]`` (22a): forward speed moves the object straight, lateral
+    speed ``v_lat`` moves it sideways by ``t1 v_lat`` and turns it at ``t2 v_lat``.
+
+    Parameters
+    ----------
+    c_x : array_like
+        Contact coordinate along the pushing frame's x axis (m); < 0 behind the centre.
+    rho : array_like
+        ``m_max / f_max`` (m).
+
+    Returns
+    -------
+    t1 : ndarray
+        ``1 / (1 + c_x^2 / rho^2)`` (dimensionless, in (0, 1]).
+    t2 : ndarray
+        ``c_x / (rho^2 + c_x^2)`` (1/m); same sign as ``c_x``.
+    """
+    cx = np.asarray(c_x, dtype=float)
+    r2 = np.asarray(rho, dtype=float) ** 2
+    return np.asarray(1.0 / (1.0 + cx**2 / r2)), np.asarray(cx / (r2 + cx**2))

@@ -1,0 +1,264 @@
+"""Support shapes: the footprint an object stands on, in its own frame O.
+
+Frame O has its origin at the footprint's centroid, which the paper's model takes as the centre
+of mass and of friction (Sec. IV, assumption 5). Two shapes exist: a :class:`Rectangle` (the
+paper's boxes) and a convex :class:`Polygon` (e.g. the MIT push dataset's hexagon). Both give
+their corners counter-clockwise, faces with outward normals, and the closest boundary point to a
+query point (which face a fingertip touches).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from pushcli.errors import GeometryError
+
+Array = NDArray[np.float64]
+
+#: Below this distance (m) two footprint corners count as the same point.
+_LENGTH_EPS = 1e-9
+
+
+class Faces(NamedTuple):
+    """The boundary faces of a shape, in frame O, counter-clockwise.
+
+    Face ``i`` runs from corner ``i`` to corner ``i + 1``.
+    """
+
+    start: Array  # (n, 2) m
+    end: Array  # (n, 2) m
+    normal: Array  # (n, 2) outward unit normals
+    length: Array  # (n,) m
+
+
+class BoundaryPoint(NamedTuple):
+    """Closest boundary point to a query point (arrays broadcast over the query's batch)."""
+
+    point: Array  # (..., 2) m, frame O
+    face: NDArray[np.intp]  # (...,) index of the face it lies on
+    along: Array  # (...,) position along that face, 0 at its start corner, 1 at its end
+    distance: Array  # (...,) m; signed: > 0 outside the shape, < 0 inside
+
+
+def _faces_of(vertices: Array) -> Faces:
+    start = vertices
+    end = np.roll(vertices, -1, axis=0)
+    edge = end - start
+    length = np.hypot(edge[:, 0], edge[:, 1])
+    normal = np.stack([edge[:, 1], -edge[:, 0]], axis=-1) / length[:, None]
+    return Faces(start, end, normal, length)
+
+
+def _signed_area(vertices: Array) -> float:
+    x, y = vertices[:, 0], vertices[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def _cross(a: Array, b: Array) -> Array:
+    return np.asarray(a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0])
+
+
+def _segments_cross(p: Array, q: Array, r: Array, s: Array) -> bool:
+    """Whether the closed segments pq and rs share a point."""
+
+    def orient(a: Array, b: Array, c: Array) -> float:
+        return float(_cross(b - a, c - a))
+
+    def on_segment(a: Array, b: Array, c: Array) -> bool:
+        return bool(np.all(np.minimum(a, b) - _LENGTH_EPS <= c) and np.all(c <= np.maximum(a, b) + _LENGTH_EPS))
+
+    d1, d2, d3, d4 = orient(r, s, p), orient(r, s, q), orient(p, q, r), orient(p, q, s)
+    if d1 * d2 < 0 and d3 * d4 < 0:
+        return True
+    return any(
+        abs(d) <= _LENGTH_EPS**2 and on_segment(a, b, c)
+        for d, a, b, c in ((d1, r, s, p), (d2, r, s, q), (d3, p, q, r), (d4, p, q, s))
+    )
+
+
+def check_polygon(vertices: ArrayLike) -> Array:
+    """Check that corners describe a simple, counter-clockwise, convex, non-degenerate polygon.
+
+    Parameters
+    ----------
+    vertices : array_like, shape (n, 2)
+        Corners (m), n >= 3.
+
+    Returns
+    -------
+    ndarray, shape (n, 2)
+        The corners as floats.
+
+    Raises
+    ------
+    GeometryError
+        Naming the first defect found: too few or non-finite corners, a repeated corner, two
+        crossing edges, clockwise order, three collinear corners, or a reflex (concave) corner.
+    """
+    v = np.asarray(vertices, dtype=float)
+    if v.ndim != 2 or v.shape[1] != 2:
+        raise GeometryError(f"polygon corners must have shape (n, 2), got {v.shape}")
+    n = len(v)
+    if n < 3:
+        raise GeometryError(f"a polygon needs at least 3 corners, got {n}")
+    if not np.all(np.isfinite(v)):
+        raise GeometryError("polygon corners must be finite numbers")
+    edge_length = np.hypot(*(np.roll(v, -1, axis=0) - v).T)
+    if np.any(edge_length <= _LENGTH_EPS):
+        k = int(np.argmin(edge_length))
+        raise GeometryError(f"degenerate polygon: corners {k} and {(k + 1) % n} are the same point {v[k].tolist()}")
+    faces = _faces_of(v)
+    for i in range(n):
+        for j in range(i + 2, n):
+            if i == 0 and j == n - 1:
+                continue  # adjacent through the closing edge
+            if _segments_cross(v[i], v[(i + 1) % n], v[j], v[(j + 1) % n]):
+                raise GeometryError(f"self-intersecting polygon: edge {i}-{(i + 1) % n} crosses edge {j}-{(j + 1) % n}")
+    area = _signed_area(v)
+    if area <= 0.0:
+        raise GeometryError(f"polygon corners must run counter-clockwise (signed area {area:.6g} m^2 <= 0)")
+    edge = faces.end - faces.start
+    turn = _cross(edge, np.roll(edge, -1, axis=0)) / (faces.length * np.roll(faces.length, -1))
+    for k in range(n):
+        corner = (k + 1) % n
+        if abs(turn[k]) < 1e-9:
+            raise GeometryError(f"degenerate polygon: corner {corner} {v[corner].tolist()} lies on the line of its neighbours")
+        if turn[k] < 0:
+            raise GeometryError(f"polygon is not convex at corner {corner} {v[corner].tolist()}; pushcli models convex footprints")
+    return v
+
+
+class _Shape:
+    """Geometry shared by every support shape; subclasses provide :attr:`vertices`."""
+
+    @property
+    def vertices(self) -> Array:
+        raise NotImplementedError
+
+    @cached_property
+    def faces(self) -> Faces:
+        """The boundary faces, counter-clockwise, with outward normals."""
+        return _faces_of(self.vertices)
+
+    @property
+    def area(self) -> float:
+        """Footprint area (m^2), shoelace formula."""
+        return _signed_area(self.vertices)
+
+    @property
+    def centroid(self) -> Array:
+        """Area centroid (m, frame O), shape (2,)."""
+        v = self.vertices
+        w = np.roll(v, -1, axis=0)
+        cross = v[:, 0] * w[:, 1] - w[:, 0] * v[:, 1]
+        return np.asarray(((v + w) * cross[:, None]).sum(axis=0) / (6.0 * self.area))
+
+    @property
+    def radius(self) -> float:
+        """Distance (m) from the origin of O to the farthest corner."""
+        return float(np.max(np.hypot(self.vertices[:, 0], self.vertices[:, 1])))
+
+    def contains(self, p_O: ArrayLike) -> NDArray[np.bool_]:
+        """Whether points lie inside the footprint or on its boundary.
+
+        Parameters
+        ----------
+        p_O : array_like, shape (..., 2)
+            Points in frame O (m).
+
+        Returns
+        -------
+        ndarray of bool, shape (...)
+        """
+        return np.asarray(self.closest_boundary_point(p_O).distance <= _LENGTH_EPS)
+
+    def closest_boundary_point(self, p_O: ArrayLike) -> BoundaryPoint:
+        """Find the boundary point closest to each query point, and the face it lies on.
+
+        Parameters
+        ----------
+        p_O : array_like, shape (..., 2)
+            Query points in frame O (m), e.g. a fingertip centre.
+
+        Returns
+        -------
+        BoundaryPoint
+            Closest point, its face index and position along the face, and the signed distance
+            (> 0 outside). At a corner the earlier face (lower index) wins ties.
+        """
+        p = np.asarray(p_O, dtype=float)
+        if p.ndim == 0 or p.shape[-1] != 2:
+            raise GeometryError(f"points must have shape (..., 2), got {p.shape}")
+        f = self.faces
+        rel = p[..., None, :] - f.start  # (..., n, 2)
+        edge = f.end - f.start
+        along = np.clip(np.sum(rel * edge, axis=-1) / f.length**2, 0.0, 1.0)
+        foot = f.start + along[..., None] * edge
+        dist = np.hypot(*np.moveaxis(p[..., None, :] - foot, -1, 0))
+        face = np.argmin(dist, axis=-1)
+        pick = np.take_along_axis
+        point = pick(foot, face[..., None, None], axis=-2)[..., 0, :]
+        # Outside a convex shape iff the point is beyond some face's supporting line.
+        outside = np.max(np.sum(rel * f.normal, axis=-1), axis=-1) > 0.0
+        d = pick(dist, face[..., None], axis=-1)[..., 0]
+        return BoundaryPoint(point, face, pick(along, face[..., None], axis=-1)[..., 0], np.where(outside, d, -d))
+
+
+@dataclass(frozen=True, eq=True)
+class Rectangle(_Shape):
+    """A rectangular footprint centred on O, sides along O's axes (the paper's boxes).
+
+    Parameters
+    ----------
+    size : tuple of float
+        ``(l1, l2)``: side lengths along O's x and y axes (m), both > 0.
+    """
+
+    size: tuple[float, float]
+
+    def __post_init__(self) -> None:
+        l1, l2 = (float(s) for s in self.size)
+        if not (np.isfinite(l1) and np.isfinite(l2) and l1 > 0 and l2 > 0):
+            raise GeometryError(f"rectangle sides must be finite and > 0, got {list(self.size)}")
+        object.__setattr__(self, "size", (l1, l2))
+
+    @cached_property
+    def vertices(self) -> Array:  # type: ignore[override]
+        """Corners, counter-clockwise from (-l1/2, -l2/2); faces: 0 -y, 1 +x, 2 +y, 3 -x."""
+        a, b = self.size[0] / 2.0, self.size[1] / 2.0
+        return np.array([[-a, -b], [a, -b], [a, b], [-a, b]])
+
+    @property
+    def area(self) -> float:
+        """Footprint area (m^2)."""
+        return self.size[0] * self.size[1]
+
+
+@dataclass(frozen=True, eq=True)
+class Polygon(_Shape):
+    """A convex polygonal footprint with corners given counter-clockwise in frame O.
+
+    Parameters
+    ----------
+    points : tuple of (float, float)
+        Corners (m), at least 3, convex, counter-clockwise, no repeats (see :func:`check_polygon`).
+    """
+
+    points: tuple[tuple[float, float], ...]
+
+    def __post_init__(self) -> None:
+        v = check_polygon(self.points)
+        object.__setattr__(self, "points", tuple((float(x), float(y)) for x, y in v))
+
+    @cached_property
+    def vertices(self) -> Array:  # type: ignore[override]
+        """Corners as an array, shape (n, 2)."""
+        return np.array(self.points, dtype=float)
+
+
+Shape = Rectangle | Polygon
