@@ -162,7 +162,7 @@ def validate(
 
 
 def _fmt(values: tuple[float, ...] | list[float], digits: int = 5) -> str:
-    return "(" + ", ".join(f"{v:.{digits}g}" for v in values) + ")"
+    return "(" + ", ".join(f"{v + 0.0:.{digits}g}" for v in values) + ")"
 
 
 @app.command(rich_help_panel=PANEL_CONFIG)
@@ -211,28 +211,31 @@ def _print_model(name: str, limits: dict[str, Any], answer: Any, to_stderr: bool
     from rich.table import Table
 
     console = Console(stderr=to_stderr, highlight=False)
-    table = Table(title=f"model of {name}", show_header=False, box=None, pad_edge=False)
-    table.add_column(style="bold")
-    table.add_column()
+    table = Table(title=f"what the model says for {name}", title_justify="left", box=None, pad_edge=False)
+    for header, style in (("", "bold"), ("", None), ("eq.", "dim")):
+        table.add_column(header, style=style)
     f, m = limits["f_max_n"], limits["m_max_nm"]
-    table.add_row("f_max (N)", f"static {f['static']:.5g}   kinetic {f['kinetic']:.5g}   (eq. 2b)")
-    table.add_row("m_max (N m)", f"static {m['static']:.5g}   kinetic {m['kinetic']:.5g}   (eq. 2a, corrected)")
-    table.add_row("m_max / f_max (m)", f"{limits['m_max_over_f_max_m']:.6g}")
-    note = "" if abs(answer.distance) < 1e-9 else f"   (given {_fmt(answer.given_contact)}, {answer.distance * 1000:+.3g} mm off)"
-    table.add_row("contact (m)", f"{_fmt(answer.contact)} on face {answer.face}, normal {_fmt(answer.normal, 3)}{note}")
-    table.add_row("finger (m/s)", f"{_fmt(answer.v_finger)}  ->  [b]{answer.state.name.lower().replace('_', '-')}[/b]")
-    table.add_row("contact velocity (m/s)", _fmt(answer.v_contact))
-    table.add_row("slip velocity (m/s)", f"{_fmt(answer.v_slide)}   (eq. 20)")
-    table.add_row("twist, object frame", f"{_fmt(answer.twist)}  m/s, m/s, rad/s   (eq. 16)")
-    table.add_row("twist, table frame", f"{_fmt(answer.twist_table)}  at pose {_fmt(answer.pose)}   (eq. 17)")
+    table.add_row("f_max (N)", f"static {f['static']:.5g}, kinetic {f['kinetic']:.5g}", "2b")
+    table.add_row("m_max (N m)", f"static {m['static']:.5g}, kinetic {m['kinetic']:.5g}", "2a*")
+    table.add_row("m_max / f_max (m)", f"{limits['m_max_over_f_max_m']:.6g}", "")
+    table.add_row("contact (m)", f"{_fmt(answer.contact)}, face {answer.face}, normal {_fmt(answer.normal, 3)}", "")
+    if abs(answer.distance) > 1e-9:
+        table.add_row("", f"projected from {_fmt(answer.given_contact)}, {answer.distance * 1000:+.3g} mm off", "")
+    table.add_row("finger (m/s)", f"{_fmt(answer.v_finger)} -> [b]{answer.state.name.lower().replace('_', '-')}[/b]", "19")
+    table.add_row("contact point (m/s)", _fmt(answer.v_contact), "")
+    table.add_row("slip (m/s)", _fmt(answer.v_slide), "20")
+    table.add_row("twist, object frame", f"{_fmt(answer.twist)} m/s, m/s, rad/s", "16")
+    table.add_row("twist, table frame", f"{_fmt(answer.twist_table)} at pose {_fmt(answer.pose, 4)}", "17")
     if answer.force is not None:
         fa = answer.force
-        start = "starts moving" if fa.starts_motion else "stays at rest"
-        keep = "keeps sliding" if fa.sustains_motion else "stops"
         cone = "inside" if fa.inside_friction_cone else "outside"
-        table.add_row("force (N)", f"{_fmt(fa.F_C)}: {cone} the finger's friction cone")
-        table.add_row("eq. 8 ratio", f"static {fa.ratio_static:.4g} -> at rest it {start}; kinetic {fa.ratio_kinetic:.4g} -> sliding it {keep}")
+        table.add_row("force (N)", f"{_fmt(fa.F_C)}, {cone} the finger friction cone", "18")
+        start = "starts to slide" if fa.starts_motion else "stays put"
+        keep = "keeps sliding" if fa.sustains_motion else "stops"
+        table.add_row("at rest", f"ratio {fa.ratio_static:.4g} (static): {start}", "8")
+        table.add_row("sliding", f"ratio {fa.ratio_kinetic:.4g} (kinetic): {keep}", "8")
     console.print(table)
+    console.print("[dim]* eq. 2a with the corrected denominator 12 l1 l2 (paper/NOTES.md §1)[/dim]")
 
 
 def main() -> None:

@@ -12,7 +12,7 @@ from __future__ import annotations
 import os
 import re
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -93,6 +93,7 @@ class Document:
 
     data: Any
     origins: dict[Key, Origin]
+    key_origins: dict[Key, Origin] = field(default_factory=dict)
 
     def origin(self, key: Key) -> Origin:
         """Return the origin of the deepest node on ``key`` that exists."""
@@ -101,9 +102,16 @@ class Document:
                 return self.origins[key[:n]]
         return next(iter(self.origins.values()))
 
-    def issue(self, key: Key, message: str) -> ConfigIssue:
-        """Build a :class:`ConfigIssue` located at ``key``, its key printed relative to its file."""
-        origin = self.origin(key)
+    def locate(self, key: Key, at_key: bool = False) -> Origin:
+        """Return the origin of ``key``'s value, or of the key itself with ``at_key``."""
+        return self.key_origins[key] if at_key and key in self.key_origins else self.origin(key)
+
+    def issue(self, key: Key, message: str, at_key: bool = False) -> ConfigIssue:
+        """Build a :class:`ConfigIssue` located at ``key``, its key printed relative to its file.
+
+        With ``at_key`` the position is that of the mapping key rather than of its value.
+        """
+        origin = self.locate(key, at_key)
         inner = key[len(origin.root) :] if key[: len(origin.root)] == origin.root else key
         return ConfigIssue(origin.where, format_key(inner), message)
 
@@ -122,10 +130,11 @@ class Document:
     def graft(self, key: Key, other: Document) -> None:
         """Replace the node at ``key`` by another document (an included file or an override)."""
         self._put(key, other.data)
-        for old in [k for k in self.origins if k[: len(key)] == key]:
-            del self.origins[old]
-        for sub, origin in other.origins.items():
-            self.origins[key + sub] = origin
+        for table, new in ((self.origins, other.origins), (self.key_origins, other.key_origins)):
+            for old in [k for k in table if k[: len(key)] == key and (k != key or table is self.origins)]:
+                del table[old]
+            for sub, origin in new.items():
+                table[key + sub] = origin
 
     def _put(self, key: Key, value: Any) -> None:
         if not key:
@@ -135,7 +144,7 @@ class Document:
         parent[key[-1]] = value
 
 
-def _to_data(node: yaml.Node, loader: _Loader, origin: Origin, key: Key, origins: dict[Key, Origin]) -> Any:
+def _to_data(node: yaml.Node, loader: _Loader, origin: Origin, key: Key, doc: Document) -> Any:
     """Turn a composed YAML node into plain data, recording each node's position."""
     if isinstance(node, yaml.MappingNode):
         result: dict[str, Any] = {}
@@ -144,6 +153,9 @@ def _to_data(node: yaml.Node, loader: _Loader, origin: Origin, key: Key, origins
             name = loader.construct_object(key_node, deep=True)
             mark = key_node.start_mark
             here = origin.at(mark.line + 1, mark.column + 1)
+            # Point at a scalar's value, at a collection's key (its line says what it is).
+            value_mark = value_node.start_mark if isinstance(value_node, yaml.ScalarNode) else mark
+            at_value = origin.at(value_mark.line + 1, value_mark.column + 1)
             if not isinstance(name, str):
                 raise ConfigError([ConfigIssue(here.where, format_key(key), f"keys must be text, got {name!r}")])
             if name in seen:
@@ -151,15 +163,16 @@ def _to_data(node: yaml.Node, loader: _Loader, origin: Origin, key: Key, origins
                     [ConfigIssue(here.where, format_key((*key, name)), f"duplicate key (first given on line {seen[name]})")]
                 )
             seen[name] = mark.line + 1
-            origins[(*key, name)] = here
-            result[name] = _to_data(value_node, loader, origin, (*key, name), origins)
+            doc.origins[(*key, name)] = at_value
+            doc.key_origins[(*key, name)] = here
+            result[name] = _to_data(value_node, loader, origin, (*key, name), doc)
         return result
     if isinstance(node, yaml.SequenceNode):
         items = []
         for i, item in enumerate(node.value):
             mark = item.start_mark
-            origins[(*key, i)] = origin.at(mark.line + 1, mark.column + 1)
-            items.append(_to_data(item, loader, origin, (*key, i), origins))
+            doc.origins[(*key, i)] = origin.at(mark.line + 1, mark.column + 1)
+            items.append(_to_data(item, loader, origin, (*key, i), doc))
         return items
     return loader.construct_object(node, deep=True)
 
@@ -183,8 +196,8 @@ def parse_yaml(text: str, origin: Origin) -> Document:
     loader = _Loader(text)
     try:
         node = loader.get_single_node()
-        origins: dict[Key, Origin] = {(): origin.at(1, 1)}
-        data = None if node is None else _to_data(node, loader, origin, (), origins)
+        doc = Document(None, {(): origin.at(1, 1)})
+        doc.data = None if node is None else _to_data(node, loader, origin, (), doc)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         where = origin.at(mark.line + 1, mark.column + 1).where if mark else origin.where
@@ -196,7 +209,7 @@ def parse_yaml(text: str, origin: Origin) -> Document:
         raise ConfigError([ConfigIssue(origin.where, "", f"YAML error: {exc}")]) from None
     finally:
         loader.dispose()
-    return Document(data, origins)
+    return doc
 
 
 def read_yaml(path: Path, root: Key = ()) -> Document:

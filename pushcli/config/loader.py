@@ -162,7 +162,7 @@ def _message(error: Any, schema: type[BaseModel]) -> str:
         hint = f" (did you mean '{close[0]}'?)" if close else f"; allowed keys: {', '.join(allowed)}"
         return f"unknown key{hint}"
     if kind == "union_tag_invalid":
-        return f"unknown type {error['ctx']['tag']}; expected one of {error['ctx']['expected_tags']}"
+        return f"unknown type '{error['ctx']['tag']}'; expected one of {error['ctx']['expected_tags']}"
     if kind == "union_tag_not_found":
         return f"missing key {error['ctx']['discriminator']} (which kind of value this is)"
     message = str(error["msg"]).removeprefix("Value error, ")
@@ -180,9 +180,10 @@ def _validate(doc: Document, schema: type[T]) -> T:
             key = _match(doc, error["loc"])
             if error["type"] == "missing":
                 key = (*key, error["loc"][-1])
-            issues.append((doc.origin(key), doc.issue(key, _message(error, schema))))
-        issues.sort(key=lambda pair: (pair[0].source, pair[0].line or 0, pair[0].col or 0))
-        raise ConfigError([issue for _, issue in issues]) from None
+            at_key = error["type"] in ("extra_forbidden", "missing")
+            origin = doc.locate(key, at_key)
+            issues.append(((origin.source, origin.line or 0, origin.col or 0), doc.issue(key, _message(error, schema), at_key)))
+        raise ConfigError([issue for _, issue in sorted(issues, key=lambda pair: pair[0])]) from None
 
 
 # --- the pipeline ---------------------------------------------------------------------------

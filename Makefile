@@ -1,0 +1,55 @@
+# pushcli: `make demo` and `make test` do all the set-up on a machine with only python3.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+# Stamps: reinstall when pyproject.toml changes.
+RUNTIME := $(VENV)/.installed
+DEV     := $(VENV)/.installed-dev
+
+.DEFAULT_GOAL := help
+.PHONY: help demo test test-all lint format bench clean
+
+help:  ## List the targets
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-10s %s\n", $$1, $$2}'
+
+$(BIN)/python:
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+
+$(RUNTIME): pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install --quiet -e .
+	@touch $@
+
+$(DEV): pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	@touch $@ $(RUNTIME)
+
+demo: $(RUNTIME)  ## Set up, check the shipped configs and ask the model about the ice tea box
+	$(BIN)/pushcli validate configs
+	$(BIN)/pushcli model configs/objects/icetea.yaml --contact -0.045 0.01 --push 0.02 0.0 --force 1.3 0.0
+	@echo
+	@echo "demo done: shipped configs are valid; the table above is the model's answer for a push"
+	@echo "of the ice tea box 1 cm left of its centre line (see README, 'What will this push do?')."
+
+test: $(DEV)  ## Set up with dev extras and run the test suite (slow tests excluded)
+	$(BIN)/python -m pytest
+
+test-all: $(DEV)  ## Run every test, slow ones included
+	$(BIN)/python -m pytest -m ""
+
+lint: $(DEV)  ## ruff check, ruff format --check, mypy
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+	$(BIN)/mypy pushcli
+
+format: $(DEV)  ## Apply ruff's fixes and formatting
+	$(BIN)/ruff check --fix .
+	$(BIN)/ruff format .
+
+bench: $(DEV)  ## Print start-up time and model throughput figures
+	$(BIN)/python bench/run.py
+
+clean:  ## Remove the virtualenv, caches and run outputs
+	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache .hypothesis build dist *.egg-info
+	find . -name __pycache__ -type d -prune -exec rm -rf {} +
+	find logs -mindepth 1 ! -name .gitkeep -delete 2>/dev/null || true
