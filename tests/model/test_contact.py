@@ -35,6 +35,8 @@ SHAPES = [
 ]
 #: Finger-object coefficients up to 1 cover paper Table I (0.567 to 0.938).
 MU = st.floats(0.05, 1.0)
+#: A contact point, the outward normal of its face (frame O) and the shape's rho (m).
+Contact = tuple[np.ndarray, np.ndarray, float]
 #: Angle (rad) by which test velocities are turned off a cone edge.
 DELTA = 1e-3
 
@@ -65,7 +67,7 @@ def force_ratio(F: np.ndarray, n: np.ndarray) -> tuple[float, float]:
 
 
 @st.composite
-def face_contacts(draw: st.DrawFn) -> tuple[np.ndarray, np.ndarray, float]:
+def face_contacts(draw: st.DrawFn) -> Contact:
     """A contact point on some face of some shape, the face's outward normal and the shape's rho."""
     shape = draw(st.sampled_from(SHAPES))
     f = shape.faces
@@ -95,7 +97,7 @@ def test_friction_cone_edges_are_eq_18() -> None:
 
 @given(face_contacts(), MU)
 @settings(max_examples=200)
-def test_friction_cone_edges_lie_on_the_cone(contact: tuple, mu: float) -> None:  # type: ignore[type-arg]
+def test_friction_cone_edges_lie_on_the_cone(contact: Contact, mu: float) -> None:
     _, n, _ = contact
     for F, sign in zip(friction_cone_edges(n, mu), (1.0, -1.0), strict=True):
         normal, tangential = force_ratio(F, n)
@@ -116,7 +118,7 @@ def test_velocity_cone_edges_are_eq_19() -> None:
 
 @given(face_contacts(), MU, st.floats(-np.pi, np.pi))
 @settings(max_examples=200)
-def test_velocity_cone_edges_turn_with_the_world(contact: tuple, mu: float, phi: float) -> None:  # type: ignore[type-arg]
+def test_velocity_cone_edges_turn_with_the_world(contact: Contact, mu: float, phi: float) -> None:
     c, n, rho = contact
     edges = velocity_cone_edges(c, n, rho, mu)
     turned = velocity_cone_edges(turn(c, phi), turn(n, phi), rho, mu)
@@ -126,7 +128,7 @@ def test_velocity_cone_edges_turn_with_the_world(contact: tuple, mu: float, phi:
 
 @given(face_contacts(), st.tuples(st.floats(-1, 1), st.floats(-1, 1)).map(np.array), st.floats(-0.1, 0.1))
 @settings(max_examples=200)
-def test_scale_to_finger_matches_the_normal_speed(contact: tuple, n_C: np.ndarray, v_in: float) -> None:  # type: ignore[type-arg]
+def test_scale_to_finger_matches_the_normal_speed(contact: Contact, n_C: np.ndarray, v_in: float) -> None:
     _, n, _ = contact
     x_in = -n
     assume(abs(n_C @ x_in) > 1e-6)
@@ -145,7 +147,7 @@ def test_scale_to_finger_is_zero_without_an_inward_part() -> None:
 
 @given(face_contacts(), MU, st.floats(1e-4, 0.1))
 @settings(max_examples=200)
-def test_stick_and_slip_around_each_cone_edge(contact: tuple, mu: float, speed: float) -> None:  # type: ignore[type-arg]
+def test_stick_and_slip_around_each_cone_edge(contact: Contact, mu: float, speed: float) -> None:
     c, n, rho = contact
     x_in = -n
     t_left = np.array([-x_in[1], x_in[0]])
@@ -180,7 +182,7 @@ def test_stick_and_slip_around_each_cone_edge(contact: tuple, mu: float, speed: 
 @given(face_contacts(), MU, st.floats(-np.pi / 2 + 1e-3, np.pi / 2 - 1e-3), st.floats(1e-4, 0.1))
 @settings(max_examples=200)
 def test_state_matches_the_force_that_would_be_needed(
-    contact: tuple,  # type: ignore[type-arg]
+    contact: Contact,
     mu: float,
     heading: float,
     speed: float,
@@ -214,7 +216,7 @@ def test_state_matches_the_force_that_would_be_needed(
 
 @given(face_contacts(), MU, st.floats(0.0, 0.1), st.floats(-0.1, 0.1))
 @settings(max_examples=200)
-def test_separate_when_not_moving_into_the_face(contact: tuple, mu: float, away: float, sideways: float) -> None:  # type: ignore[type-arg]
+def test_separate_when_not_moving_into_the_face(contact: Contact, mu: float, away: float, sideways: float) -> None:
     c, n, rho = contact
     x_in = -n
     v_F = -away * x_in + sideways * np.array([-x_in[1], x_in[0]])
@@ -230,7 +232,7 @@ def test_separate_when_not_moving_into_the_face(contact: tuple, mu: float, away:
 @given(face_contacts(), st.floats(0.1, 1.0), st.floats(0.3, 0.95), st.floats(1e-4, 0.1))
 @settings(max_examples=200)
 def test_kinetic_coefficient_sets_the_sliding_edge(
-    contact: tuple,  # type: ignore[type-arg]
+    contact: Contact,
     mu_stick: float,
     kinetic_fraction: float,
     speed: float,
@@ -279,7 +281,7 @@ def test_mu_slide_defaults_to_mu_stick() -> None:
 @given(face_contacts(), MU, st.floats(-np.pi, np.pi), st.floats(-np.pi, np.pi), st.floats(1e-4, 0.1))
 @settings(max_examples=200)
 def test_finger_contact_turns_with_the_world(
-    contact: tuple,  # type: ignore[type-arg]
+    contact: Contact,
     mu: float,
     heading: float,
     phi: float,
@@ -335,6 +337,6 @@ def test_high_friction_near_a_corner_slides_on_the_side_the_force_says() -> None
 
     got = finger_contact(c, n, v_F, rho, mu)
     F_normal, _ = force_ratio(np.linalg.solve(B, got.v_C), n)
-    assert F_normal > 0.0, f"finger_contact implies a pulling finger force (normal part {F_normal:.3g} N/N)"
+    assert F_normal > 0.0, f"finger_contact implies a pulling finger force (normal part {F_normal:.3g})"
     assert got.state == ContactState.SLIDE_RIGHT
     np.testing.assert_allclose(got.v_C, expected_v_C, rtol=1e-12)

@@ -109,7 +109,11 @@ def test_velocity_direction_is_the_gradient_of_eq_8(c: np.ndarray, F: np.ndarray
     mm = rho * fm
 
     def eq_8(F_: np.ndarray) -> float:  # right side of eq. (8), as printed
-        return (mm**2 / fm**2 + c[1] ** 2) * F_[0] ** 2 + (mm**2 / fm**2 + c[0] ** 2) * F_[1] ** 2 - 2 * c[0] * c[1] * F_[0] * F_[1]
+        return (
+            (mm**2 / fm**2 + c[1] ** 2) * F_[0] ** 2
+            + (mm**2 / fm**2 + c[0] ** 2) * F_[1] ** 2
+            - 2 * c[0] * c[1] * F_[0] * F_[1]
+        )
 
     h = 1e-3
     fd = np.array([(eq_8(F + h * e) - eq_8(F - h * e)) / (2 * h) for e in np.eye(2)])  # exact for a quadratic
@@ -222,7 +226,10 @@ def test_twist_is_normal_to_the_limit_surface(c: np.ndarray, rho: float, fm: flo
     # A finite-difference gradient of the ellipsoid function at F_o is parallel to V_O.
     steps = np.array([fm, fm, mm]) * 1e-5
     grad = np.array(
-        [(ellipsoid(F_O + h * e, fm, mm) - ellipsoid(F_O - h * e, fm, mm)) / (2 * h) for h, e in zip(steps, np.eye(3), strict=True)]
+        [
+            (ellipsoid(F_O + h * e, fm, mm) - ellipsoid(F_O - h * e, fm, mm)) / (2 * h)
+            for h, e in zip(steps, np.eye(3), strict=True)
+        ]
     )
     weights = np.array([fm, fm, mm])  # compare in units where both semi-axes are 1
     g_unit = grad * weights / np.linalg.norm(grad * weights)

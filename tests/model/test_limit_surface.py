@@ -37,6 +37,8 @@ QUAD = ((-0.02, -0.05), (0.08, -0.04), (0.05, 0.07), (-0.06, 0.02))
 #: the acceptance bound is 1e-6.
 REL_TOL = 1e-6
 
+Corners = tuple[tuple[float, float], ...]
+
 
 # --- independent integrators ------------------------------------------------------------------
 
@@ -61,7 +63,7 @@ def _triangle_integral(p0: np.ndarray, p1: np.ndarray, p2: np.ndarray, about: np
     return sub_area * float(np.sum(np.hypot(*(centres - about).T)))
 
 
-def fan_mean_distance(vertices: tuple, about: tuple = (0.0, 0.0), n: int = 64) -> float:  # type: ignore[type-arg]
+def fan_mean_distance(vertices: Corners, about: tuple[float, float] = (0.0, 0.0), n: int = 64) -> float:
     """Mean of |r - about| over a convex polygon: Richardson(n, 2n) of a midpoint rule on fan triangles.
 
     The fan apex is ``about`` when it lies inside, so the kink of |r| sits on sub-triangle corners
@@ -161,7 +163,7 @@ def test_rectangle_mean_distance_matches_grid_integration(size: tuple[float, flo
     ],
     ids=["rect-as-polygon", "hexagon", "pentagon", "triangle", "quad", "off-centre", "corner", "edge", "outside"],
 )
-def test_polygon_mean_distance_matches_fan_integration(corners: tuple, about: tuple) -> None:  # type: ignore[type-arg]
+def test_polygon_mean_distance_matches_fan_integration(corners: Corners, about: tuple[float, float]) -> None:
     assert polygon_mean_distance(corners, about) == pytest.approx(fan_mean_distance(corners, about), rel=REL_TOL)
 
 
@@ -271,7 +273,9 @@ def test_ellipsoid_is_one_on_its_semi_axes() -> None:
 
 @given(wrenches, semi_axes)
 @settings(max_examples=200)
-def test_ellipsoid_normal_is_eq_3b_and_the_finite_difference_gradient(F_O: np.ndarray, axes: tuple) -> None:  # type: ignore[type-arg]
+def test_ellipsoid_normal_is_eq_3b_and_the_finite_difference_gradient(
+    F_O: np.ndarray, axes: tuple[float, float]
+) -> None:
     fm, mm = axes
     A = np.diag([2.0 / fm**2, 2.0 / fm**2, 2.0 / mm**2])  # paper eq. (3b)
     n_o = ellipsoid_normal(F_O, fm, mm)
@@ -279,7 +283,10 @@ def test_ellipsoid_normal_is_eq_3b_and_the_finite_difference_gradient(F_O: np.nd
     # Central differences are exact for a quadratic up to rounding; step per axis in that axis's units.
     steps = np.array([fm, fm, mm]) * 1e-4
     fd = np.array(
-        [(ellipsoid(F_O + h * e, fm, mm) - ellipsoid(F_O - h * e, fm, mm)) / (2 * h) for h, e in zip(steps, np.eye(3), strict=True)]
+        [
+            (ellipsoid(F_O + h * e, fm, mm) - ellipsoid(F_O - h * e, fm, mm)) / (2 * h)
+            for h, e in zip(steps, np.eye(3), strict=True)
+        ]
     )
     np.testing.assert_allclose(fd, n_o, rtol=1e-6, atol=1e-6 * np.max(np.abs(n_o)) + 1e-9)
 
@@ -301,7 +308,9 @@ forces = st.tuples(finite, finite).map(np.array).filter(lambda F: np.hypot(*F) >
 @given(forces, contacts, semi_axes)
 @settings(max_examples=200)
 def test_start_stop_ratio_is_eq_8_over_m_max_squared(
-    F_C: np.ndarray, p_OC: np.ndarray, axes: tuple  # type: ignore[type-arg]
+    F_C: np.ndarray,
+    p_OC: np.ndarray,
+    axes: tuple[float, float],
 ) -> None:
     fm, mm = axes
     ratio = float(start_stop_ratio(F_C, p_OC, fm, mm))
@@ -313,7 +322,9 @@ def test_start_stop_ratio_is_eq_8_over_m_max_squared(
 @given(forces, contacts, semi_axes)
 @settings(max_examples=200)
 def test_start_stop_threshold_on_both_sides_of_one(
-    F_C: np.ndarray, p_OC: np.ndarray, axes: tuple  # type: ignore[type-arg]
+    F_C: np.ndarray,
+    p_OC: np.ndarray,
+    axes: tuple[float, float],
 ) -> None:
     fm, mm = axes
     # Scale the force so that eq. (8) as printed holds with m_max^2 (1 -+ 1e-6) on its left.

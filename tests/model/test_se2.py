@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 
 import numpy as np
 import pytest
@@ -167,7 +168,7 @@ def test_functions_broadcast_over_batch_dimensions(X_AB: np.ndarray, X_BC: np.nd
         (lambda: rotate_twist(0.0, [0.0, 0.0]), "(2,)"),
     ],
 )
-def test_bad_shapes_raise_geometry_error_quoting_the_shape(call, shape: str) -> None:  # type: ignore[no-untyped-def]
+def test_bad_shapes_raise_geometry_error_quoting_the_shape(call: Callable[[], object], shape: str) -> None:
     with pytest.raises(GeometryError, match=re.escape(f"got {shape}")):
         call()
     assert issubclass(GeometryError, ValueError)

@@ -149,9 +149,19 @@ def test_closest_boundary_point_rejects_bad_shape() -> None:
         (((0.0, 0.0), (1.0, 0.0), (np.nan, 1.0)), "finite"),
         (((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0)), r"shape \(n, 2\)"),
     ],
-    ids=["too-few", "repeated", "repeated-closing", "self-intersecting", "clockwise", "collinear", "concave", "nan", "3d"],
+    ids=[
+        "too-few",
+        "repeated",
+        "repeated-closing",
+        "self-intersecting",
+        "clockwise",
+        "collinear",
+        "concave",
+        "nan",
+        "3d",
+    ],
 )
-def test_polygon_validation_names_the_defect(corners: tuple, defect: str) -> None:  # type: ignore[type-arg]
+def test_polygon_validation_names_the_defect(corners: tuple[tuple[float, ...], ...], defect: str) -> None:
     with pytest.raises(GeometryError, match=defect):
         check_polygon(corners)
     with pytest.raises(GeometryError, match=defect):

@@ -1,0 +1,75 @@
+"""Benchmarks: command start-up times and model throughput. Prints figures; asserts nothing.
+
+Run with ``make bench``. The bar for ``pushcli --help`` is 0.5 s (issue: CLI skeleton).
+"""
+
+from __future__ import annotations
+
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+PUSHCLI = str(Path(sys.executable).with_name("pushcli"))
+
+
+def wall(argv: list[str], repeat: int) -> tuple[float, float]:
+    """Median and worst wall time (s) of running a command ``repeat`` times (after one warm-up)."""
+    subprocess.run(argv, cwd=ROOT, capture_output=True, check=True)
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        subprocess.run(argv, cwd=ROOT, capture_output=True, check=True)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), max(times)
+
+
+def rate(fn, n: int, repeat: int = 5) -> float:  # type: ignore[no-untyped-def]
+    """Best evaluations per second of ``fn()`` computing ``n`` results."""
+    best = min(_timed(fn) for _ in range(repeat))
+    return n / best
+
+
+def _timed(fn) -> float:  # type: ignore[no-untyped-def]
+    start = time.perf_counter()
+    fn()
+    return time.perf_counter() - start
+
+
+def main() -> None:
+    print("start-up (wall time, median / worst of 10 runs)")
+    for label, argv in [
+        ("pushcli --help", [PUSHCLI, "--help"]),
+        ("pushcli --version", [PUSHCLI, "--version"]),
+        ("pushcli validate configs", [PUSHCLI, "validate", "configs"]),
+        (
+            "pushcli model icetea ...",
+            [PUSHCLI, "model", "configs/objects/icetea.yaml", "--contact", "-0.045", "0.01", "--push", "0.02", "0"],
+        ),
+    ]:
+        median, worst = wall(argv, 10)
+        flag = "  (bar: < 0.5 s)" if label == "pushcli --help" else ""
+        print(f"  {label:28s} {median:6.3f} s / {worst:6.3f} s{flag}")
+
+    from pushcli.model.contact import finger_contact
+    from pushcli.model.kinematics import object_twist
+    from pushcli.model.limit_surface import polygon_mean_distance
+
+    rng = np.random.default_rng(0)
+    n = 1_000_000
+    c = np.stack([np.full(n, -0.045), rng.uniform(-0.04, 0.04, n)], axis=-1)
+    v = np.stack([rng.uniform(0.001, 0.03, n), rng.uniform(-0.03, 0.03, n)], axis=-1)
+    normal = np.broadcast_to([-1.0, 0.0], (n, 2))
+    print("model throughput (batched numpy, best of 5)")
+    print(f"  object_twist (eq. 16)        {rate(lambda: object_twist(c, v, 0.0344), n) / 1e6:6.2f} M/s")
+    print(f"  finger_contact (eqs. 19-20)  {rate(lambda: finger_contact(c, normal, v, 0.0344, 0.693, 0.567), n) / 1e6:6.2f} M/s")
+    hexagon = 0.0605 * np.stack([np.cos(np.arange(6) * np.pi / 3), np.sin(np.arange(6) * np.pi / 3)], axis=-1)
+    print(f"  polygon m_max (hexagon)      {rate(lambda: polygon_mean_distance(hexagon), 1, 50) / 1e3:6.2f} k/s")
+
+
+if __name__ == "__main__":
+    main()

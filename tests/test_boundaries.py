@@ -1,0 +1,96 @@
+"""Import boundaries of DESIGN.md §2, checked by parsing every module (ast)."""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+PACKAGE = Path(__file__).resolve().parents[1] / "pushcli"
+MODULES = sorted(PACKAGE.rglob("*.py"))
+
+# third-party library -> the only place (file or folder inside pushcli/) allowed to import it
+OWNERS = {
+    "pydantic": "config",
+    "yaml": "config",
+    "typer": "cli.py",
+    "click": "cli.py",
+    "pymunk": "sim",
+    "mcap": "log",
+    "matplotlib": "analysis",
+}
+# pushcli subpackage -> pushcli subpackages it must not import (dependency direction)
+FORBIDDEN = {
+    "model": {"config", "robot", "sim", "analysis", "runner", "log", "cli"},
+    "robot": {"sim", "runner", "log", "cli", "config"},
+    "sim": {"robot", "runner", "cli"},
+    "analysis": {"runner", "cli", "sim"},
+    "log": {"runner", "cli", "sim", "robot"},
+    "runner": {"cli"},
+}
+
+
+def imports(path: Path) -> set[str]:
+    """Every module name a file imports, anywhere in it (lazy imports included)."""
+    names: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            names.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            names.add(node.module)
+    return names
+
+
+def area(path: Path) -> str:
+    rel = path.relative_to(PACKAGE)
+    return rel.parts[0] if len(rel.parts) > 1 else rel.name
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_third_party_libraries_stay_in_their_package(path: Path) -> None:
+    for name in imports(path):
+        owner = OWNERS.get(name.split(".")[0])
+        assert owner is None or area(path) == owner, f"{path.name} imports {name}; only pushcli/{owner} may"
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_dependency_direction(path: Path) -> None:
+    banned = FORBIDDEN.get(area(path), set())
+    for name in imports(path):
+        parts = name.split(".")
+        if parts[0] == "pushcli" and len(parts) > 1:
+            assert parts[1] not in banned, f"{path.relative_to(PACKAGE)} imports {name}"
+
+
+@pytest.mark.parametrize("path", sorted((PACKAGE / "model").rglob("*.py")), ids=lambda p: p.name)
+def test_model_is_numpy_and_stdlib_only(path: Path) -> None:
+    for name in imports(path):
+        top = name.split(".")[0]
+        ok = top in sys.stdlib_module_names or top == "numpy" or name.startswith(("pushcli.model", "pushcli.errors"))
+        assert ok, f"model/{path.name} imports {name}"
+
+
+def test_the_checker_catches_a_violation(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.py"
+    bad.write_text("def f():\n    import pymunk\n    from pushcli.sim import world\n")
+    assert {"pymunk", "pushcli.sim"} <= imports(bad)
+
+
+HEAVY = ("pymunk", "mcap", "matplotlib")
+
+
+@pytest.mark.parametrize("argv", [["--help"], ["validate", "configs"]])
+def test_light_commands_do_not_import_heavy_libraries(argv: list[str]) -> None:
+    code = (
+        "import sys\n"
+        "from pushcli.cli import app\n"
+        f"try:\n    app({argv!r})\nexcept SystemExit:\n    pass\n"
+        f"print(sorted(m for m in {HEAVY!r} if m in sys.modules))\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], cwd=PACKAGE.parent, capture_output=True, text=True, check=True
+    ).stdout
+    assert out.strip().splitlines()[-1] == "[]"
