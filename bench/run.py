@@ -66,7 +66,8 @@ def main() -> None:
     normal = np.broadcast_to([-1.0, 0.0], (n, 2))
     print("model throughput (batched numpy, best of 5)")
     print(f"  object_twist (eq. 16)        {rate(lambda: object_twist(c, v, 0.0344), n) / 1e6:6.2f} M/s")
-    print(f"  finger_contact (eqs. 19-20)  {rate(lambda: finger_contact(c, normal, v, 0.0344, 0.693, 0.567), n) / 1e6:6.2f} M/s")
+    contact_rate = rate(lambda: finger_contact(c, normal, v, 0.0344, 0.693, 0.567), n)
+    print(f"  finger_contact (eqs. 19-20)  {contact_rate / 1e6:6.2f} M/s")
     hexagon = 0.0605 * np.stack([np.cos(np.arange(6) * np.pi / 3), np.sin(np.arange(6) * np.pi / 3)], axis=-1)
     print(f"  polygon m_max (hexagon)      {rate(lambda: polygon_mean_distance(hexagon), 1, 50) / 1e3:6.2f} k/s")
 

@@ -44,7 +44,9 @@ SetOption = Annotated[
         help="Override a config value before validation (value parsed as YAML; list indices allowed). Repeatable.",
     ),
 ]
-JsonOption = Annotated[bool, typer.Option("--json", help="Print one JSON object on stdout; human output goes to stderr.")]
+JsonOption = Annotated[
+    bool, typer.Option("--json", help="Print one JSON object on stdout; human output goes to stderr.")
+]
 
 
 def _say(message: str) -> None:
@@ -170,7 +172,9 @@ def model(
     object_file: Annotated[Path, typer.Argument(metavar="OBJECT.yaml", help="Object config.")],
     contact: Annotated[
         tuple[float, float],
-        typer.Option(metavar="CX CY", help="Where the finger touches, object frame (m); projected onto the closest face."),
+        typer.Option(
+            metavar="CX CY", help="Where the finger touches, object frame (m); projected onto the closest face."
+        ),
     ],
     push: Annotated[tuple[float, float], typer.Option(metavar="VX VY", help="Finger velocity, object frame (m/s).")],
     force: Annotated[
@@ -179,7 +183,9 @@ def model(
     ] = None,
     pose: Annotated[
         tuple[float, float, float],
-        typer.Option(metavar="X Y THETA", help="Object pose in the table frame (m, m, rad), for the table-frame twist."),
+        typer.Option(
+            metavar="X Y THETA", help="Object pose in the table frame (m, m, rad), for the table-frame twist."
+        ),
     ] = (0.0, 0.0, 0.0),
     set_: SetOption = None,
     json_out: JsonOption = False,
@@ -221,7 +227,9 @@ def _print_model(name: str, limits: dict[str, Any], answer: Any, to_stderr: bool
     table.add_row("contact (m)", f"{_fmt(answer.contact)}, face {answer.face}, normal {_fmt(answer.normal, 3)}", "")
     if abs(answer.distance) > 1e-9:
         table.add_row("", f"projected from {_fmt(answer.given_contact)}, {answer.distance * 1000:+.3g} mm off", "")
-    table.add_row("finger (m/s)", f"{_fmt(answer.v_finger)} -> [b]{answer.state.name.lower().replace('_', '-')}[/b]", "19")
+    table.add_row(
+        "finger (m/s)", f"{_fmt(answer.v_finger)} -> [b]{answer.state.name.lower().replace('_', '-')}[/b]", "19"
+    )
     table.add_row("contact point (m/s)", _fmt(answer.v_contact), "")
     table.add_row("slip (m/s)", _fmt(answer.v_slide), "20")
     table.add_row("twist, object frame", f"{_fmt(answer.twist)} m/s, m/s, rad/s", "16")
@@ -241,6 +249,3 @@ def _print_model(name: str, limits: dict[str, Any], answer: Any, to_stderr: bool
 def main() -> None:
     """Entry point of the ``pushcli`` console script."""
     app()
-
-
-

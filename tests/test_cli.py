@@ -98,11 +98,13 @@ def test_model_matches_midpoint_integration_for_the_hexagon() -> None:
     assert out["m_max_over_f_max_m"] == pytest.approx(midpoint_mean_distance(vertices), rel=2e-5)
     # Contact (-0.04, -0.03) projects onto the face between corners 3 and 4 (normal at 210 degrees).
     assert out["contact"]["face"] == 3
-    np.testing.assert_allclose(out["contact"]["normal"], [math.cos(7 * math.pi / 6), math.sin(7 * math.pi / 6)], atol=1e-5)  # corners rounded to 1 um
+    np.testing.assert_allclose(
+        out["contact"]["normal"], [math.cos(7 * math.pi / 6), math.sin(7 * math.pi / 6)], atol=1e-5
+    )  # corners rounded to 1 um
 
 
 def test_model_slip_follows_eqs_19_to_21() -> None:
-    mu_s, mu_k = 0.693, 0.567  # icetea finger friction, paper Table I
+    mu_k = 0.567  # icetea kinetic finger friction, paper Table I
     c, v = np.array([-0.045, 0.0]), np.array([0.01, 0.05])  # far outside the cone: slides
     out = model_json(ICETEA, "--contact", *map(str, c), "--push", *map(str, v))
     rho = out["m_max_over_f_max_m"]
@@ -123,7 +125,11 @@ def test_model_force_answers_eq_8() -> None:
 
     def eq8(F: np.ndarray, mu: float) -> float:  # right side of eq. (8) over its left side
         f, m = mu * mass * G, mu * mass * G * r
-        rhs = (m**2 / f**2 + c[1] ** 2) * F[0] ** 2 + (m**2 / f**2 + c[0] ** 2) * F[1] ** 2 - 2 * c[0] * c[1] * F[0] * F[1]
+        rhs = (
+            (m**2 / f**2 + c[1] ** 2) * F[0] ** 2
+            + (m**2 / f**2 + c[0] ** 2) * F[1] ** 2
+            - 2 * c[0] * c[1] * F[0] * F[1]
+        )
         return rhs / m**2
 
     F = np.array([0.9, 0.1])

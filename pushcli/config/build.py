@@ -54,7 +54,9 @@ def robot_spec(c: RobotConfig) -> t.RobotSpec:
         finger=t.FingerSpec(c.finger.radius, c.finger.stiffness, c.finger.damping),
         sensors=t.SensorsSpec(
             fingertip=t.FingertipSensorSpec(tip.rate, tip.force_noise, tip.position_noise),
-            camera=t.CameraSpec(cam.rate, cam.position_noise, cam.angle_noise, cam.latency, cam.dropout, _pose(cam.bias)),
+            camera=t.CameraSpec(
+                cam.rate, cam.position_noise, cam.angle_noise, cam.latency, cam.dropout, _pose(cam.bias)
+            ),
         ),
     )
 

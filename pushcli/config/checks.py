@@ -94,7 +94,10 @@ def _belief(belief: BeliefConfig, obj: ObjectConfig) -> Problems:
         kinetic = nominal.kinetic if kinetic is None else kinetic
         if kinetic > static:
             problems.append(
-                (("belief", f"{surface}_kinetic"), f"believed kinetic {kinetic} > static {static}; need kinetic <= static")
+                (
+                    ("belief", f"{surface}_kinetic"),
+                    f"believed kinetic {kinetic} > static {static}; need kinetic <= static",
+                )
             )
     return problems
 
@@ -121,7 +124,9 @@ def check_trial(trial: TrialConfig) -> Problems:
         if shape.closest_boundary_point(poke.point).distance > 0.0:
             problems.append((("perturbations", i, "point"), f"{poke.point} m (object frame) is outside the object"))
         if poke.time > trial.time_limit:
-            problems.append((("perturbations", i, "time"), f"{poke.time} s is after the time limit {trial.time_limit} s"))
+            problems.append(
+                (("perturbations", i, "time"), f"{poke.time} s is after the time limit {trial.time_limit} s")
+            )
     if isinstance(trial.belief, BeliefConfig):
         problems += _belief(trial.belief, trial.object)
     return problems

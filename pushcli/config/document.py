@@ -82,6 +82,15 @@ class Origin:
         return Origin(self.source, self.base_dir, self.root, line, col)
 
 
+def step(node: Any, part: str | int) -> tuple[bool, Any]:
+    """Step from a node to its child ``part`` (mapping key or list index): (found, child)."""
+    if isinstance(node, dict) and part in node:
+        return True, node[part]
+    if isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+        return True, node[part]
+    return False, None
+
+
 def format_key(key: Key) -> str:
     """Dotted key path, list indices as numbers: ``shape.vertices.2.0`` (the ``--set`` syntax)."""
     return ".".join(str(k) for k in key)
@@ -119,11 +128,8 @@ class Document:
         """Return the value at ``key``, or ``default`` when a step is missing."""
         node = self.data
         for k in key:
-            if isinstance(node, dict) and k in node:
-                node = node[k]
-            elif isinstance(node, list) and isinstance(k, int) and 0 <= k < len(node):
-                node = node[k]
-            else:
+            found, node = step(node, k)
+            if not found:
                 return default
         return node
 
@@ -160,7 +166,11 @@ def _to_data(node: yaml.Node, loader: _Loader, origin: Origin, key: Key, doc: Do
                 raise ConfigError([ConfigIssue(here.where, format_key(key), f"keys must be text, got {name!r}")])
             if name in seen:
                 raise ConfigError(
-                    [ConfigIssue(here.where, format_key((*key, name)), f"duplicate key (first given on line {seen[name]})")]
+                    [
+                        ConfigIssue(
+                            here.where, format_key((*key, name)), f"duplicate key (first given on line {seen[name]})"
+                        )
+                    ]
                 )
             seen[name] = mark.line + 1
             doc.origins[(*key, name)] = at_value

@@ -16,7 +16,7 @@ from pydantic import BaseModel, ValidationError
 
 from pushcli.config import build
 from pushcli.config.checks import check_object, check_robot, check_trial
-from pushcli.config.document import Document, Key, display_path, dump_yaml, read_yaml
+from pushcli.config.document import Document, Key, display_path, dump_yaml, read_yaml, step
 from pushcli.config.overrides import Override, apply_override, make_override
 from pushcli.config.schema import ObjectConfig, RobotConfig, SweepConfig, TrialConfig
 from pushcli.config.types import ConfigSpec, ObjectSpec, RobotSpec, SweepSpec, TrialSpec
@@ -113,13 +113,10 @@ def _match(doc: Document, loc: Sequence[str | int]) -> Key:
     """Follow a pydantic error location through the data, skipping union tags it inserts."""
     node, key = doc.data, []
     for part in loc:
-        if isinstance(node, dict) and part in node:
-            node = node[part]
-        elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
-            node = node[part]
-        else:
-            continue
-        key.append(part)
+        found, child = step(node, part)
+        if found:
+            node = child
+            key.append(part)
     return tuple(key)
 
 
@@ -137,7 +134,12 @@ def _models_in(annotation: Any) -> list[type[BaseModel]]:
 def _allowed_keys(schema: type[BaseModel], loc: Sequence[str | int]) -> list[str]:
     models = [schema]
     for part in loc:
-        inner = [m for model in models if part in model.model_fields for m in _models_in(model.model_fields[str(part)].annotation)]
+        inner = [
+            m
+            for model in models
+            if part in model.model_fields
+            for m in _models_in(model.model_fields[str(part)].annotation)
+        ]
         if inner or any(part in model.model_fields for model in models):
             models = inner
     return sorted({name for model in models for name in model.model_fields})
@@ -182,14 +184,18 @@ def _validate(doc: Document, schema: type[T]) -> T:
                 key = (*key, error["loc"][-1])
             at_key = error["type"] in ("extra_forbidden", "missing")
             origin = doc.locate(key, at_key)
-            issues.append(((origin.source, origin.line or 0, origin.col or 0), doc.issue(key, _message(error, schema), at_key)))
+            issues.append(
+                ((origin.source, origin.line or 0, origin.col or 0), doc.issue(key, _message(error, schema), at_key))
+            )
         raise ConfigError([issue for _, issue in sorted(issues, key=lambda pair: pair[0])]) from None
 
 
 # --- the pipeline ---------------------------------------------------------------------------
 
 
-def load_document(path: Path | str, overrides: Iterable[Override] = (), expect: Kind | None = None) -> tuple[Kind, Document]:
+def load_document(
+    path: Path | str, overrides: Iterable[Override] = (), expect: Kind | None = None
+) -> tuple[Kind, Document]:
     """Read a config file, graft its includes and apply overrides (not yet validated).
 
     Raises
@@ -257,7 +263,9 @@ def _sweep(config: SweepConfig, doc: Document, source: Path | None) -> SweepSpec
             lows = vary.low if isinstance(vary.low, list) else [vary.low]
             highs = vary.high if isinstance(vary.high, list) else [vary.high]
             if isinstance(vary.low, list) != isinstance(vary.high, list) or len(lows) != len(highs):
-                issues.append(doc.issue(("vary", vary.key, "uniform"), f"low {vary.low} and high {vary.high} differ in shape"))
+                issues.append(
+                    doc.issue(("vary", vary.key, "uniform"), f"low {vary.low} and high {vary.high} differ in shape")
+                )
                 continue
             if any(lo > hi for lo, hi in zip(lows, highs, strict=True)):
                 issues.append(doc.issue(("vary", vary.key, "uniform", "high"), f"low {vary.low} > high {vary.high}"))
@@ -313,4 +321,3 @@ def load_trial(path: Path | str, overrides: Iterable[Override] = ()) -> TrialSpe
 def load_sweep(path: Path | str, overrides: Iterable[Override] = ()) -> SweepSpec:
     """Load a sweep config and check its base trial and varied values (see :func:`load`)."""
     return typing.cast(SweepSpec, load(path, overrides, "sweep"))
-

@@ -115,7 +115,9 @@ def apply_override(doc: Document, override: Override) -> None:
             node = node[part]
         else:
             parent = format_key(key[:depth]) or "the config"
-            raise ConfigError([ConfigIssue(override.source, here, f"cannot set a key inside {parent}, which is {node!r}")])
+            raise ConfigError(
+                [ConfigIssue(override.source, here, f"cannot set a key inside {parent}, which is {node!r}")]
+            )
     if isinstance(node, dict):
         key = (*key[:-1], str(key[-1]))
     doc.graft(key, override.value)

@@ -77,7 +77,9 @@ class ObjectConfig(Strict):
     shape: ShapeConfig
     height: Annotated[Positive, Field(description="m")]
     mass: Annotated[Positive, Field(description="kg")]
-    com_offset: Annotated[Vec2, Field(description="centre of pressure relative to the footprint centroid (m); sim truth only")] = [
+    com_offset: Annotated[
+        Vec2, Field(description="centre of pressure relative to the footprint centroid (m); sim truth only")
+    ] = [
         0.0,
         0.0,
     ]
@@ -227,7 +229,9 @@ def _scalar_or_vector(value: Any) -> str | None:
 
 Bound = Annotated[
     Annotated[Number, Tag("scalar")] | Annotated[list[Number], Tag("vector")],
-    Discriminator(_scalar_or_vector, custom_error_type="bound", custom_error_message="expected a number or a list of numbers"),
+    Discriminator(
+        _scalar_or_vector, custom_error_type="bound", custom_error_message="expected a number or a list of numbers"
+    ),
 ]
 
 
@@ -249,7 +253,9 @@ def _vary_tag(value: Any) -> str | None:
 
 VaryConfig = Annotated[
     Annotated[GridVary, Tag("grid")] | Annotated[ChoiceVary, Tag("choice")] | Annotated[UniformVary, Tag("uniform")],
-    Discriminator(_vary_tag, custom_error_type="vary_kind", custom_error_message="expected exactly one of grid, choice, uniform"),
+    Discriminator(
+        _vary_tag, custom_error_type="vary_kind", custom_error_message="expected exactly one of grid, choice, uniform"
+    ),
 ]
 
 

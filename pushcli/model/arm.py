@@ -46,7 +46,9 @@ class ArmGeometry:
         if not 2 <= len(self.links) <= MAX_LINKS:
             raise GeometryError(f"an arm needs 2 to {MAX_LINKS} links, got {len(self.links)}")
         if len(self.joint_limits) != len(self.links):
-            raise GeometryError(f"need one joint limit per link: {len(self.links)} links, {len(self.joint_limits)} limits")
+            raise GeometryError(
+                f"need one joint limit per link: {len(self.links)} links, {len(self.joint_limits)} limits"
+            )
         if any(not length > 0 for length in self.links):
             raise GeometryError(f"link lengths must be > 0 m, got {list(self.links)}")
         if any(not lo < hi for lo, hi in self.joint_limits):
@@ -90,7 +92,7 @@ def link_points(arm: ArmGeometry, q: ArrayLike) -> Array:
     phi = link_angles(arm, q)
     steps = np.asarray(arm.links) * np.stack([np.cos(phi), np.sin(phi)], axis=-1).swapaxes(-1, -2)
     offsets = np.cumsum(steps.swapaxes(-1, -2), axis=-2)
-    base = np.broadcast_to(np.asarray(arm.base[:2], dtype=float), offsets.shape[:-2] + (1, 2))
+    base = np.broadcast_to(np.asarray(arm.base[:2], dtype=float), (*offsets.shape[:-2], 1, 2))
     return np.concatenate([base, base + offsets], axis=-2)
 
 
@@ -116,7 +118,7 @@ def within_limits(arm: ArmGeometry, q: ArrayLike, tol: float = 0.0) -> NDArray[n
     return np.asarray(np.all((q >= arm.lower - tol) & (q <= arm.upper + tol), axis=-1))
 
 
-def _fit_limits(q: Array, lo: float, hi: float) -> tuple[Array, Array]:
+def _fit_limits(q: Array, lo: float, hi: float) -> tuple[Array, NDArray[np.bool_]]:
     """Shift angles by multiples of 2 pi into [lo, hi] where possible; return (q, ok)."""
     q = wrap_angle(q)
     best, ok = q, (q >= lo) & (q <= hi)

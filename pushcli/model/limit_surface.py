@@ -38,7 +38,7 @@ def f_max(mu: ArrayLike, f_n: ArrayLike) -> Array:
     f_n : array_like
         Normal force (N).
     """
-    return np.asarray(mu, dtype=float) * np.asarray(f_n, dtype=float)
+    return np.asarray(np.asarray(mu, dtype=float) * np.asarray(f_n, dtype=float))
 
 
 def rectangle_mean_distance(size: ArrayLike) -> Array:

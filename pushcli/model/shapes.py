@@ -127,9 +127,13 @@ def check_polygon(vertices: ArrayLike) -> Array:
     for k in range(n):
         corner = (k + 1) % n
         if abs(turn[k]) < 1e-9:
-            raise GeometryError(f"degenerate polygon: corner {corner} {v[corner].tolist()} lies on the line of its neighbours")
+            raise GeometryError(
+                f"degenerate polygon: corner {corner} {v[corner].tolist()} lies on the line of its neighbours"
+            )
         if turn[k] < 0:
-            raise GeometryError(f"polygon is not convex at corner {corner} {v[corner].tolist()}; pushcli models convex footprints")
+            raise GeometryError(
+                f"polygon is not convex at corner {corner} {v[corner].tolist()}; pushcli models convex footprints"
+            )
     return v
 
 
@@ -228,7 +232,7 @@ class Rectangle(_Shape):
         object.__setattr__(self, "size", (l1, l2))
 
     @cached_property
-    def vertices(self) -> Array:  # type: ignore[override]
+    def vertices(self) -> Array:
         """Corners, counter-clockwise from (-l1/2, -l2/2); faces: 0 -y, 1 +x, 2 +y, 3 -x."""
         a, b = self.size[0] / 2.0, self.size[1] / 2.0
         return np.array([[-a, -b], [a, -b], [a, b], [-a, b]])
@@ -256,7 +260,7 @@ class Polygon(_Shape):
         object.__setattr__(self, "points", tuple((float(x), float(y)) for x, y in v))
 
     @cached_property
-    def vertices(self) -> Array:  # type: ignore[override]
+    def vertices(self) -> Array:
         """Corners as an array, shape (n, 2)."""
         return np.array(self.points, dtype=float)
 

@@ -46,8 +46,20 @@ CASES = {
     "bool is not a number": ("mass: 0.4", "mass: yes", "4:7", "mass", "valid number (got True)"),
     "missing key": ("height: 0.23\n", "", "1:1", "height", "missing required key"),
     "negative mass": ("mass: 0.4", "mass: -0.4", "4:7", "mass", "greater than 0 (got -0.4)"),
-    "kinetic > static": ("{static: 0.3, kinetic: 0.27}", "{static: 0.3, kinetic: 0.35}", "6:33", "friction.table.kinetic", "kinetic 0.35 > static 0.3"),
-    "unknown shape type": ("{type: rectangle, size: [0.09, 0.09]}", "{type: circle, radius: 0.05}", "2:1", "shape", "unknown type 'circle'"),
+    "kinetic > static": (
+        "{static: 0.3, kinetic: 0.27}",
+        "{static: 0.3, kinetic: 0.35}",
+        "6:33",
+        "friction.table.kinetic",
+        "kinetic 0.35 > static 0.3",
+    ),
+    "unknown shape type": (
+        "{type: rectangle, size: [0.09, 0.09]}",
+        "{type: circle, radius: 0.05}",
+        "2:1",
+        "shape",
+        "unknown type 'circle'",
+    ),
     "self-intersecting polygon": (
         "{type: rectangle, size: [0.09, 0.09]}",
         "\n  type: polygon\n  vertices: [[-0.05, -0.05], [0.05, 0.05], [0.05, -0.05], [-0.05, 0.05]]",
@@ -69,8 +81,20 @@ CASES = {
         "shape.vertices",
         "centroid is at (0.05, 0.05)",
     ),
-    "com outside footprint": ("mass: 0.4", "mass: 0.4\ncom_offset: [0.06, 0.0]", "5:1", "com_offset", "not inside the footprint"),
-    "negative friction": ("{static: 0.7, kinetic: 0.57}", "{static: 0.7, kinetic: -0.1}", "7:34", "friction.finger.kinetic", "greater than or equal to 0"),
+    "com outside footprint": (
+        "mass: 0.4",
+        "mass: 0.4\ncom_offset: [0.06, 0.0]",
+        "5:1",
+        "com_offset",
+        "not inside the footprint",
+    ),
+    "negative friction": (
+        "{static: 0.7, kinetic: 0.57}",
+        "{static: 0.7, kinetic: -0.1}",
+        "7:34",
+        "friction.finger.kinetic",
+        "greater than or equal to 0",
+    ),
     "short vector": ("size: [0.09, 0.09]", "size: [0.09]", "2:26", "shape.size", "at least 2 items"),
     "YAML syntax error": ("height: 0.23", "height: [0.23", "4:5", "", "YAML syntax error"),
     "duplicate key": ("mass: 0.4", "mass: 0.4\nmass: 0.5", "5:1", "mass", "duplicate key (first given on line 4)"),
@@ -88,7 +112,9 @@ def test_bad_object_is_located(tmp_path: Path, case: str) -> None:
     lines = [line for line in out.splitlines() if line.startswith(str(path))]
     assert lines, out
     expected = f"{path}:{position}: {key + ': ' if key else ''}"
-    assert any(line.startswith(expected) and words in line for line in lines), f"want {expected!r} + {words!r} in:\n{out}"
+    assert any(line.startswith(expected) and words in line for line in lines), (
+        f"want {expected!r} + {words!r} in:\n{out}"
+    )
 
 
 def test_every_problem_is_listed_in_file_order(tmp_path: Path) -> None:

@@ -41,7 +41,9 @@ def test_inline_mappings_work_in_place_of_paths(tmp_path: Path) -> None:
     obj = (CONFIGS / "objects" / "coffee.yaml").read_text(encoding="utf-8")
     inline = "\n".join("  " + line for line in obj.splitlines())
     path = tmp_path / "t.yaml"
-    path.write_text(trial_text(**{f"object: {CONFIGS / 'objects' / 'icetea.yaml'}": "object:\n" + inline}), encoding="utf-8")
+    path.write_text(
+        trial_text(**{f"object: {CONFIGS / 'objects' / 'icetea.yaml'}": "object:\n" + inline}), encoding="utf-8"
+    )
     assert load_trial(path).object.name == "coffee"
 
 
@@ -104,7 +106,10 @@ def test_set_replaces_an_include_relative_to_the_working_directory(monkeypatch: 
     ("text", "words"),
     [
         ("object.mass=-1", "--set object.mass=-1: object.mass: Input should be greater than 0 (got -1)"),
-        ("object.friction.finger.kinetic=0.9", "--set object.friction.finger.kinetic=0.9: object.friction.finger.kinetic: kinetic 0.9 > static 0.693"),
+        (
+            "object.friction.finger.kinetic=0.9",
+            "--set object.friction.finger.kinetic=0.9: object.friction.finger.kinetic: kinetic 0.9 > static 0.693",
+        ),
         ("controler.s1=3", "--set controler.s1=3: controler: unknown key (did you mean 'controller'?)"),
         ("robot.arm.home.7=0", "robot.arm.home.7: needs a list index from 0 to 2, got 7"),
         ("object.mass.x=1", "object.mass.x: cannot set a key inside object.mass, which is 0.4"),
@@ -126,7 +131,11 @@ def test_bad_overrides_are_reported(text: str, words: str) -> None:
         (["start=[0.02, 0.0, 0.0]"], "start", "does not lie on the table"),
         (["task=predict"], "finger_path", "a predict trial needs a finger_path"),
         (["finger_path=[{to: [2.0, 0.0], speed: 0.02}]"], "finger_path.0.to", "off the table"),
-        (["perturbations=[{time: 1.0, impulse: [0, 1], point: [0.5, 0]}]"], "perturbations.0.point", "outside the object"),
+        (
+            ["perturbations=[{time: 1.0, impulse: [0, 1], point: [0.5, 0]}]"],
+            "perturbations.0.point",
+            "outside the object",
+        ),
         (["table={min: [1, 0], max: [0, 1]}"], "table", "needs min < max"),
         (["robot.arm.home.1=3.0"], "robot.arm.home.1", "outside joint 1's limits [-2.6, 2.6]"),
         (["robot.arm.links=[0.4, 0.4]"], "arm.joint_limits", "one value per link: 2 links, got 3"),  # in rosie.yaml
@@ -171,9 +180,15 @@ def write_sweep(tmp_path: Path, vary: str) -> Path:
 @pytest.mark.parametrize(
     ("vary", "words"),
     [
-        ("  controler.s1: {grid: [1, 2]}", "s.yaml:4:3 (vary controler.s1 = 1): controler: unknown key (did you mean 'controller'?)"),
+        (
+            "  controler.s1: {grid: [1, 2]}",
+            "s.yaml:4:3 (vary controler.s1 = 1): controler: unknown key (did you mean 'controller'?)",
+        ),
         ("  object.mass: {grid: [0.4, -1]}", "object.mass: Input should be greater than 0 (got -1)"),
-        ("  goal: {uniform: {low: [0.6, 0], high: [0.8, 0.1, 0]}}", "vary.goal.uniform: low [0.6, 0.0] and high [0.8, 0.1, 0.0] differ in shape"),
+        (
+            "  goal: {uniform: {low: [0.6, 0], high: [0.8, 0.1, 0]}}",
+            "vary.goal.uniform: low [0.6, 0.0] and high [0.8, 0.1, 0.0] differ in shape",
+        ),
         ("  time_limit: {uniform: {low: 5, high: 1}}", "vary.time_limit.uniform.high: low 5.0 > high 1.0"),
         ("  seed: {grid: [1], choice: [2]}", "vary.seed: expected exactly one of grid, choice, uniform"),
         ("  seed: {gird: [1]}", "vary.seed: expected exactly one of grid, choice, uniform"),
