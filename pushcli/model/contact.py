@@ -199,10 +199,20 @@ def finger_contact(
     v = np.asarray(v_F, dtype=float)
     x_in, _ = contact_axes(n_O)
     left, right = velocity_cone_edges(p_OC, n_O, rho, mu_stick)
-    v, left, right, x_in = np.broadcast_arrays(v, left, right, x_in)
+    # Angles are measured from the velocity the inward normal force causes, which lies inside the
+    # cone. Plain cross products with the edges would misjudge the side when one edge points out
+    # of the face (high friction near a corner): B keeps angular order, so these angles order the
+    # finger velocity against the edges exactly as the force it would need orders against the
+    # friction cone.
+    middle = velocity_direction(x_in, p_OC, rho)
+    v, left, right, x_in, middle = np.broadcast_arrays(v, left, right, x_in, middle)
+
+    def angle(u: Array) -> Array:
+        return np.asarray(np.arctan2(_cross(middle, u), _dot(middle, u)))
+
     pushing = _dot(v, x_in) > _SPEED_EPS
-    beyond_left = pushing & (_cross(v, left) < 0.0)
-    beyond_right = pushing & ~beyond_left & (_cross(right, v) < 0.0)
+    beyond_left = pushing & (angle(v) > angle(left))
+    beyond_right = pushing & (angle(v) < angle(right))
     state = np.select(
         [~pushing, beyond_left, beyond_right],
         [ContactState.SEPARATE, ContactState.SLIDE_LEFT, ContactState.SLIDE_RIGHT],

@@ -19,6 +19,7 @@ from pushcli.model.contact import (
     contact_axes,
     finger_contact,
     friction_cone_edges,
+    inside_friction_cone,
     scale_to_finger,
     velocity_cone_edges,
 )
@@ -105,6 +106,21 @@ def test_friction_cone_edges_lie_on_the_cone(contact: Contact, mu: float) -> Non
         assert tangential == pytest.approx(sign * mu)
 
 
+def test_inside_friction_cone() -> None:
+    n, mu = np.array([-1.0, 0.0]), 0.693  # -x face; ice tea finger-object static, paper Table I
+    F_left, F_right = friction_cone_edges(n, mu)
+    forces = [
+        [1.0, 0.0],  # straight in
+        F_left * (1 - 1e-9) + [1e-9, 0.0],  # just inside each edge
+        F_right * (1 - 1e-9) + [1e-9, 0.0],
+        [1.0, 0.7],  # just beyond each edge: |F_par| / F_perp = 0.7 > 0.693
+        [1.0, -0.7],
+        [-1.0, 0.0],  # pulling
+        [0.0, 0.0],  # no force: does not press into the face
+    ]
+    np.testing.assert_array_equal(inside_friction_cone(forces, n, mu), [True, True, True, False, False, False, False])
+
+
 def test_velocity_cone_edges_are_eq_19() -> None:
     # paper eq. (19) for the -x face (inward normal +x), F_perp = 1, rho = m_max / f_max.
     rho, mu = 0.034434, 0.693  # ice tea: NOTES.md §1 and paper Table I
@@ -162,10 +178,13 @@ def test_stick_and_slip_around_each_cone_edge(contact: Contact, mu: float, speed
         assert got.state == ContactState.STICK
         np.testing.assert_allclose(got.v_C, inside, atol=1e-15)
         np.testing.assert_allclose(got.v_slide, 0.0, atol=1e-15)
-        F_normal, F_tangential = force_ratio(np.linalg.solve(B, got.v_C), n)
+        F_C = np.linalg.solve(B, got.v_C)
+        F_normal, F_tangential = force_ratio(F_C, n)
         assert F_normal > 0.0 and abs(F_tangential) < mu * F_normal  # strictly inside the friction cone
+        assert inside_friction_cone(F_C, n, mu)
 
         outside = speed * turn(edge, outward * DELTA)
+        assert not inside_friction_cone(np.linalg.solve(B, outside), n, mu)  # sticking would need this force
         got = finger_contact(c, n, outside, rho, mu)
         assert got.state == slide
         assert got.v_slide @ n == pytest.approx(0.0, abs=1e-12 * speed)  # the slip is tangential

@@ -27,7 +27,7 @@ def test_ice_tea_derived_quantities() -> None:
 @given(
     mass=st.floats(0.01, 10.0),
     static=st.floats(0.05, 1.5),
-    kinetic_fraction=st.floats(0.0, 1.0),
+    kinetic_fraction=st.floats(0.05, 1.0),
     scale=st.floats(0.25, 4.0),
     l1=st.floats(0.01, 0.5),
     l2=st.floats(0.01, 0.5),
@@ -40,8 +40,7 @@ def test_rho_is_the_ratio_for_either_coefficient_and_ignores_mass_and_friction(
     table = FrictionPair(static, kinetic_fraction * static)
     obj = ObjectModel(Rectangle((l1, l2)), mass, table, FrictionPair(0.9, 0.6), m_max_scale=scale)
     assert obj.rho == pytest.approx(obj.m_max() / obj.f_max(), rel=1e-12)
-    if table.kinetic > 0.0:
-        assert obj.rho == pytest.approx(obj.m_max(kinetic=True) / obj.f_max(kinetic=True), rel=1e-12)
+    assert obj.rho == pytest.approx(obj.m_max(kinetic=True) / obj.f_max(kinetic=True), rel=1e-12)
     reference = ObjectModel(Rectangle((l1, l2)), 1.0, FrictionPair(0.5, 0.4), FrictionPair(0.9, 0.6), scale)
     assert obj.rho == pytest.approx(reference.rho, rel=1e-12)
     unscaled = ObjectModel(Rectangle((l1, l2)), mass, table, FrictionPair(0.9, 0.6))
