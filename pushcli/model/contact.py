@@ -20,6 +20,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from pushcli.errors import GeometryError
 from pushcli.model.kinematics import velocity_direction
 
 Array = NDArray[np.float64]
@@ -219,6 +220,9 @@ def finger_contact(
         default=ContactState.STICK,
     ).astype(np.intp)
     if mu_slide is not None:
+        if np.any(np.asarray(mu_slide) > np.asarray(mu_stick)):
+            # A wider kinetic cone could put the edge velocity where only a pulling finger reaches.
+            raise GeometryError(f"need mu_slide <= mu_stick, got {np.asarray(mu_slide)} and {np.asarray(mu_stick)}")
         left, right = velocity_cone_edges(p_OC, n_O, rho, mu_slide)
         left, right = np.broadcast_arrays(left, right, v)[:2]
     edge = np.where(beyond_left[..., None], left, right)

@@ -36,6 +36,8 @@ SHAPES = [
 ]
 #: Finger-object coefficients up to 1 cover paper Table I (0.567 to 0.938).
 MU = st.floats(0.05, 1.0)
+#: Up to 3, where a velocity-cone edge can point out of the face near a corner (mu > ~1.2).
+MU_WIDE = st.floats(0.05, 3.0)
 #: A contact point, the outward normal of its face (frame O) and the shape's rho (m).
 Contact = tuple[np.ndarray, np.ndarray, float]
 #: Angle (rad) by which test velocities are turned off a cone edge.
@@ -198,8 +200,8 @@ def test_stick_and_slip_around_each_cone_edge(contact: Contact, mu: float, speed
         assert F_tangential == pytest.approx(outward * mu * F_normal, rel=1e-9)  # on that side's cone edge
 
 
-@given(face_contacts(), MU, st.floats(-np.pi / 2 + 1e-3, np.pi / 2 - 1e-3), st.floats(1e-4, 0.1))
-@settings(max_examples=200)
+@given(face_contacts(), MU_WIDE, st.floats(-np.pi / 2 + 1e-3, np.pi / 2 - 1e-3), st.floats(1e-4, 0.1))
+@settings(max_examples=300)
 def test_state_matches_the_force_that_would_be_needed(
     contact: Contact,
     mu: float,
@@ -297,7 +299,7 @@ def test_mu_slide_defaults_to_mu_stick() -> None:
 # --- world rotation, batches --------------------------------------------------------------------
 
 
-@given(face_contacts(), MU, st.floats(-np.pi, np.pi), st.floats(-np.pi, np.pi), st.floats(1e-4, 0.1))
+@given(face_contacts(), MU_WIDE, st.floats(-np.pi, np.pi), st.floats(-np.pi, np.pi), st.floats(1e-4, 0.1))
 @settings(max_examples=200)
 def test_finger_contact_turns_with_the_world(
     contact: Contact,
@@ -359,3 +361,11 @@ def test_high_friction_near_a_corner_slides_on_the_side_the_force_says() -> None
     assert F_normal > 0.0, f"finger_contact implies a pulling finger force (normal part {F_normal:.3g})"
     assert got.state == ContactState.SLIDE_RIGHT
     np.testing.assert_allclose(got.v_C, expected_v_C, rtol=1e-12)
+
+
+def test_kinetic_cone_wider_than_static_is_refused() -> None:
+    """mu_slide > mu_stick is unphysical (FrictionPair refuses it too) and could imply a pulling finger."""
+    from pushcli.errors import GeometryError
+
+    with pytest.raises(GeometryError, match="mu_slide <= mu_stick"):
+        finger_contact([0.045, 0.04], [1.0, 0.0], [-0.005, -0.0087], 0.034434, 1.0, 2.0)

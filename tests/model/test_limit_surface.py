@@ -114,15 +114,18 @@ def test_the_integrators_reproduce_known_mean_distances() -> None:
 
 
 @pytest.mark.parametrize(
-    ("size", "expected"),
+    ("size", "expected", "half_digit"),
     [
-        ((1.0, 1.0), 0.38260),  # NOTES.md §1: (sqrt(2) + asinh(1)) / 6
-        ((0.09, 0.09), 0.034434),  # NOTES.md §1
-        ((0.2, 0.1), 0.059323),  # NOTES.md §1
+        ((1.0, 1.0), 0.38260, 5e-6),  # NOTES.md §1: (sqrt(2) + asinh(1)) / 6
+        ((0.09, 0.09), 0.034434, 5e-7),  # NOTES.md §1
+        ((0.2, 0.1), 0.059323, 5e-7),  # NOTES.md §1
     ],
 )
-def test_rectangle_mean_distance_reference_values(size: tuple[float, float], expected: float) -> None:
-    assert float(rectangle_mean_distance(size)) == pytest.approx(expected, abs=5e-6)  # 5 significant digits
+def test_rectangle_mean_distance_reference_values(
+    size: tuple[float, float], expected: float, half_digit: float
+) -> None:
+    # Agree to the digits NOTES.md prints (half a unit of the last one).
+    assert float(rectangle_mean_distance(size)) == pytest.approx(expected, abs=half_digit)
 
 
 def test_unit_square_mean_distance_closed_form() -> None:
