@@ -51,7 +51,7 @@ def robot_spec(c: RobotConfig) -> t.RobotSpec:
             joint_speed_limits=tuple(arm.joint_speed_limits),
             home=tuple(arm.home),
         ),
-        finger=t.FingerSpec(c.finger.radius, c.finger.stiffness, c.finger.damping),
+        finger=t.FingerSpec(c.finger.radius, c.finger.stiffness, c.finger.damping, c.finger.mass, c.finger.force_limit),
         sensors=t.SensorsSpec(
             fingertip=t.FingertipSensorSpec(tip.rate, tip.force_noise, tip.position_noise),
             camera=t.CameraSpec(

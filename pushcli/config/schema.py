@@ -101,6 +101,8 @@ class FingerConfig(Strict):
     radius: Annotated[Positive, Field(description="fingertip disc radius (m)")]
     stiffness: Annotated[Positive, Field(description="Cartesian impedance stiffness (N/m)")]
     damping: Annotated[NonNegative, Field(description="Cartesian impedance damping (N s/m)")]
+    mass: Annotated[Positive, Field(description="effective moving mass of the fingertip (kg)")] = 0.05
+    force_limit: Annotated[Positive, Field(description="largest force the impedance applies (N)")] = 20.0
 
 
 class FingertipSensorConfig(Strict):

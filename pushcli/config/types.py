@@ -54,6 +54,8 @@ class FingerSpec:
     radius: float  # m
     stiffness: float  # N/m
     damping: float  # N s/m
+    mass: float  # kg, effective moving mass of the fingertip
+    force_limit: float  # N
 
 
 @dataclass(frozen=True)

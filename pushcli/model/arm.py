@@ -96,20 +96,39 @@ def link_points(arm: ArmGeometry, q: ArrayLike) -> Array:
     return np.concatenate([base, base + offsets], axis=-2)
 
 
+def tip_and_jacobian(arm: ArmGeometry, q: ArrayLike) -> tuple[Array, Array]:
+    """Return the fingertip position and its Jacobian in one pass.
+
+    Parameters
+    ----------
+    arm : ArmGeometry
+    q : array_like, shape (..., n)
+        Joint angles (rad).
+
+    Returns
+    -------
+    p_T : ndarray, shape (..., 2)
+        Fingertip in the table frame (m): forward kinematics.
+    J : ndarray, shape (..., 2, n)
+        ``d p_T / d q`` (m/rad): joint j moves every link from j on.
+    """
+    phi = link_angles(arm, q)
+    links = np.asarray(arm.links)
+    lx, ly = links * np.cos(phi), links * np.sin(phi)
+    p = np.stack([arm.base[0] + lx.sum(-1), arm.base[1] + ly.sum(-1)], axis=-1)
+    jx = -np.cumsum(ly[..., ::-1], -1)[..., ::-1]
+    jy = np.cumsum(lx[..., ::-1], -1)[..., ::-1]
+    return p, np.stack([jx, jy], axis=-2)
+
+
 def fingertip(arm: ArmGeometry, q: ArrayLike) -> Array:
     """Return the fingertip position in the table frame (m), shape (..., 2): forward kinematics."""
-    return np.asarray(link_points(arm, q)[..., -1, :])
+    return tip_and_jacobian(arm, q)[0]
 
 
 def jacobian(arm: ArmGeometry, q: ArrayLike) -> Array:
     """Return the fingertip Jacobian ``d p_T / d q`` (m/rad), shape (..., 2, n)."""
-    phi = link_angles(arm, q)
-    lx = np.asarray(arm.links) * -np.sin(phi)
-    ly = np.asarray(arm.links) * np.cos(phi)
-    # Joint j moves every link from j on: reverse cumulative sums.
-    jx = np.flip(np.cumsum(np.flip(lx, -1), -1), -1)
-    jy = np.flip(np.cumsum(np.flip(ly, -1), -1), -1)
-    return np.stack([jx, jy], axis=-2)
+    return tip_and_jacobian(arm, q)[1]
 
 
 def within_limits(arm: ArmGeometry, q: ArrayLike, tol: float = 0.0) -> NDArray[np.bool_]:

@@ -1,0 +1,169 @@
+"""The pymunk world: the object on the table, the fingertip on its impedance, and the arm.
+
+Top-down and gravity-free in pymunk's sense: the table is not a body; its friction acts through
+:class:`~pushcli.sim.friction.TableFriction` after every engine step. SI units. One step:
+
+1. the arm integrates its joints; the fingertip is pulled towards the arm's tip by the
+   Cartesian impedance ``F = K (x_tip - x) + D (v_tip - v)``, limited to ``finger.force_limit``;
+2. pymunk integrates and resolves the finger-object contact, whose Coulomb coefficient is
+   switched between static and kinetic on the slip it detects (pymunk has one coefficient);
+3. table friction acts on the object's velocity.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pymunk
+from numpy.typing import NDArray
+
+from pushcli.config.types import TrialSpec
+from pushcli.model.se2 import rotate
+from pushcli.model.shapes import Shape
+from pushcli.sim.arm import ArmSim
+from pushcli.sim.friction import TableFriction
+from pushcli.sim.support import support_grid
+
+Array = NDArray[np.float64]
+
+OBJECT, FINGER = 1, 2
+#: Relative tangential speed (m/s) above which the finger counts as slipping on the object.
+SLIP_SPEED = 1e-4
+#: Contact solver settings for metre-sized bodies (pymunk's defaults suit pixels).
+COLLISION_SLOP = 1e-5  # m of allowed overlap
+SOLVER_ITERATIONS = 20
+
+
+@dataclass
+class Contact:
+    """The finger-object contact as the engine resolved it in the last step."""
+
+    touching: bool = False
+    force: tuple[float, float] = (0.0, 0.0)  # N the finger applied to the object, table frame
+    slipping: bool = False
+
+
+def moment_of_inertia(shape: Shape, mass: float) -> float:
+    """Moment of inertia of a uniform prism with this footprint about its centroid (kg m^2)."""
+    return float(pymunk.moment_for_poly(mass, [tuple(v) for v in shape.vertices]))
+
+
+class World:
+    """The simulated scene of one trial.
+
+    Parameters
+    ----------
+    trial : TrialSpec
+        The trial; only its truth (object, robot, table, sim settings, start) is used.
+    """
+
+    def __init__(self, trial: TrialSpec) -> None:
+        obj, robot = trial.object, trial.robot
+        self.dt = 1.0 / trial.sim.rate
+        self.space = pymunk.Space()
+        self.space.gravity = (0.0, 0.0)
+        self.space.collision_slop = COLLISION_SLOP
+        self.space.iterations = SOLVER_ITERATIONS
+
+        inertia = moment_of_inertia(obj.shape, obj.mass)
+        self.object = pymunk.Body(obj.mass, inertia)
+        # pymunk's body position is its centre of gravity; frame O (the footprint centroid)
+        # is the body's local origin, the centre of gravity sits at com_offset in it.
+        self.object.center_of_gravity = obj.com_offset
+        self.object.angle = trial.start[2]
+        cog = rotate(trial.start[2], obj.com_offset)
+        self.object.position = (trial.start[0] + float(cog[0]), trial.start[1] + float(cog[1]))
+        box = pymunk.Poly(self.object, [tuple(v) for v in obj.shape.vertices])
+        box.collision_type = OBJECT
+        box.friction = 1.0
+        self.space.add(self.object, box)
+        support = support_grid(obj.shape, trial.sim.support_grid, obj.com_offset)
+        self.table = TableFriction(support, obj.mass, inertia, obj.table, obj.com_offset)
+        self._mu_stick, self._mu_slide = obj.finger.static, obj.finger.kinetic
+
+        self.arm = ArmSim(robot.arm)
+        self.finger = pymunk.Body(robot.finger.mass, math.inf)
+        self.finger.position = tuple(self.arm.tip)
+        tip = pymunk.Circle(self.finger, robot.finger.radius)
+        tip.collision_type = FINGER
+        tip.friction = 1.0
+        self.space.add(self.finger, tip)
+        self._stiffness = robot.finger.stiffness
+        self._damping = robot.finger.damping
+        self._force_limit = robot.finger.force_limit
+
+        self.contact = Contact()
+        self._contact_seen = False
+        self.space.on_collision(OBJECT, FINGER, pre_solve=self._pre_solve, post_solve=self._post_solve)
+
+    # --- contact callbacks (pymunk calls them inside space.step) --------------------------------
+
+    def _pre_solve(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
+        # Slip: the finger's velocity relative to the object's material under it.
+        finger = self.finger
+        relative = finger.velocity - self.object.velocity_at_world_point(finger.position)
+        normal = arbiter.normal
+        slipping = abs(relative.cross(normal)) > SLIP_SPEED
+        arbiter.friction = self._mu_slide if slipping else self._mu_stick
+        self.contact.slipping = slipping
+
+    def _post_solve(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
+        # total_impulse is the impulse on the first shape of the pair: the object.
+        impulse = arbiter.total_impulse
+        self.contact.touching = True
+        self.contact.force = (impulse.x / self.dt, impulse.y / self.dt)
+        self._contact_seen = True
+
+    # --- stepping -------------------------------------------------------------------------------
+
+    def step(self) -> None:
+        """Advance the world by one step of ``dt``."""
+        dt = self.dt
+        x, y, vx, vy = self.arm.step(dt)
+        finger = self.finger
+        p, v = finger.position, finger.velocity
+        fx = self._stiffness * (x - p.x) + self._damping * (vx - v.x)
+        fy = self._stiffness * (y - p.y) + self._damping * (vy - v.y)
+        norm = math.hypot(fx, fy)
+        if norm > self._force_limit:
+            fx, fy = fx * self._force_limit / norm, fy * self._force_limit / norm
+        finger.force = (fx, fy)
+        self._contact_seen = False
+        self.space.step(dt)
+        if not self._contact_seen and self.contact.touching:
+            self.contact = Contact()
+        body = self.object
+        omega = body.angular_velocity
+        velocity = body.velocity
+        if self.table.stuck and omega == 0.0 and velocity.x == 0.0 and velocity.y == 0.0:
+            return
+        theta = body.angle
+        v_body = velocity.rotated(-theta)
+        twist = self.table.update(np.array([v_body.x, v_body.y, omega]), dt)
+        body.velocity = pymunk.Vec2d(float(twist[0]), float(twist[1])).rotated(theta)
+        body.angular_velocity = float(twist[2])
+
+    def apply_impulse(self, impulse_T: tuple[float, float], point_O: tuple[float, float]) -> None:
+        """Strike the object: an impulse (N s, table frame) at a point of the object (m, frame O)."""
+        self.object.apply_impulse_at_world_point(impulse_T, self.object.local_to_world(point_O))
+
+    # --- state ----------------------------------------------------------------------------------
+
+    @property
+    def object_pose(self) -> tuple[float, float, float]:
+        """Pose of frame O (footprint centroid) in the table frame."""
+        p = self.object.local_to_world((0.0, 0.0))
+        return (p.x, p.y, self.object.angle)
+
+    @property
+    def finger_position(self) -> tuple[float, float]:
+        """Centre of the fingertip disc, table frame (m)."""
+        p = self.finger.position
+        return (p.x, p.y)
+
+    @property
+    def object_at_rest(self) -> bool:
+        """The object is held by static friction (not moving)."""
+        return self.table.stuck
