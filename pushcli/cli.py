@@ -8,6 +8,7 @@ imported inside the commands, so ``pushcli --help`` starts fast.
 from __future__ import annotations
 
 import json
+import math
 import os
 import sys
 from collections.abc import Iterator
@@ -109,13 +110,15 @@ def _config_files(paths: list[Path]) -> Iterator[tuple[Path, str | None]]:
     """Yield each YAML file to check, or (path, problem) for a path that gives none."""
     for path in paths:
         if path.is_dir():
-            found = sorted(p for p in path.rglob("*") if p.suffix in (".yaml", ".yml") and p.is_file())
+            found = sorted(p for p in path.rglob("*") if p.suffix.lower() in (".yaml", ".yml") and p.is_file())
             if not found:
                 yield path, "no config files (*.yaml, *.yml) in this folder"
             for file in found:
                 yield file, None
-        elif path.exists():
+        elif path.is_file():
             yield path, None
+        elif path.exists():
+            yield path, "not a regular file"
         else:
             yield path, "no such file or folder"
 
@@ -142,7 +145,9 @@ def validate(
             try:
                 spec = load(path, overrides)
             except ConfigError as exc:
-                results.append({"path": shown, "kind": None, "ok": False, "errors": [str(i) for i in exc.issues]})
+                # An override's problem names the --set; say which file it was applied to.
+                errors = [f"{i} (in {shown})" if i.where.startswith("--set") else str(i) for i in exc.issues]
+                results.append({"path": shown, "kind": None, "ok": False, "errors": errors})
                 continue
             kind = type(spec).__name__.removesuffix("Spec").lower()
             name = getattr(spec, "name", None) or ""
@@ -195,12 +200,23 @@ def model(
     Example: [b]pushcli model configs/objects/icetea.yaml --contact -0.045 0.01 --push 0.02 0 --force 1.3 0[/b]
     """
     with _errors():
+        import numpy as np
+
         from pushcli.config import load_object
+        from pushcli.errors import InputError
         from pushcli.model.query import query_push
 
+        given = {"--contact": contact, "--push": push, "--pose": pose, "--force": force or ()}
+        for option, values in given.items():
+            if not all(math.isfinite(v) for v in values):
+                raise InputError(f"{option}: expected finite numbers, got {' '.join(str(v) for v in values)}")
         spec = load_object(object_file, _overrides(set_))
         obj = spec.nominal_model()
-        answer = query_push(obj, contact, push, pose, force)
+        try:
+            with np.errstate(over="raise", invalid="raise", divide="raise"):
+                answer = query_push(obj, contact, push, pose, force)
+        except FloatingPointError:
+            raise InputError("the numbers overflow in the model; give physical magnitudes (m, m/s, N)") from None
         limits = {
             "f_max_n": {"static": obj.f_max(), "kinetic": obj.f_max(kinetic=True)},
             "m_max_nm": {"static": obj.m_max(), "kinetic": obj.m_max(kinetic=True)},
@@ -226,10 +242,13 @@ def _print_model(name: str, limits: dict[str, Any], answer: Any, to_stderr: bool
     table.add_row("m_max / f_max (m)", f"{limits['m_max_over_f_max_m']:.6g}", "")
     table.add_row("contact (m)", f"{_fmt(answer.contact)}, face {answer.face}, normal {_fmt(answer.normal, 3)}", "")
     if abs(answer.distance) > 1e-9:
-        table.add_row("", f"projected from {_fmt(answer.given_contact)}, {answer.distance * 1000:+.3g} mm off", "")
-    table.add_row(
-        "finger (m/s)", f"{_fmt(answer.v_finger)} -> [b]{answer.state.name.lower().replace('_', '-')}[/b]", "19"
-    )
+        side = "outside" if answer.distance > 0 else "inside"
+        where = f"projected from {_fmt(answer.given_contact)}, {abs(answer.distance) * 1000:.3g} mm {side}"
+        table.add_row("", where, "")
+    state = answer.state.name.lower().replace("_", "-")
+    if state == "separate":
+        state = "no push: the finger does not move into the face"
+    table.add_row("finger (m/s)", f"{_fmt(answer.v_finger)} -> [b]{state}[/b]", "19")
     table.add_row("contact point (m/s)", _fmt(answer.v_contact), "")
     table.add_row("slip (m/s)", _fmt(answer.v_slide), "20")
     table.add_row("twist, object frame", f"{_fmt(answer.twist)} m/s, m/s, rad/s", "16")
@@ -238,10 +257,13 @@ def _print_model(name: str, limits: dict[str, Any], answer: Any, to_stderr: bool
         fa = answer.force
         cone = "inside" if fa.inside_friction_cone else "outside"
         table.add_row("force (N)", f"{_fmt(fa.F_C)}, {cone} the finger friction cone", "18")
-        start = "starts to slide" if fa.starts_motion else "stays put"
-        keep = "keeps sliding" if fa.sustains_motion else "stops"
-        table.add_row("at rest", f"ratio {fa.ratio_static:.4g} (static): {start}", "8")
-        table.add_row("sliding", f"ratio {fa.ratio_kinetic:.4g} (kinetic): {keep}", "8")
+        if fa.inside_friction_cone:
+            start = "starts to slide" if fa.starts_motion else "stays put"
+            keep = "keeps sliding" if fa.sustains_motion else "stops"
+            table.add_row("at rest", f"ratio {fa.ratio_static:.4g} (static): {start}", "8")
+            table.add_row("sliding", f"ratio {fa.ratio_kinetic:.4g} (kinetic): {keep}", "8")
+        else:
+            table.add_row("", "a point finger cannot apply this force here (it would pull or slip)", "")
     console.print(table)
     console.print("[dim]* eq. 2a with the corrected denominator 12 l1 l2 (paper/NOTES.md §1)[/dim]")
 

@@ -145,7 +145,7 @@ def test_model_human_output_and_projection_note() -> None:
     code, out = run("model", str(ICETEA), "--contact", "-0.05", "0.0", "--push", "0.02", "0", "--force", "2", "0")
     assert code == 0
     assert "stick" in out and "starts to slide" in out
-    assert "5 mm off" in out  # the finger centre given 5 mm outside the face is projected onto it
+    assert "5 mm outside" in out  # the finger centre given 5 mm outside the face is projected onto it
 
 
 def test_model_set_override_and_bad_input(tmp_path: Path) -> None:
@@ -160,3 +160,29 @@ def test_model_set_override_and_bad_input(tmp_path: Path) -> None:
     code, out = run("model", str(ICETEA), "--contact", "0")
     assert code == 2  # usage error from the parser
     assert "Traceback" not in out
+
+
+@pytest.mark.parametrize(
+    ("args", "words"),
+    [
+        (["--contact", "nan", "0", "--push", "0.02", "0"], "--contact: expected finite numbers"),
+        (["--contact", "-0.045", "0", "--push", "inf", "0"], "--push: expected finite numbers"),
+        (["--contact", "0", "0", "--push", "1e300", "0", "--force", "1e300", "0"], "the numbers overflow"),
+    ],
+)
+def test_model_refuses_non_finite_input(args: list[str], words: str) -> None:
+    code, out = run("model", str(ICETEA), *args)
+    assert code == 2 and words in out and "Traceback" not in out and "Warning" not in out
+
+
+def test_model_at_a_corner_takes_the_face_the_push_loads() -> None:
+    along_x = model_json(ICETEA, "--contact", "-0.045", "0.045", "--push", "0.02", "0")
+    assert (along_x["contact"]["face"], along_x["contact_state"]) == (3, "stick")  # the -x face
+    along_y = model_json(ICETEA, "--contact", "-0.045", "0.045", "--push", "0", "-0.02")
+    assert along_y["contact"]["face"] == 2  # the +y face
+
+
+def test_model_force_a_finger_cannot_apply_gets_no_verdict() -> None:
+    out = model_json(ICETEA, "--contact", "-0.045", "0", "--push", "0.01", "0", "--force", "-1", "0")
+    assert out["force"]["inside_friction_cone"] is False
+    assert out["force"]["starts_motion"] is None and out["force"]["sustains_motion"] is None

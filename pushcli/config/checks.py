@@ -45,9 +45,11 @@ def check_object(obj: ObjectConfig, key: Key = ()) -> Problems:
     problems = _friction_pair(obj.friction.table, (*key, "friction", "table"))
     problems += _friction_pair(obj.friction.finger, (*key, "friction", "finger"))
     shape = shape_of(obj.shape)
+    centred = True
     if isinstance(shape, Polygon):
         cx, cy = shape.centroid
         if np.hypot(cx, cy) > CENTROID_TOLERANCE:
+            centred = False
             problems.append(
                 (
                     (*key, "shape", "vertices"),
@@ -55,7 +57,7 @@ def check_object(obj: ObjectConfig, key: Key = ()) -> Problems:
                     "centroid (the object frame's origin, where the model puts the centre of mass)",
                 )
             )
-    if shape.closest_boundary_point(obj.com_offset).distance >= 0.0:
+    if centred and shape.closest_boundary_point(obj.com_offset).distance >= 0.0:
         problems.append(((*key, "com_offset"), f"{obj.com_offset} m is not inside the footprint"))
     return problems
 

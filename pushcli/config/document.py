@@ -24,21 +24,34 @@ Key = tuple[str | int, ...]
 
 
 class _Loader(yaml.SafeLoader):
-    """Safe loader that also reads ``1e-3`` as a float (YAML 1.1 insists on ``1.0e-3``)."""
+    """Safe loader with YAML 1.2's core scalars.
+
+    PyYAML follows YAML 1.1, where ``no`` and ``off`` are booleans, ``1:30`` is 90 (base 60),
+    ``010`` is octal and ``1e-3`` is text. Config authors expect YAML 1.2: only ``true`` and
+    ``false`` are booleans, integers are decimal, and ``1e-3`` is a float.
+    """
 
 
-_Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(
-        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
-        |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
-        |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
-        |[-+]?\.(?:inf|Inf|INF)
-        |\.(?:nan|NaN|NAN))$""",
-        re.X,
-    ),
-    list("-+0123456789."),
-)
+_Loader.yaml_implicit_resolvers = {}
+for _tag, _pattern, _first in (
+    ("bool", r"^(?:true|True|TRUE|false|False|FALSE)$", "tTfF"),
+    ("int", r"^[-+]?[0-9]+$", "-+0123456789"),
+    ("float", r"^[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?$", "-+0123456789."),
+    ("float", r"^(?:[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$", "-+."),
+    ("null", r"^(?:~|null|Null|NULL|)$", ["~", "n", "N", ""]),
+    ("merge", r"^<<$", "<"),
+):
+    _Loader.add_implicit_resolver(f"tag:yaml.org,2002:{_tag}", re.compile(_pattern), list(_first))
+
+
+def _decimal_int(loader: _Loader, node: yaml.ScalarNode) -> int:
+    return int(loader.construct_scalar(node))
+
+
+_Loader.add_constructor("tag:yaml.org,2002:int", _decimal_int)
+_SCALAR_TAGS = {f"tag:yaml.org,2002:{t}" for t in ("str", "int", "float", "bool", "null")}
+#: Deeper nesting than this is refused (no config needs it; it would exhaust the stack).
+MAX_DEPTH = 64
 
 
 def display_path(path: Path) -> str:
@@ -152,10 +165,25 @@ class Document:
 
 def _to_data(node: yaml.Node, loader: _Loader, origin: Origin, key: Key, doc: Document) -> Any:
     """Turn a composed YAML node into plain data, recording each node's position."""
+    if len(key) > MAX_DEPTH:
+        mark = node.start_mark
+        raise ConfigError(
+            [
+                ConfigIssue(
+                    origin.at(mark.line + 1, mark.column + 1).where,
+                    format_key(key[:3]) + "...",
+                    f"nested deeper than {MAX_DEPTH} levels",
+                )
+            ]
+        )
     if isinstance(node, yaml.MappingNode):
+        _check_tag(node, "map", origin, key)
+        own = sum(1 for k, _ in node.value if k.tag != "tag:yaml.org,2002:merge")
+        loader.flatten_mapping(node)  # YAML merge keys: <<: *defaults
+        merged = len(node.value) - own  # flatten_mapping puts merged entries first
         result: dict[str, Any] = {}
         seen: dict[str, int] = {}
-        for key_node, value_node in node.value:
+        for index, (key_node, value_node) in enumerate(node.value):
             name = loader.construct_object(key_node, deep=True)
             mark = key_node.start_mark
             here = origin.at(mark.line + 1, mark.column + 1)
@@ -164,7 +192,7 @@ def _to_data(node: yaml.Node, loader: _Loader, origin: Origin, key: Key, doc: Do
             at_value = origin.at(value_mark.line + 1, value_mark.column + 1)
             if not isinstance(name, str):
                 raise ConfigError([ConfigIssue(here.where, format_key(key), f"keys must be text, got {name!r}")])
-            if name in seen:
+            if name in seen and index >= merged and seen[name] > 0:
                 raise ConfigError(
                     [
                         ConfigIssue(
@@ -172,22 +200,32 @@ def _to_data(node: yaml.Node, loader: _Loader, origin: Origin, key: Key, doc: Do
                         )
                     ]
                 )
-            seen[name] = mark.line + 1
+            seen[name] = mark.line + 1 if index >= merged else 0  # 0: merged in, may be overridden
             doc.origins[(*key, name)] = at_value
             doc.key_origins[(*key, name)] = here
             result[name] = _to_data(value_node, loader, origin, (*key, name), doc)
         return result
     if isinstance(node, yaml.SequenceNode):
+        _check_tag(node, "seq", origin, key)
         items = []
         for i, item in enumerate(node.value):
             mark = item.start_mark
             doc.origins[(*key, i)] = origin.at(mark.line + 1, mark.column + 1)
             items.append(_to_data(item, loader, origin, (*key, i), doc))
         return items
+    _check_tag(node, None, origin, key)
     return loader.construct_object(node, deep=True)
 
 
-def parse_yaml(text: str, origin: Origin) -> Document:
+def _check_tag(node: yaml.Node, kind: str | None, origin: Origin, key: Key) -> None:
+    allowed = _SCALAR_TAGS if kind is None else {f"tag:yaml.org,2002:{kind}"}
+    if node.tag not in allowed:
+        mark = node.start_mark
+        where = origin.at(mark.line + 1, mark.column + 1).where
+        raise ConfigError([ConfigIssue(where, format_key(key), f"unsupported YAML tag {node.tag}")])
+
+
+def parse_yaml(text: str, origin: Origin, positions: bool = True) -> Document:
     """Parse YAML text into a :class:`Document`.
 
     Parameters
@@ -196,6 +234,9 @@ def parse_yaml(text: str, origin: Origin) -> Document:
         One YAML document.
     origin : Origin
         Source name, base folder and key root of the text; positions are filled in per node.
+    positions : bool
+        Record line and column (a file); without, every node gets ``origin`` as it is (an
+        override's value, whose messages name the ``--set`` instead).
 
     Raises
     ------
@@ -208,15 +249,22 @@ def parse_yaml(text: str, origin: Origin) -> Document:
         node = loader.get_single_node()
         doc = Document(None, {(): origin.at(1, 1)})
         doc.data = None if node is None else _to_data(node, loader, origin, (), doc)
+        if not positions:
+            doc.origins = {k: origin for k in doc.origins}
+            doc.key_origins = {}
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
-        where = origin.at(mark.line + 1, mark.column + 1).where if mark else origin.where
+        where = origin.at(mark.line + 1, mark.column + 1).where if mark and positions else origin.where
         problem = str(exc.problem or exc.context or "unreadable YAML")
+        if mark and not positions:
+            problem += f" (at character {mark.column + 1})"
         if exc.context and exc.context_mark is not None and exc.problem:
             problem += f" ({exc.context} on line {exc.context_mark.line + 1})"
         raise ConfigError([ConfigIssue(where, "", f"YAML syntax error: {problem}")]) from None
     except yaml.YAMLError as exc:
         raise ConfigError([ConfigIssue(origin.where, "", f"YAML error: {exc}")]) from None
+    except RecursionError:
+        raise ConfigError([ConfigIssue(origin.where, "", f"nested deeper than {MAX_DEPTH} levels")]) from None
     finally:
         loader.dispose()
     return doc

@@ -7,6 +7,7 @@ column of the offending value and its dotted key, so ``pushcli validate`` can pr
 from __future__ import annotations
 
 import difflib
+import re
 import typing
 from collections.abc import Iterable, Sequence
 from pathlib import Path
@@ -131,17 +132,20 @@ def _models_in(annotation: Any) -> list[type[BaseModel]]:
     return found
 
 
+def _tagged(model: type[BaseModel], tag: str) -> bool:
+    field = model.model_fields.get("type")
+    return field is not None and typing.get_args(field.annotation) == (tag,)
+
+
 def _allowed_keys(schema: type[BaseModel], loc: Sequence[str | int]) -> list[str]:
+    """Keys the schema allows at a location (following union tags such as a shape's type)."""
     models = [schema]
     for part in loc:
-        inner = [
-            m
-            for model in models
-            if part in model.model_fields
-            for m in _models_in(model.model_fields[str(part)].annotation)
-        ]
-        if inner or any(part in model.model_fields for model in models):
-            models = inner
+        if any(part in model.model_fields for model in models):
+            fields = [model.model_fields[str(part)] for model in models if part in model.model_fields]
+            models = [m for field in fields for m in _models_in(field.annotation)]
+        elif isinstance(part, str) and any(_tagged(model, part) for model in models):
+            models = [model for model in models if _tagged(model, part)]
     return sorted({name for model in models for name in model.model_fields})
 
 
@@ -160,17 +164,23 @@ def _message(error: Any, schema: type[BaseModel]) -> str:
     if kind == "extra_forbidden":
         name = str(loc[-1])
         allowed = _allowed_keys(schema, loc[:-1])
-        close = difflib.get_close_matches(name, allowed, n=1, cutoff=0.6)
+        close = difflib.get_close_matches(name, allowed, n=1, cutoff=0.75)
         hint = f" (did you mean '{close[0]}'?)" if close else f"; allowed keys: {', '.join(allowed)}"
         return f"unknown key{hint}"
+    if kind == "shape_type":
+        kinds = "rectangle (with size) or polygon (with vertices)"
+        if isinstance(value, dict) and "type" in value:
+            return f"unknown shape type {value['type']!r}; expected {kinds}"
+        return f"missing key type: {kinds}" if isinstance(value, dict) else f"expected a mapping with type: {kinds}"
     if kind == "union_tag_invalid":
         return f"unknown type '{error['ctx']['tag']}'; expected one of {error['ctx']['expected_tags']}"
     if kind == "union_tag_not_found":
         return f"missing key {error['ctx']['discriminator']} (which kind of value this is)"
-    message = str(error["msg"]).removeprefix("Value error, ")
+    message = re.sub(r" or instance of \w+", "", str(error["msg"]).removeprefix("Value error, "))
     if kind == "value_error" or isinstance(value, dict):
         return message
-    return f"{message} (got {_describe(value)})"
+    hint = "; quote it if you mean text" if isinstance(value, bool) and kind in ("string_type", "literal_error") else ""
+    return f"{message} (got {_describe(value)}{hint})"
 
 
 def _validate(doc: Document, schema: type[T]) -> T:
@@ -252,31 +262,56 @@ def validate_document(kind: Kind, doc: Document, source: Path | None = None) -> 
 
 
 def _sweep(config: SweepConfig, doc: Document, source: Path | None) -> SweepSpec:
-    """Check that the base is a valid trial and that every varied value keeps it valid."""
+    """Check that the base is a valid trial and that the varied values keep it valid.
+
+    The trial with every key at its first value is checked, then each value of each key with
+    the other keys at their first values; an invalid combination is reported at its vary line.
+    """
     base = Path(config.base)
-    load_trial(base)
+    try:
+        load_trial(base)
+    except ConfigError as exc:
+        raise ConfigError([doc.issue(("base",), "the trial this sweep varies is not valid:"), *exc.issues]) from None
     spec = build.sweep_spec(config, source)
     issues: list[ConfigIssue] = []
+    candidates: dict[str, tuple[Any, ...]] = {}
     for vary in spec.vary:
-        origin = doc.origin(("vary", vary.key))
-        if vary.kind == "uniform":
-            lows = vary.low if isinstance(vary.low, list) else [vary.low]
-            highs = vary.high if isinstance(vary.high, list) else [vary.high]
-            if isinstance(vary.low, list) != isinstance(vary.high, list) or len(lows) != len(highs):
-                issues.append(
-                    doc.issue(("vary", vary.key, "uniform"), f"low {vary.low} and high {vary.high} differ in shape")
-                )
+        if vary.kind != "uniform":
+            candidates[vary.key] = vary.values
+            continue
+        lows = vary.low if isinstance(vary.low, list) else [vary.low]
+        highs = vary.high if isinstance(vary.high, list) else [vary.high]
+        if isinstance(vary.low, list) != isinstance(vary.high, list) or len(lows) != len(highs):
+            issues.append(
+                doc.issue(("vary", vary.key, "uniform"), f"low {vary.low} and high {vary.high} differ in shape")
+            )
+        elif any(lo > hi for lo, hi in zip(lows, highs, strict=True)):
+            issues.append(doc.issue(("vary", vary.key, "uniform", "high"), f"low {vary.low} > high {vary.high}"))
+        else:
+            candidates[vary.key] = (vary.low, vary.high)
+    if issues:
+        raise ConfigError(issues)
+
+    def override(key: str, value: Any) -> Override:
+        origin = doc.origin(("vary", key))
+        return make_override(key, value, f"{origin.where} (vary {key} = {value!r})", origin.base_dir)
+
+    first = {key: values[0] for key, values in candidates.items()}
+    checked: set[str] = set()
+    reported: set[str] = set()
+    for key, values in candidates.items():
+        for value in values:
+            combination = {**first, key: value}
+            label = repr(sorted(combination.items()))
+            if label in checked:
                 continue
-            if any(lo > hi for lo, hi in zip(lows, highs, strict=True)):
-                issues.append(doc.issue(("vary", vary.key, "uniform", "high"), f"low {vary.low} > high {vary.high}"))
-                continue
-        for value in vary.values if vary.kind != "uniform" else (vary.low, vary.high):
-            override = make_override(vary.key, value, f"{origin.where} (vary {vary.key} = {value!r})", origin.base_dir)
+            checked.add(label)
             try:
-                load_trial(base, [override])
+                load_trial(base, [override(k, v) for k, v in combination.items()])
             except ConfigError as exc:
-                issues += exc.issues
-                break
+                issues.append(doc.issue(("vary", key), f"{key} = {value!r} makes the trial invalid:"))
+                issues += [issue for issue in exc.issues if str(issue) not in reported]
+                reported.update(str(issue) for issue in exc.issues)
     if issues:
         raise ConfigError(issues)
     return spec

@@ -75,7 +75,7 @@ def parse_override(text: str, base_dir: Path | None = None) -> Override:
     if not sep or not key_text or any(not part for part in key_text.split(".")):
         raise ConfigError([ConfigIssue(source, "", "expected KEY.PATH=VALUE, e.g. --set robot.sensors.camera.rate=5")])
     origin = Origin(source, base_dir or Path.cwd())
-    parsed = parse_yaml(value_text, origin)
+    parsed = parse_yaml(value_text, origin, positions=False)
     return Override(parse_key(key_text), Document(parsed.data, _origins_for(parsed.data, origin)))
 
 
@@ -93,31 +93,40 @@ def apply_override(doc: Document, override: Override) -> None:
         out of range.
     """
     node: Any = doc.data
-    key = override.key
-    for depth, part in enumerate(key):
-        last = depth == len(key) - 1
-        here = format_key(key[: depth + 1])
+    path: list[str | int] = []
+    for depth, part in enumerate(override.key):
+        last = depth == len(override.key) - 1
+        here = format_key((*path, part))
         if isinstance(node, dict):
             name = str(part)
+            path.append(name)
             if last:
                 break
-            if name not in node:
+            if name not in node or node[name] is None:
+                following = override.key[depth + 1]
+                if isinstance(following, int):
+                    raise ConfigError(
+                        [
+                            ConfigIssue(
+                                override.source, here, f"is not set, so it has no item {following}; set the whole list"
+                            )
+                        ]
+                    )
                 node[name] = {}
-                doc.origins[key[: depth + 1]] = override.value.origins[()]
+                doc.origins[tuple(path)] = override.value.origins[()]
             node = node[name]
         elif isinstance(node, list):
             if not isinstance(part, int) or not 0 <= part < len(node):
                 raise ConfigError(
                     [ConfigIssue(override.source, here, f"needs a list index from 0 to {len(node) - 1}, got {part!r}")]
                 )
+            path.append(part)
             if last:
                 break
             node = node[part]
         else:
-            parent = format_key(key[:depth]) or "the config"
+            parent = format_key(tuple(path)) or "the config"
             raise ConfigError(
                 [ConfigIssue(override.source, here, f"cannot set a key inside {parent}, which is {node!r}")]
             )
-    if isinstance(node, dict):
-        key = (*key[:-1], str(key[-1]))
-    doc.graft(key, override.value)
+    doc.graft(tuple(path), override.value)

@@ -58,7 +58,11 @@ def _shape_tag(value: Any) -> str | None:
 
 ShapeConfig = Annotated[
     Annotated[RectangleShape, Tag("rectangle")] | Annotated[PolygonShape, Tag("polygon")],
-    Discriminator(_shape_tag),
+    Discriminator(
+        _shape_tag,
+        custom_error_type="shape_type",
+        custom_error_message="expected a mapping with type: rectangle (and size) or type: polygon (and vertices)",
+    ),
 ]
 
 

@@ -17,6 +17,7 @@ from pushcli.model.contact import ContactState, finger_contact, inside_friction_
 from pushcli.model.kinematics import object_twist, table_twist
 from pushcli.model.limit_surface import start_stop_ratio
 from pushcli.model.params import ObjectModel
+from pushcli.model.shapes import BoundaryPoint
 
 
 @dataclass(frozen=True)
@@ -29,14 +30,14 @@ class ForceAnswer:
     inside_friction_cone: bool  # the finger can apply it without slipping (static finger friction)
 
     @property
-    def starts_motion(self) -> bool:
-        """A resting object starts to slide (static ratio >= 1)."""
-        return self.ratio_static >= 1.0
+    def starts_motion(self) -> bool | None:
+        """A resting object starts to slide (static ratio >= 1); None if a finger cannot apply the force."""
+        return self.ratio_static >= 1.0 if self.inside_friction_cone else None
 
     @property
-    def sustains_motion(self) -> bool:
-        """A sliding object keeps sliding (kinetic ratio >= 1)."""
-        return self.ratio_kinetic >= 1.0
+    def sustains_motion(self) -> bool | None:
+        """A sliding object keeps sliding (kinetic ratio >= 1); None if a finger cannot apply the force."""
+        return self.ratio_kinetic >= 1.0 if self.inside_friction_cone else None
 
 
 @dataclass(frozen=True)
@@ -92,6 +93,17 @@ def _pair(a: ArrayLike) -> tuple[float, float]:
     return float(v[0]), float(v[1])
 
 
+def _loaded_face(obj: ObjectModel, where: BoundaryPoint, v_F: ArrayLike) -> int:
+    """At a corner, the face the push loads most (its inward normal most along ``v_F``)."""
+    f = obj.shape.faces
+    ends = np.hypot(*(np.stack([f.start, f.end]) - where.point).transpose(2, 0, 1))  # (2, n)
+    touching = np.flatnonzero(ends.min(axis=0) < 1e-9)
+    if len(touching) < 2:
+        return int(where.face)
+    load = -f.normal[touching] @ np.asarray(v_F, dtype=float)
+    return int(touching[np.argmax(load)])
+
+
 def query_push(
     obj: ObjectModel,
     p_OC: ArrayLike,
@@ -119,7 +131,7 @@ def query_push(
     PushAnswer
     """
     where = obj.shape.closest_boundary_point(p_OC)
-    face = int(where.face)
+    face = _loaded_face(obj, where, v_F)
     normal = obj.shape.faces.normal[face]
     c = where.point
     motion = finger_contact(c, normal, v_F, obj.rho, obj.finger.static, obj.finger.kinetic)

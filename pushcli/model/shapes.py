@@ -120,6 +120,8 @@ def check_polygon(vertices: ArrayLike) -> Array:
             if _segments_cross(v[i], v[(i + 1) % n], v[j], v[(j + 1) % n]):
                 raise GeometryError(f"self-intersecting polygon: edge {i}-{(i + 1) % n} crosses edge {j}-{(j + 1) % n}")
     area = _signed_area(v)
+    if abs(area) <= _LENGTH_EPS**2:
+        raise GeometryError("degenerate polygon: its corners enclose no area")
     if area <= 0.0:
         raise GeometryError(f"polygon corners must run counter-clockwise (signed area {area:.6g} m^2 <= 0)")
     edge = faces.end - faces.start

@@ -88,7 +88,9 @@ def support_grid(shape: Shape, grid: tuple[int, int], com_offset: ArrayLike = (0
     points = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
     points = points[shape.contains(points)]
     if len(points) < 3:
-        raise GeometryError(f"a {nx} x {ny} support grid leaves {len(points)} points inside the footprint; use a finer grid")
+        raise GeometryError(
+            f"a {nx} x {ny} support grid leaves {len(points)} points inside the footprint; use a finer grid"
+        )
     uniform = np.full(len(points), 1.0 / len(points))
     target = np.asarray(com_offset, dtype=float)
     if np.allclose(uniform @ points, target, atol=1e-12, rtol=0.0):

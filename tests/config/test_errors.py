@@ -43,7 +43,10 @@ def test_good_object_validates(tmp_path: Path) -> None:
 CASES = {
     "typo'd key": ("height: 0.23", "heigth: 0.23", "3:1", "heigth", "did you mean 'height'"),
     "wrong type": ("mass: 0.4", "mass: heavy", "4:7", "mass", "valid number (got 'heavy')"),
-    "bool is not a number": ("mass: 0.4", "mass: yes", "4:7", "mass", "valid number (got True)"),
+    "bool is not a number": ("mass: 0.4", "mass: true", "4:7", "mass", "valid number (got True)"),
+    "YAML 1.1 boolean is text": ("mass: 0.4", "mass: yes", "4:7", "mass", "valid number (got 'yes')"),
+    "base 60 is text": ("mass: 0.4", "mass: 1:30", "4:7", "mass", "valid number (got '1:30')"),
+    "python tag": ("mass: 0.4", "mass: !!python/object/apply:os.system [ls]", "4:7", "mass", "unsupported YAML tag"),
     "missing key": ("height: 0.23\n", "", "1:1", "height", "missing required key"),
     "negative mass": ("mass: 0.4", "mass: -0.4", "4:7", "mass", "greater than 0 (got -0.4)"),
     "kinetic > static": (
@@ -58,7 +61,21 @@ CASES = {
         "{type: circle, radius: 0.05}",
         "2:1",
         "shape",
-        "unknown type 'circle'",
+        "unknown shape type 'circle'",
+    ),
+    "shape without type": (
+        "{type: rectangle, size: [0.09, 0.09]}",
+        "{size: [0.09, 0.09]}",
+        "2:1",
+        "shape",
+        "missing key type",
+    ),
+    "key of the other shape": (
+        "size: [0.09, 0.09]}",
+        "size: [0.09, 0.09], vertices: []}",
+        "2:46",
+        "shape.vertices",
+        "allowed keys: size, type",
     ),
     "self-intersecting polygon": (
         "{type: rectangle, size: [0.09, 0.09]}",

@@ -212,3 +212,38 @@ def test_sweep_values_resolve_relative_to_the_sweep_file(tmp_path: Path) -> None
 def test_load_tells_kinds_apart() -> None:
     kinds = {type(load(p)).__name__ for p in sorted(CONFIGS.rglob("*.yaml"))}
     assert kinds == {"ObjectSpec", "RobotSpec", "TrialSpec", "SweepSpec"}
+
+
+def test_sweep_keys_are_checked_together(tmp_path: Path) -> None:
+    """A predict trial needs a finger_path: varying both at once is valid, either alone is not."""
+    both = "  task: {choice: [predict]}\n  finger_path: {choice: [[{to: [0.6, 0.05], speed: 0.02}]]}"
+    assert len(load_sweep(write_sweep(tmp_path, both)).vary) == 2
+    with pytest.raises(ConfigError) as exc:
+        load_sweep(write_sweep(tmp_path, "  task: {choice: [predict]}"))
+    lines = issues(exc)
+    assert lines[0].endswith("s.yaml:4:3: vary.task: task = 'predict' makes the trial invalid:")
+    assert "a predict trial needs a finger_path" in lines[1]
+
+
+def test_sweep_base_must_be_a_trial(tmp_path: Path) -> None:
+    path = tmp_path / "s.yaml"
+    path.write_text(f"base: {CONFIGS / 'objects' / 'icetea.yaml'}\nvary: {{}}\n", encoding="utf-8")
+    with pytest.raises(ConfigError) as exc:
+        load_sweep(path)
+    assert issues(exc)[0] == f"{path}:1:7: base: the trial this sweep varies is not valid:"
+    assert "this is an object config, expected a trial config" in issues(exc)[1]
+
+
+def test_override_into_an_unset_list_is_refused() -> None:
+    with pytest.raises(ConfigError, match="perturbations: is not set, so it has no item 0; set the whole list"):
+        load_trial(CONFIGS / "trials" / "explore-icetea.yaml", [parse_override("perturbations.0.time=1")])
+
+
+def test_yaml_merge_keys_may_override(tmp_path: Path) -> None:
+    path = tmp_path / "o.yaml"
+    text = (CONFIGS / "objects" / "icetea.yaml").read_text(encoding="utf-8")
+    text = text.replace("table:  {static: 0.298, kinetic: 0.269}", "table: &t {static: 0.298, kinetic: 0.269}")
+    text = text.replace("finger: {static: 0.693, kinetic: 0.567}", "finger: {<<: *t, static: 0.5}")
+    path.write_text(text, encoding="utf-8")
+    obj = load(path)
+    assert (obj.finger.static, obj.finger.kinetic) == (0.5, 0.269)  # type: ignore[union-attr]
