@@ -5,15 +5,16 @@ slides, a friction force ``-mu N_i v_i / |v_i|`` opposite to its own sliding vel
 The sum over the points is the exact friction wrench of the discretised support, not the
 paper's ellipsoid (paper/NOTES.md §4): the model is judged against this.
 
-The force enters as an impulse on the body's velocity after the physics engine has applied the
-contact impulses of the step (the finger's push), so the next step moves the body with the
-friction already taken into account. Static and kinetic friction:
+Static and kinetic friction are applied at two moments of a step:
 
-* A resting object (``stuck``) receives the friction impulse with ``mu_s``. If it would stop or
-  reverse the motion the contacts gave it, the object stays exactly at rest: the applied
-  wrench is inside the static limit. Otherwise it breaks away.
-* A sliding object receives the impulse with ``mu_k``; when that would stop or reverse it, or
-  raise its kinetic energy, it comes to rest and is ``stuck`` again.
+* A sliding object gets the kinetic friction impulse *before* the engine resolves the contacts
+  (:meth:`TableFriction.slide`), so the finger's contact sees the slowed object and its stick
+  or slip stays consistent with it. When the impulse would stop or reverse the motion, or
+  raise the kinetic energy, the object comes to rest and is ``stuck``.
+* A resting object (``stuck``) is checked *after* the contacts have acted
+  (:meth:`TableFriction.hold`): if the static friction impulse would stop or reverse the motion
+  they gave it, the applied wrench is inside the static limit and the object stays exactly at
+  rest; otherwise it breaks away and slides from the next step on.
 
 So friction never adds energy, and an object at rest does not creep.
 """
@@ -85,24 +86,26 @@ class TableFriction:
         scale = limit / (np.hypot(vx, vy) + 1e-300)
         return np.asarray(-(self._AxT @ (vx * scale) + self._AyT @ (vy * scale)))
 
-    def update(self, twist: Array, dt: float) -> Array:
-        """Apply one step of friction to a body twist; return the new twist.
+    def slide(self, twist: Array, dt: float) -> Array:
+        """Apply one step of kinetic friction to a sliding object's twist, before the contacts.
+
+        Applied before the contact solver, the finger's contact sees the slowed object and
+        keeps its own stick or slip consistent with it.
 
         Parameters
         ----------
         twist : ndarray, shape (3,)
-            Twist after the step's contact impulses, body frame, about the centre of mass.
+            Twist at the start of the step, body frame, about the centre of mass.
         dt : float
             Step length (s).
 
         Returns
         -------
         ndarray, shape (3,)
-            The twist after friction: exactly zero when the object is (or comes to) rest.
+            The slowed twist, or exactly zero (and :attr:`stuck` set) when friction would stop
+            or reverse it or raise its kinetic energy.
         """
-        if self.stuck and not twist.any():
-            return twist
-        fx, fy, moment = self.wrench(twist, kinetic=not self.stuck).tolist()
+        fx, fy, moment = self.wrench(twist, kinetic=True).tolist()
         u = twist.tolist()
         m = self._mass
         after = [u[0] + fx * dt / m[0], u[1] + fy * dt / m[1], u[2] + moment * dt / m[2]]
@@ -110,7 +113,31 @@ class TableFriction:
         energy_before = m[0] * (u[0] * u[0] + u[1] * u[1]) + m[2] * u[2] * u[2]
         energy_after = m[0] * (after[0] * after[0] + after[1] * after[1]) + m[2] * after[2] * after[2]
         if along > 0.0 and energy_after < energy_before:
-            self.stuck = False
             return np.array(after)
         self.stuck = True
         return np.zeros(3)
+
+    def hold(self, twist: Array, dt: float) -> bool:
+        """Whether static friction keeps a resting object at rest against a step's contact impulses.
+
+        Parameters
+        ----------
+        twist : ndarray, shape (3,)
+            Twist the contacts gave the resting object in this step, body frame, about the
+            centre of mass.
+        dt : float
+            Step length (s).
+
+        Returns
+        -------
+        bool
+            True if the static friction impulse would stop (or reverse) that motion: the object
+            stays at rest. False if it breaks away (:attr:`stuck` is cleared).
+        """
+        fx, fy, moment = self.wrench(twist, kinetic=False).tolist()
+        u = twist.tolist()
+        m = self._mass
+        after = [u[0] + fx * dt / m[0], u[1] + fy * dt / m[1], u[2] + moment * dt / m[2]]
+        along = m[0] * (u[0] * after[0] + u[1] * after[1]) + m[2] * u[2] * after[2]
+        self.stuck = along <= 0.0
+        return self.stuck

@@ -61,6 +61,43 @@ def _tilt(points: Array, base: Array, target: Array) -> Array:
     return np.asarray(w)
 
 
+def _clip(cell: list[tuple[float, float]], vertices: Array) -> list[tuple[float, float]]:
+    """Clip a convex cell by a convex counter-clockwise polygon (Sutherland-Hodgman)."""
+    out = cell
+    for a, b in zip(vertices, np.roll(vertices, -1, axis=0), strict=True):
+        if not out:
+            break
+        ex, ey = b[0] - a[0], b[1] - a[1]
+
+        def side(p: tuple[float, float], a: Array = a, ex: float = ex, ey: float = ey) -> float:
+            return ex * (p[1] - a[1]) - ey * (p[0] - a[0])
+
+        clipped: list[tuple[float, float]] = []
+        for k, p in enumerate(out):
+            q = out[(k + 1) % len(out)]
+            sp, sq = side(p), side(q)
+            if sp >= 0.0:
+                clipped.append(p)
+            if sp * sq < 0.0:
+                t = sp / (sp - sq)
+                clipped.append((p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])))
+        out = clipped
+    return out
+
+
+def _area_centroid(poly: list[tuple[float, float]]) -> tuple[float, float, float]:
+    if len(poly) < 3:
+        return 0.0, 0.0, 0.0
+    v = np.asarray(poly)
+    w = np.roll(v, -1, axis=0)
+    cross = v[:, 0] * w[:, 1] - w[:, 0] * v[:, 1]
+    area = 0.5 * float(cross.sum())
+    if area <= 0.0:
+        return 0.0, 0.0, 0.0
+    c = ((v + w) * cross[:, None]).sum(axis=0) / (6.0 * area)
+    return area, float(c[0]), float(c[1])
+
+
 def support_grid(shape: Shape, grid: tuple[int, int], com_offset: ArrayLike = (0.0, 0.0)) -> Support:
     """Discretise a footprint into grid cells and give them a pressure with the right centre.
 
@@ -69,11 +106,13 @@ def support_grid(shape: Shape, grid: tuple[int, int], com_offset: ArrayLike = (0
     shape : Rectangle or Polygon
         The footprint in frame O.
     grid : (int, int)
-        Cells along x and y over the footprint's bounding box; a polygon keeps the cells whose
-        centre lies inside it.
+        Cells along x and y over the footprint's bounding box. Each cell is clipped to the
+        footprint: its support point is the centroid of the clipped part and its share of the
+        weight is proportional to that part's area (times the pressure), so a polygon's support
+        has the footprint's exact area and centroid.
     com_offset : array_like, shape (2,)
-        Where the centre of pressure must be (m, frame O): below the centre of mass. Zero gives
-        a uniform pressure on a symmetric grid; otherwise the pressure is tilted exponentially.
+        Where the centre of pressure must be (m, frame O): below the centre of mass. Zero keeps
+        the pressure uniform; otherwise it is tilted exponentially.
 
     Returns
     -------
@@ -82,17 +121,22 @@ def support_grid(shape: Shape, grid: tuple[int, int], com_offset: ArrayLike = (0
     nx, ny = grid
     if nx < 1 or ny < 1:
         raise GeometryError(f"support grid needs at least 1 x 1 cells, got {nx} x {ny}")
-    lo, hi = shape.vertices.min(axis=0), shape.vertices.max(axis=0)
-    xs = lo[0] + (np.arange(nx) + 0.5) * (hi[0] - lo[0]) / nx
-    ys = lo[1] + (np.arange(ny) + 0.5) * (hi[1] - lo[1]) / ny
-    points = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
-    points = points[shape.contains(points)]
-    if len(points) < 3:
-        raise GeometryError(
-            f"a {nx} x {ny} support grid leaves {len(points)} points inside the footprint; use a finer grid"
-        )
-    uniform = np.full(len(points), 1.0 / len(points))
+    vertices = shape.vertices
+    lo, hi = vertices.min(axis=0), vertices.max(axis=0)
+    xs = np.linspace(lo[0], hi[0], nx + 1)
+    ys = np.linspace(lo[1], hi[1], ny + 1)
+    cells = []
+    for i in range(nx):
+        for j in range(ny):
+            square = [(xs[i], ys[j]), (xs[i + 1], ys[j]), (xs[i + 1], ys[j + 1]), (xs[i], ys[j + 1])]
+            area, cx, cy = _area_centroid(_clip(square, vertices))
+            if area > 1e-12 * shape.area:
+                cells.append((area, cx, cy))
+    if len(cells) < 3:
+        raise GeometryError(f"a {nx} x {ny} support grid gives {len(cells)} support points; use a finer grid")
+    table = np.array(cells)
+    points, area = table[:, 1:], table[:, 0] / table[:, 0].sum()
     target = np.asarray(com_offset, dtype=float)
-    if np.allclose(uniform @ points, target, atol=1e-12, rtol=0.0):
-        return Support(points, uniform)
-    return Support(points, _tilt(points, uniform, target))
+    if np.allclose(area @ points, target, atol=1e-12, rtol=0.0):
+        return Support(points, area)
+    return Support(points, _tilt(points, area, target))

@@ -32,7 +32,7 @@ OBJECT, FINGER = 1, 2
 #: Relative tangential speed (m/s) above which the finger counts as slipping on the object.
 SLIP_SPEED = 1e-4
 #: Contact solver settings for metre-sized bodies (pymunk's defaults suit pixels).
-COLLISION_SLOP = 1e-5  # m of allowed overlap
+COLLISION_SLOP = 1e-4  # m of allowed overlap
 SOLVER_ITERATIONS = 20
 
 
@@ -90,9 +90,15 @@ class World:
         tip.collision_type = FINGER
         tip.friction = 1.0
         self.space.add(self.finger, tip)
+        self._finger_radius = robot.finger.radius
         self._stiffness = robot.finger.stiffness
         self._damping = robot.finger.damping
         self._force_limit = robot.finger.force_limit
+
+        self._mass, self._inertia, self._cog = obj.mass, inertia, obj.com_offset
+        self.object.velocity_func = self._slide
+        self._contact_point: pymunk.Vec2d | None = None
+        self._freeze()
 
         self.contact = Contact()
         self._contact_seen = False
@@ -101,10 +107,12 @@ class World:
     # --- contact callbacks (pymunk calls them inside space.step) --------------------------------
 
     def _pre_solve(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
-        # Slip: the finger's velocity relative to the object's material under it.
+        # Slip: the finger's velocity relative to the object's material at the contact point,
+        # one radius from the finger's centre against the normal (which points object -> finger).
         finger = self.finger
-        relative = finger.velocity - self.object.velocity_at_world_point(finger.position)
         normal = arbiter.normal
+        point = finger.position - normal * self._finger_radius
+        relative = finger.velocity - self.object.velocity_at_world_point(point)
         slipping = abs(relative.cross(normal)) > SLIP_SPEED
         arbiter.friction = self._mu_slide if slipping else self._mu_stick
         self.contact.slipping = slipping
@@ -115,6 +123,8 @@ class World:
         self.contact.touching = True
         self.contact.force = (impulse.x / self.dt, impulse.y / self.dt)
         self._contact_seen = True
+        if self.table.stuck:
+            self._contact_point = arbiter.contact_point_set.points[0].point_a
 
     # --- stepping -------------------------------------------------------------------------------
 
@@ -131,23 +141,74 @@ class World:
             fx, fy = fx * self._force_limit / norm, fy * self._force_limit / norm
         finger.force = (fx, fy)
         self._contact_seen = False
+        self._contact_point = None
         self.space.step(dt)
         if not self._contact_seen and self.contact.touching:
             self.contact = Contact()
-        body = self.object
-        omega = body.angular_velocity
-        velocity = body.velocity
-        if self.table.stuck and omega == 0.0 and velocity.x == 0.0 and velocity.y == 0.0:
+        if not self.table.stuck:
             return
-        theta = body.angle
-        v_body = velocity.rotated(-theta)
-        twist = self.table.update(np.array([v_body.x, v_body.y, omega]), dt)
-        body.velocity = pymunk.Vec2d(float(twist[0]), float(twist[1])).rotated(theta)
+        body = self.object
+        if body.body_type == pymunk.Body.DYNAMIC:
+            # Friction stopped the object in this step; the contacts may have moved it again.
+            twist = self._twist()
+            if not twist.any() or self.table.hold(twist, dt):
+                self._freeze()
+        elif self._contact_point is not None:
+            impulse = pymunk.Vec2d(*self.contact.force) * dt
+            self._strike(impulse, self._contact_point)
+
+    # --- static and sliding states -------------------------------------------------------------
+
+    def _slide(self, body: pymunk.Body, gravity: pymunk.Vec2d, damping: float, dt: float) -> None:
+        """pymunk's velocity update of the sliding object: kinetic table friction, before contacts."""
+        self._set_twist(self.table.slide(self._twist(), dt))
+
+    def _freeze(self) -> None:
+        """Hold the object at rest: immovable for the contact solver while static friction holds."""
+        body = self.object
+        body.velocity = (0.0, 0.0)
+        body.angular_velocity = 0.0
+        body.body_type = pymunk.Body.KINEMATIC
+        self.table.stuck = True
+
+    def _strike(self, impulse: pymunk.Vec2d, point: pymunk.Vec2d) -> None:
+        """An impulse (table frame) at a world point of the resting object: does it break away?"""
+        body = self.object
+        cog = body.position
+        moment = (point - cog).cross(impulse)
+        v = impulse.rotated(-body.angle) / self._mass
+        twist = np.array([v.x, v.y, moment / self._inertia])
+        if not self.table.hold(twist, self.dt):
+            self._release(twist)
+
+    def _release(self, twist: Array) -> None:
+        """Let the object slide with a twist (body frame, about the centre of mass)."""
+        body = self.object
+        position, angle = body.position, body.angle
+        body.body_type = pymunk.Body.DYNAMIC
+        body.mass, body.moment, body.center_of_gravity = self._mass, self._inertia, self._cog
+        body.position, body.angle = position, angle
+        self._set_twist(twist)
+        self.table.stuck = False
+
+    def _twist(self) -> Array:
+        """The object's twist about its centre of mass, body frame."""
+        body = self.object
+        v = body.velocity.rotated(-body.angle)
+        return np.array([v.x, v.y, body.angular_velocity])
+
+    def _set_twist(self, twist: Array) -> None:
+        body = self.object
+        body.velocity = pymunk.Vec2d(float(twist[0]), float(twist[1])).rotated(body.angle)
         body.angular_velocity = float(twist[2])
 
     def apply_impulse(self, impulse_T: tuple[float, float], point_O: tuple[float, float]) -> None:
         """Strike the object: an impulse (N s, table frame) at a point of the object (m, frame O)."""
-        self.object.apply_impulse_at_world_point(impulse_T, self.object.local_to_world(point_O))
+        point = self.object.local_to_world(point_O)
+        if self.table.stuck:
+            self._strike(pymunk.Vec2d(*impulse_T), point)
+        else:
+            self.object.apply_impulse_at_world_point(impulse_T, point)
 
     # --- state ----------------------------------------------------------------------------------
 
