@@ -171,15 +171,26 @@ class World:
         body.body_type = pymunk.Body.KINEMATIC
         self.table.stuck = True
 
-    def _strike(self, impulse: pymunk.Vec2d, point: pymunk.Vec2d) -> None:
-        """An impulse (table frame) at a world point of the resting object: does it break away?"""
+    def _strike(self, impulse: pymunk.Vec2d, point: pymunk.Vec2d, sudden: bool = False) -> None:
+        """An impulse (table frame) at a world point of the resting object: does it break away?
+
+        A ``sudden`` strike (a poke, not the finger's steady push) also gets half a step of
+        kinetic friction at once: pymunk moves a body with the velocity it had at the start of
+        each step, so this centres the friction over the step (the midpoint rule) and keeps a
+        short coast from overshooting by ``v dt / 2``.
+        """
         body = self.object
         cog = body.position
         moment = (point - cog).cross(impulse)
         v = impulse.rotated(-body.angle) / self._mass
         twist = np.array([v.x, v.y, moment / self._inertia])
-        if not self.table.hold(twist, self.dt):
-            self._release(twist)
+        if self.table.hold(twist, self.dt):
+            return
+        if sudden:
+            twist = self.table.slide(twist, 0.5 * self.dt)
+            if self.table.stuck:
+                return
+        self._release(twist)
 
     def _release(self, twist: Array) -> None:
         """Let the object slide with a twist (body frame, about the centre of mass)."""
@@ -206,7 +217,7 @@ class World:
         """Strike the object: an impulse (N s, table frame) at a point of the object (m, frame O)."""
         point = self.object.local_to_world(point_O)
         if self.table.stuck:
-            self._strike(pymunk.Vec2d(*impulse_T), point)
+            self._strike(pymunk.Vec2d(*impulse_T), point, sudden=True)
         else:
             self.object.apply_impulse_at_world_point(impulse_T, point)
 

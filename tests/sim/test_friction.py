@@ -1,0 +1,77 @@
+"""Table and finger friction of the simulator: break-away, sliding, slip at the cone edge, coasting."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from simdrive import approach, behind, drive, trial
+
+from pushcli.model.limit_surface import GRAVITY
+from pushcli.sim.world import World
+
+ICETEA = trial("start=[0.6, 0.0, 0.0]")
+MASS = ICETEA.object.mass
+MU_S, MU_K = ICETEA.object.table.static, ICETEA.object.table.kinetic  # paper Table I, ice tea
+
+
+def test_ramped_push_breaks_away_at_mu_s_and_slides_at_mu_k() -> None:
+    world = World(ICETEA)
+    approach(world, behind(ICETEA, 0.0, gap=0.001))
+    # 2 mm/s into the spring: the force ramps at about K v = 0.8 N/s until the box breaks away.
+    samples = drive(world, np.array([0.002, 0.0]), 4.0)
+    force = np.hypot(samples[:, 6], samples[:, 7])
+    moving = np.flatnonzero(samples[:, 10] == 0)
+    assert len(moving) > 0, "the box never broke away"
+    breakaway = force[moving[0] - 1 : moving[0] + 1].max()
+    assert breakaway == pytest.approx(MU_S * MASS * GRAVITY, rel=0.02)
+    # After break-away the finger keeps pushing at 2 cm/s: steady sliding.
+    sliding = drive(world, np.array([0.02, 0.0]), 3.0)[120:]  # skip the first second
+    assert (sliding[:, 10] == 0).mean() > 0.95, "the box should slide, not stick"
+    assert np.hypot(sliding[:, 6], sliding[:, 7]).mean() == pytest.approx(MU_K * MASS * GRAVITY, rel=0.02)
+
+
+def test_finger_outside_the_cone_slides_with_the_force_on_the_kinetic_edge() -> None:
+    world = World(ICETEA)
+    finger_mu = ICETEA.object.finger.kinetic
+    approach(world, behind(ICETEA, -0.02, gap=-0.0005))  # 0.5 mm into the face: a light press
+    # Along the face, barely into it: far outside the friction cone; the box must stay put.
+    samples = drive(world, np.array([0.0005, 0.01]), 2.0)[60:]
+    touching = samples[samples[:, 8] > 0]
+    assert len(touching) > 60 and touching[:, 9].all(), "the finger should slide on the face"
+    assert (touching[:, 10] == 1).all(), "the light press must not move the box"
+    normal, tangential = touching[:, 6], np.abs(touching[:, 7])  # the -x face: normal along +x
+    angle = np.arctan2(tangential, normal)
+    assert np.median(angle) == pytest.approx(math.atan(finger_mu), rel=0.05)
+
+
+def test_untouched_object_does_not_drift() -> None:
+    world = World(ICETEA)
+    start = world.object_pose
+    for _ in range(int(10.0 / world.dt)):
+        world.step()
+    assert np.hypot(world.object_pose[0] - start[0], world.object_pose[1] - start[1]) < 1e-6
+    assert abs(world.object_pose[2] - start[2]) < 1e-6
+
+
+@pytest.mark.parametrize("speed", [0.02, 0.05, 0.2, 0.5])
+def test_struck_object_coasts_the_friction_distance(speed: float) -> None:
+    world = World(ICETEA)
+    world.apply_impulse((MASS * speed, 0.0), (0.0, 0.0))  # through the centre of mass: no turning
+    start = world.object_pose
+    for _ in range(int(3.0 / world.dt)):
+        world.step()
+    assert world.table.stuck
+    distance = world.object_pose[0] - start[0]
+    assert distance == pytest.approx(speed**2 / (2 * MU_K * GRAVITY), rel=0.03)
+    assert abs(world.object_pose[1] - start[1]) < 1e-9
+
+
+def test_a_weak_strike_does_not_move_a_resting_object() -> None:
+    world = World(ICETEA)
+    start = world.object_pose
+    world.apply_impulse((MU_S * MASS * GRAVITY * world.dt * 0.9, 0.0), (0.0, 0.0))  # below the static limit
+    for _ in range(60):
+        world.step()
+    assert world.object_pose == start and world.table.stuck
