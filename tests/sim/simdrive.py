@@ -53,7 +53,7 @@ def drive(world: World, velocity: np.ndarray, seconds: float) -> np.ndarray:
     """
     horizon = COMMAND_EVERY * world.dt
     rows = []
-    for k in range(int(round(seconds / world.dt))):
+    for k in range(round(seconds / world.dt)):
         if k % COMMAND_EVERY == 0:
             world.arm.command(velocity, horizon)
             c = world.contact

@@ -8,6 +8,8 @@ v_o = v_c - omega x c, and omega is the root of the moment of the support fricti
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 from simdrive import CONFIGS, approach, behind, drive, trial
@@ -56,7 +58,7 @@ def integrate_oracle(shape: Shape, samples: np.ndarray, every: int = 2) -> tuple
     first = int(np.flatnonzero(samples[:, 8] > 0)[0])
     rows = samples[first::every]
     pose = rows[0, 1:4].copy()
-    for now, nxt in zip(rows[:-1], rows[1:], strict=True):
+    for now, nxt in itertools.pairwise(rows):
         dt = nxt[0] - now[0]
         c_, s_ = np.cos(pose[2]), np.sin(pose[2])
         to_object = np.array([[c_, s_], [-s_, c_]])
