@@ -24,6 +24,8 @@ if TYPE_CHECKING:
     from pushcli.config.overrides import Override
 
 PANEL_CONFIG = "Configs and the model"
+PANEL_RUN = "Run trials in the simulator"
+PANEL_LOGS = "Logs"
 
 app = typer.Typer(
     name="pushcli",
@@ -47,6 +49,12 @@ SetOption = Annotated[
 ]
 JsonOption = Annotated[
     bool, typer.Option("--json", help="Print one JSON object on stdout; human output goes to stderr.")
+]
+SeedOption = Annotated[
+    int | None, typer.Option("--seed", help="Seed of the run's random draws (default: the trial's seed).")
+]
+OutOption = Annotated[
+    Path | None, typer.Option("--out", "-o", help="Log file (default logs/<trial>-<timestamp>.mcap).", metavar="LOG")
 ]
 
 
@@ -76,10 +84,21 @@ def _errors() -> Iterator[None]:
     except KeyboardInterrupt:
         _say("interrupted")
         raise typer.Exit(130) from None
+    except _Terminated:
+        _say("terminated")
+        raise typer.Exit(143) from None
     except Exception as exc:
         if os.environ.get("PUSHCLI_DEBUG"):
             raise
         _fail(f"internal error: {type(exc).__name__}: {exc} (set PUSHCLI_DEBUG=1 for a traceback)", 1)
+
+
+class _Terminated(BaseException):
+    """SIGTERM, raised where the run is so that its log gets finished on the way out."""
+
+
+def _on_sigterm(signum: int, frame: object) -> None:
+    raise _Terminated
 
 
 def _overrides(values: list[str] | None) -> list[Override]:
@@ -266,6 +285,82 @@ def _print_model(name: str, limits: dict[str, Any], answer: Any, to_stderr: bool
             table.add_row("", "a point finger cannot apply this force here (it would pull or slip)", "")
     console.print(table)
     console.print("[dim]* eq. 2a with the corrected denominator 12 l1 l2 (paper/NOTES.md §1)[/dim]")
+
+
+# --- simulate, info -------------------------------------------------------------------------
+
+
+@app.command(rich_help_panel=PANEL_RUN)
+def simulate(
+    trial_file: Annotated[Path, typer.Argument(metavar="TRIAL.yaml", help="Trial config with a finger_path.")],
+    seed: SeedOption = None,
+    set_: SetOption = None,
+    out: OutOption = None,
+    json_out: JsonOption = False,
+) -> None:
+    """Run a trial's scripted [b]finger_path[/b] in the simulator (no robot-side stack) and record it."""
+    import signal
+
+    signal.signal(signal.SIGTERM, _on_sigterm)
+    with _errors():
+        from pushcli.config import load_trial
+        from pushcli.runner.simulate import default_log_path
+        from pushcli.runner.simulate import simulate as run_simulate
+
+        trial = load_trial(trial_file, _overrides(set_))
+        path = out or default_log_path(trial)
+        summary = run_simulate(trial, path, trial.seed if seed is None else seed)
+        metrics = summary["metrics"]
+        factor = summary["sim_time_s"] / max(summary["wall_time_s"], 1e-9)
+        travel, turn = metrics["object_travel_m"] * 1000, math.degrees(metrics["object_rotation_rad"])
+        _say(f"log      {summary['log']}")
+        _say(
+            f"ran      {summary['sim_time_s']:.2f} s simulated in {summary['wall_time_s']:.2f} s ({factor:.0f}x real time)"
+        )
+        _say(f"stopped  {summary['stop_reason']}")
+        _say(
+            f"object   moved {travel:.1f} mm, turned {turn:.1f} deg; largest finger force {metrics['max_finger_force_n']:.3f} N"
+        )
+        if json_out:
+            print(json.dumps(summary, indent=2))
+
+
+@app.command(rich_help_panel=PANEL_LOGS)
+def info(
+    log: Annotated[Path, typer.Argument(metavar="LOG", help="A pushcli log (.mcap, or an unfinished .mcap.part).")],
+    json_out: JsonOption = False,
+) -> None:
+    """Show a log's topics, message counts, rates, duration and the config it ran."""
+    with _errors():
+        from pushcli.log.reader import read_info
+
+        found = read_info(log)
+        meta = found.metadata
+        _say(f"log       {log}{'' if found.finished else '  (unfinished: read up to its end)'}")
+        _say(
+            f"written   by pushcli {meta.get('version', '?')}: {meta.get('command', '?')}, seed {meta.get('seed', '?')}"
+        )
+        _say(f"duration  {found.duration:.3f} s")
+        for topic, count in sorted(found.counts.items()):
+            rate = f"{(count - 1) / found.duration:8.1f} Hz" if found.duration > 0 and count > 1 else ""
+            _say(f"  {topic:22s} {count:8d}  {rate}")
+        _say("config:")
+        for line in meta.get("config", "").splitlines():
+            _say(f"  {line}")
+        if json_out:
+            seed = meta.get("seed", "")
+            payload = {
+                "command": "info",
+                "log": str(log),
+                "finished": found.finished,
+                "version": meta.get("version"),
+                "run_command": meta.get("command"),
+                "seed": int(seed) if seed.isdigit() else None,
+                "duration_s": found.duration,
+                "topics": found.counts,
+                "config": meta.get("config"),
+            }
+            print(json.dumps(payload, indent=2))
 
 
 def main() -> None:

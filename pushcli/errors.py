@@ -58,3 +58,11 @@ class ConfigError(InputError):
     def __init__(self, issues: list[ConfigIssue]) -> None:
         self.issues = list(issues)
         super().__init__("\n".join(str(issue) for issue in self.issues))
+
+
+class LogWriteError(PushcliError, OSError):
+    """A log file cannot be created or written."""
+
+
+class SimulationError(PushcliError, RuntimeError):
+    """The simulation diverged (non-finite state, object off the table, finger sunk into it)."""

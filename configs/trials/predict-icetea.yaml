@@ -9,6 +9,6 @@ start: [0.55, 0.05, 0.0]
 seed: 0
 time_limit: 30.0                       # s
 finger_path:                           # from the arm's home fingertip position (0.449, -0.299)
-  - {to: [0.47, 0.07], speed: 0.05}    # m, m/s: behind the box's -x face, not touching it
-  - {to: [0.68, 0.07], speed: 0.02}    # push through, 2 cm left of the centre line
+  - {to: [0.47, 0.06], speed: 0.05}    # m, m/s: behind the box's -x face, not touching it
+  - {to: [0.64, 0.06], speed: 0.02}    # push through, 1 cm left of the centre line
 predictor: {type: paper}

@@ -18,6 +18,7 @@ from pushcli.config.schema import (
     RobotConfig,
     TrialConfig,
 )
+from pushcli.model.arm import ArmGeometry, reachable
 from pushcli.model.se2 import transform_points
 from pushcli.model.shapes import Polygon, Rectangle, Shape
 
@@ -131,4 +132,49 @@ def check_trial(trial: TrialConfig) -> Problems:
             )
     if isinstance(trial.belief, BeliefConfig):
         problems += _belief(trial.belief, trial.object)
+    return problems + _reach(trial) + _rates(trial)
+
+
+#: Streams recorded at a fixed rate (Hz): /truth/* (DESIGN §5).
+TRUTH_RATE = 120.0
+
+
+def _rates(trial: TrialConfig) -> Problems:
+    """Every stream samples on simulator steps, so none may be faster than the simulator."""
+    sim = trial.sim.rate
+    problems: Problems = []
+    sensors = trial.robot.sensors
+    for key, rate in (
+        (("robot", "sensors", "fingertip", "rate"), sensors.fingertip.rate),
+        (("robot", "sensors", "camera", "rate"), sensors.camera.rate),
+    ):
+        if rate > sim:
+            problems.append((key, f"{rate:g} Hz is faster than the simulator's sim.rate {sim:g} Hz"))
+    if sim < TRUTH_RATE:
+        problems.append(
+            (("sim", "rate"), f"must be at least {TRUTH_RATE:g} Hz, the rate truth is recorded at (got {sim:g})")
+        )
     return problems
+
+
+def _reach(trial: TrialConfig) -> Problems:
+    """The start, the goal and every scripted fingertip point must be within the arm's reach."""
+    arm = trial.robot.arm
+    if len(arm.joint_limits) != len(arm.links) or any(lo >= hi for lo, hi in arm.joint_limits):
+        return []  # reported by check_robot
+    geometry = ArmGeometry(
+        (arm.base[0], arm.base[1], arm.base[2]), tuple(arm.links), tuple((lo, hi) for lo, hi in arm.joint_limits)
+    )
+    points: list[tuple[Key, list[float]]] = [(("start",), trial.start[:2])]
+    if trial.goal is not None:
+        points.append((("goal",), trial.goal[:2]))
+    points += [(("finger_path", i, "to"), w.to) for i, w in enumerate(trial.finger_path)]
+    ok = reachable(geometry, np.array([p for _, p in points]), angle_steps=180)
+    where = (
+        f"base at ({arm.base[0]:g}, {arm.base[1]:g}) m, {geometry.reach:.2f} m fully stretched, joints within limits"
+    )
+    return [
+        (key, f"({p[0]:g}, {p[1]:g}) m is out of the arm's reach ({where})")
+        for (key, p), fine in zip(points, ok, strict=True)
+        if not fine
+    ]

@@ -256,7 +256,7 @@ def validate_document(kind: Kind, doc: Document, source: Path | None = None) -> 
     if isinstance(config, RobotConfig):
         return build.robot_spec(config)
     if isinstance(config, TrialConfig):
-        return build.trial_spec(config, source, dump_yaml(doc.data))
+        return build.trial_spec(config, source, dump_yaml(config.model_dump(mode="json")))
     assert isinstance(config, SweepConfig)
     return _sweep(config, doc, source)
 

@@ -53,7 +53,8 @@ class PolygonShape(Strict):
 
 
 def _shape_tag(value: Any) -> str | None:
-    return value.get("type") if isinstance(value, dict) else None
+    # A mapping when validating; the model itself when serialising.
+    return value.get("type") if isinstance(value, dict) else getattr(value, "type", None)
 
 
 ShapeConfig = Annotated[
@@ -186,7 +187,7 @@ class PredictorConfig(Strict):
 
 
 def _belief_tag(value: Any) -> str | None:
-    return "path" if isinstance(value, str) else "values" if isinstance(value, dict) else None
+    return "path" if isinstance(value, str) else "values" if isinstance(value, dict | BeliefConfig) else None
 
 
 class TrialConfig(Strict):
@@ -251,6 +252,9 @@ class UniformVary(Strict):
 
 
 def _vary_tag(value: Any) -> str | None:
+    for kind, model in (("grid", GridVary), ("choice", ChoiceVary), ("uniform", UniformVary)):
+        if isinstance(value, model):
+            return kind
     if isinstance(value, dict) and len(value) == 1:
         tag = next(iter(value))
         return tag if tag in ("grid", "choice", "uniform") else None

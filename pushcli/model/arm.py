@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -64,6 +65,11 @@ class ArmGeometry:
         """Upper joint limits (rad), shape (n,)."""
         return np.array([hi for _, hi in self.joint_limits])
 
+    @cached_property
+    def lengths(self) -> Array:
+        """Link lengths as an array (m), shape (n,)."""
+        return np.asarray(self.links, dtype=float)
+
     @property
     def reach(self) -> float:
         """Fully stretched length (m): no point farther from the base is reachable."""
@@ -113,12 +119,14 @@ def tip_and_jacobian(arm: ArmGeometry, q: ArrayLike) -> tuple[Array, Array]:
         ``d p_T / d q`` (m/rad): joint j moves every link from j on.
     """
     phi = link_angles(arm, q)
-    links = np.asarray(arm.links)
-    lx, ly = links * np.cos(phi), links * np.sin(phi)
-    p = np.stack([arm.base[0] + lx.sum(-1), arm.base[1] + ly.sum(-1)], axis=-1)
-    jx = -np.cumsum(ly[..., ::-1], -1)[..., ::-1]
-    jy = np.cumsum(lx[..., ::-1], -1)[..., ::-1]
-    return p, np.stack([jx, jy], axis=-2)
+    lx, ly = arm.lengths * np.cos(phi), arm.lengths * np.sin(phi)
+    # Joint j moves every link from j on: reverse cumulative sums; joint 0's sum is the tip.
+    cx = np.cumsum(lx[..., ::-1], axis=-1)[..., ::-1]
+    cy = np.cumsum(ly[..., ::-1], axis=-1)[..., ::-1]
+    if phi.ndim == 1:  # one posture: the common case in a control loop, without stacking
+        return np.array([arm.base[0] + cx[0], arm.base[1] + cy[0]]), np.array([-cy, cx])
+    p = np.stack([arm.base[0] + cx[..., 0], arm.base[1] + cy[..., 0]], axis=-1)
+    return p, np.stack([-cy, cx], axis=-2)
 
 
 def fingertip(arm: ArmGeometry, q: ArrayLike) -> Array:

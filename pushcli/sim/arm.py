@@ -7,8 +7,10 @@ integrates. The arm's tip is where the impedance of :mod:`pushcli.sim.world` pul
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
 from pushcli.config.types import ArmSpec
 from pushcli.model.arm import fingertip, tip_and_jacobian
@@ -35,14 +37,14 @@ class ArmSim:
         self.q = np.array(spec.home, dtype=float)
         self.qd = np.zeros_like(self.q)
         self._lower, self._upper = self.geometry.lower, self.geometry.upper
-        self._speed = np.asarray(spec.joint_speed_limits, dtype=float)
+        self._inv_speed = 1.0 / np.asarray(spec.joint_speed_limits, dtype=float)
         self.tip = fingertip(self.geometry, self.q)
         self.tip_velocity = np.zeros(2)
         self.saturated = False
         self._tip_x, self._tip_y = float(self.tip[0]), float(self.tip[1])
         self._vx = self._vy = 0.0
 
-    def command(self, v_T: ArrayLike, horizon: float) -> None:
+    def command(self, v_T: tuple[float, float] | NDArray[np.float64], horizon: float) -> None:
         """Set the joint velocities that best follow a fingertip velocity (table frame, m/s).
 
         Joints that would pass a limit within ``horizon`` seconds are held at the limit;
@@ -50,31 +52,38 @@ class ArmSim:
         :attr:`saturated` tells whether the achieved tip velocity differs from the command.
         The joint velocities hold until the next command, which must come within ``horizon``.
         """
-        v = np.asarray(v_T, dtype=float)
+        vx, vy = float(v_T[0]), float(v_T[1])
         self.tip, J = tip_and_jacobian(self.geometry, self.q)  # re-anchor the integrated tip
-        free = np.ones(len(self.q), dtype=bool)
-        qd = np.zeros_like(self.q)
-        for _ in range(len(self.q)):
-            Jf = J * free  # held joints contribute nothing
-            (a, b), (c, d) = (Jf @ Jf.T + DLS_DAMPING**2 * np.eye(2)).tolist()
+        free = None
+        while True:
+            Jf = J if free is None else J * free  # held joints contribute nothing
+            (a, b), (c, d) = (Jf @ Jf.T).tolist()
+            a, d = a + DLS_DAMPING**2, d + DLS_DAMPING**2
             det = a * d - b * c
-            qd = Jf.T @ np.array([(d * v[0] - b * v[1]) / det, (a * v[1] - c * v[0]) / det])
+            qd = Jf.T @ np.array([(d * vx - b * vy) / det, (a * vy - c * vx) / det])
             ahead = self.q + qd * horizon
-            blocked = free & (((ahead < self._lower) & (qd < 0)) | ((ahead > self._upper) & (qd > 0)))
+            blocked = ((ahead < self._lower) & (qd < 0)) | ((ahead > self._upper) & (qd > 0))
+            if free is not None:
+                blocked &= free
             if not blocked.any():
                 break
-            free &= ~blocked
+            free = ~blocked if free is None else free & ~blocked
+            if not free.any():
+                qd = np.zeros_like(self.q)
+                break
         # Approach a limit no faster than reaching it exactly at the horizon.
-        qd = np.clip(qd, (self._lower - self.q) / horizon, (self._upper - self.q) / horizon)
-        ratio = np.max(np.abs(qd) / self._speed)
+        qd = np.minimum(np.maximum(qd, (self._lower - self.q) / horizon), (self._upper - self.q) / horizon)
+        ratio = float(np.max(np.abs(qd) * self._inv_speed))
         if ratio > 1.0:
             qd /= ratio
         self.qd = qd
-        self.tip_velocity = J @ qd
-        fraction, floor = SATURATION_TOLERANCE
-        self.saturated = bool(np.hypot(*(self.tip_velocity - v)) > max(floor, fraction * np.hypot(*v)))
+        tip_v = J @ qd
+        self.tip_velocity = tip_v
         self._tip_x, self._tip_y = float(self.tip[0]), float(self.tip[1])
-        self._vx, self._vy = float(self.tip_velocity[0]), float(self.tip_velocity[1])
+        self._vx, self._vy = float(tip_v[0]), float(tip_v[1])
+        fraction, floor = SATURATION_TOLERANCE
+        miss = math.hypot(self._vx - vx, self._vy - vy)
+        self.saturated = miss > max(floor, fraction * math.hypot(vx, vy))
 
     def step(self, dt: float) -> tuple[float, float, float, float]:
         """Advance the joints (and the tip, to first order) by one step.

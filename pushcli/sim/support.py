@@ -70,7 +70,7 @@ def _clip(cell: list[tuple[float, float]], vertices: Array) -> list[tuple[float,
         ex, ey = b[0] - a[0], b[1] - a[1]
 
         def side(p: tuple[float, float], a: Array = a, ex: float = ex, ey: float = ey) -> float:
-            return ex * (p[1] - a[1]) - ey * (p[0] - a[0])
+            return float(ex * (p[1] - a[1]) - ey * (p[0] - a[0]))
 
         clipped: list[tuple[float, float]] = []
         for k, p in enumerate(out):

@@ -96,7 +96,6 @@ class World:
         self._force_limit = robot.finger.force_limit
 
         self._mass, self._inertia, self._cog = obj.mass, inertia, obj.com_offset
-        self.object.velocity_func = self._slide
         self._contact_point: pymunk.Vec2d | None = None
         self._freeze()
 
@@ -169,6 +168,7 @@ class World:
         body.velocity = (0.0, 0.0)
         body.angular_velocity = 0.0
         body.body_type = pymunk.Body.KINEMATIC
+        body.velocity_func = pymunk.Body.update_velocity  # nothing to do while at rest
         self.table.stuck = True
 
     def _strike(self, impulse: pymunk.Vec2d, point: pymunk.Vec2d, sudden: bool = False) -> None:
@@ -199,6 +199,7 @@ class World:
         body.body_type = pymunk.Body.DYNAMIC
         body.mass, body.moment, body.center_of_gravity = self._mass, self._inertia, self._cog
         body.position, body.angle = position, angle
+        body.velocity_func = self._slide
         self._set_twist(twist)
         self.table.stuck = False
 

@@ -1,0 +1,106 @@
+"""Topics of a pushcli log and the JSON schemas of their messages (DESIGN §5)."""
+
+from __future__ import annotations
+
+import json
+from functools import cache
+from importlib import resources
+from typing import Any
+
+#: Version of the log layout; readers refuse logs with a newer one.
+LOG_FORMAT = 1
+PROFILE = "pushcli"
+
+_T = {"type": "integer", "description": "simulated time since the trial start (ns); equals the log time"}
+_NUM = {"type": "number"}
+
+PUSHCLI_SCHEMAS: dict[str, dict[str, Any]] = {
+    "pushcli.Pose2D": {
+        "title": "pushcli.Pose2D",
+        "description": "A planar pose in the table frame",
+        "type": "object",
+        "properties": {
+            "t": _T,
+            "x": {"type": "number", "description": "m"},
+            "y": {"type": "number", "description": "m"},
+            "theta": {"type": "number", "description": "rad, counter-clockwise"},
+        },
+        "required": ["t", "x", "y", "theta"],
+    },
+    "pushcli.Fingertip": {
+        "title": "pushcli.Fingertip",
+        "description": "Fingertip centre and the force it applies to what it touches, table frame",
+        "type": "object",
+        "properties": {
+            "t": _T,
+            "x": {"type": "number", "description": "m"},
+            "y": {"type": "number", "description": "m"},
+            "fx": {"type": "number", "description": "N"},
+            "fy": {"type": "number", "description": "N"},
+        },
+        "required": ["t", "x", "y", "fx", "fy"],
+    },
+    "pushcli.JointState": {
+        "title": "pushcli.JointState",
+        "description": "Arm joint angles and velocities",
+        "type": "object",
+        "properties": {
+            "t": _T,
+            "q": {"type": "array", "items": _NUM, "description": "rad"},
+            "qd": {"type": "array", "items": _NUM, "description": "rad/s"},
+        },
+        "required": ["t", "q", "qd"],
+    },
+    "pushcli.FingerCommand": {
+        "title": "pushcli.FingerCommand",
+        "description": "Fingertip velocity command, table frame, and the controller's phase",
+        "type": "object",
+        "properties": {
+            "t": _T,
+            "vx": {"type": "number", "description": "m/s"},
+            "vy": {"type": "number", "description": "m/s"},
+            "v_for": {"type": "number", "description": "m/s, forward (pushing frame)"},
+            "v_lat": {"type": "number", "description": "m/s, lateral (pushing frame)"},
+            "phase": {"type": "string"},
+        },
+        "required": ["t", "vx", "vy"],
+    },
+    "pushcli.Summary": {
+        "title": "pushcli.Summary",
+        "description": "The run's summary: the object `--json` prints (DESIGN §6)",
+        "type": "object",
+        "properties": {"command": {"type": "string"}, "trial": {"type": "string"}, "seed": {"type": "integer"}},
+        "required": ["command", "trial", "seed"],
+    },
+}
+
+TOPICS: dict[str, str] = {
+    "/truth/object": "pushcli.Pose2D",
+    "/truth/finger": "pushcli.Pose2D",
+    "/sensors/fingertip": "pushcli.Fingertip",
+    "/sensors/camera": "pushcli.Pose2D",
+    "/arm/joints": "pushcli.JointState",
+    "/predict/object": "pushcli.Pose2D",
+    "/control/command": "pushcli.FingerCommand",
+    "/events": "foxglove.Log",
+    "/tf": "foxglove.FrameTransforms",
+    "/scene": "foxglove.SceneUpdate",
+    "/summary": "pushcli.Summary",
+}
+
+
+@cache
+def schema(name: str) -> dict[str, Any]:
+    """Return the JSON schema of a message type (``pushcli.*`` here, ``foxglove.*`` vendored)."""
+    if name in PUSHCLI_SCHEMAS:
+        return PUSHCLI_SCHEMAS[name]
+    if name.startswith("foxglove."):
+        text = (
+            resources.files("pushcli.log")
+            .joinpath("foxglove")
+            .joinpath(f"{name.removeprefix('foxglove.')}.json")
+            .read_text()
+        )
+        loaded: dict[str, Any] = json.loads(text)
+        return loaded
+    raise KeyError(f"no schema named {name}")

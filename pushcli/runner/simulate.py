@@ -1,0 +1,67 @@
+"""``pushcli simulate``: a trial's scripted finger path in the simulator, recorded."""
+
+from __future__ import annotations
+
+import datetime
+from pathlib import Path
+from typing import Any
+
+from pushcli.config.types import TrialSpec
+from pushcli.errors import InputError, PushcliError
+from pushcli.log import scene
+from pushcli.log.writer import LogWriter
+from pushcli.model.arm import fingertip
+from pushcli.robot.script import ScriptedPath
+from pushcli.runner.trial import TrialLoop, simulate_metrics
+from pushcli.streams import NS
+
+
+def default_log_path(trial: TrialSpec, folder: Path = Path("logs")) -> Path:
+    """``logs/<trial>-<timestamp>.mcap`` (DESIGN §3)."""
+    stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S-%f")
+    return folder / f"{trial.name}-{stamp}.mcap"
+
+
+def simulate(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
+    """Run the trial's ``finger_path`` with no robot-side stack and write the log.
+
+    Returns
+    -------
+    dict
+        The summary of DESIGN §6 (also written to ``/summary``).
+
+    Raises
+    ------
+    InputError
+        When the trial has no ``finger_path``.
+    SimulationError
+        When the simulation diverges; the log is finished first, with the error as an event.
+    """
+    if not trial.finger_path:
+        raise InputError(f"{trial.name}: simulate needs a finger_path (a list of {{to: [x, y], speed}})")
+    arm = trial.robot.arm.geometry
+    home = fingertip(arm, trial.robot.arm.home)
+    waypoints = [(w.to[0], w.to[1], w.speed) for w in trial.finger_path]
+    robot = ScriptedPath(waypoints, arm, 1.0 / trial.robot.sensors.fingertip.rate)
+    summary: dict[str, Any] = {"command": "simulate", "trial": trial.name, "seed": seed, "log": str(out)}
+    with LogWriter(out, "simulate", seed, trial.resolved_yaml) as log:
+        loop = TrialLoop(trial, robot, log, seed)
+        loop.event(0, f"finger path from the home fingertip ({home[0]:.3f}, {home[1]:.3f}) m")
+        try:
+            stats = loop.run()
+        except (PushcliError, KeyboardInterrupt) as exc:
+            t = loop.clock.ns(loop.stats.steps)
+            loop.event(t, f"run stopped: {exc or type(exc).__name__}", scene.ERROR)
+            summary.update(sim_time_s=t / NS, wall_time_s=loop.stats.wall_time, success=None, error=str(exc))
+            log.write("/summary", t, summary)
+            raise
+        t = loop.clock.ns(stats.steps)
+        summary.update(
+            sim_time_s=t / NS,
+            wall_time_s=stats.wall_time,
+            success=None,
+            metrics=simulate_metrics(stats),
+            stop_reason=stats.stop_reason,
+        )
+        log.write("/summary", t, summary)
+    return summary

@@ -1,0 +1,224 @@
+"""Run a trial: step the simulator, feed a robot stack its sensor streams, apply its commands, record.
+
+One loop serves every task: the robot stack (a scripted path for ``simulate``; explorer,
+predictor, controller for the other tasks) sees only the sensor messages, at their rates, and
+answers with fingertip velocities. The loop records truth, sensors, joints, events, the Foxglove
+scene and a summary, and stops the run with :class:`~pushcli.errors.SimulationError` when the
+simulation diverges (the log is still finished).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from pushcli.config.types import TrialSpec
+from pushcli.errors import SimulationError
+from pushcli.log import scene
+from pushcli.log.writer import LogWriter
+from pushcli.model.arm import link_points
+from pushcli.model.se2 import invert, transform_points
+from pushcli.model.shapes import Rectangle
+from pushcli.robot.base import RobotStack
+from pushcli.sim.sensors import Camera, FingertipSensor
+from pushcli.sim.world import World
+from pushcli.streams import NS, Clock, JointState, Schedule
+
+TRUTH_RATE = 120.0  # Hz, /truth/* (DESIGN §5)
+SCENE_RATE = 30.0  # Hz, /tf and /scene
+PENETRATION_EVERY = 12  # truth samples between checks of the finger's depth in the object (10 Hz)
+
+
+@dataclass
+class RunStats:
+    """What a run measured of the truth, for the summary metrics."""
+
+    steps: int = 0
+    start: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    end: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    max_force: float = 0.0
+    stop_reason: str = ""
+    wall_time: float = 0.0
+    camera_captured: int = 0
+    camera_dropped: int = 0
+    events: list[str] = field(default_factory=list)
+
+
+def sensor_generators(seed: int) -> tuple[np.random.Generator, np.random.Generator]:
+    """Independent generators for the fingertip sensor and the camera, from one seed."""
+    fingertip, camera = np.random.SeedSequence(seed).spawn(2)
+    return np.random.default_rng(fingertip), np.random.default_rng(camera)
+
+
+class TrialLoop:
+    """The simulated world of a trial, its sensors, a robot stack and a log, stepped together.
+
+    Parameters
+    ----------
+    trial : TrialSpec
+        The trial (truth for the world, settings for sensors and the run).
+    robot : RobotStack
+        The robot side; it sees sensor messages only.
+    log : LogWriter
+        Where everything is recorded.
+    seed : int
+        Seed of the sensor noise.
+    """
+
+    def __init__(self, trial: TrialSpec, robot: RobotStack, log: LogWriter, seed: int) -> None:
+        self.trial, self.robot, self.log = trial, robot, log
+        self.world = World(trial)
+        sim_rate = trial.sim.rate
+        self.clock = Clock(sim_rate)
+        tip_rng, camera_rng = sensor_generators(seed)
+        sensors = trial.robot.sensors
+        self.fingertip = FingertipSensor(sensors.fingertip, tip_rng)
+        self.camera = Camera(sensors.camera, camera_rng)
+        self._tip_due = Schedule(sensors.fingertip.rate, sim_rate)
+        self._camera_due = Schedule(sensors.camera.rate, sim_rate)
+        self._truth_due = Schedule(TRUTH_RATE, sim_rate)
+        self._scene_due = Schedule(SCENE_RATE, sim_rate)
+        self._period = 1.0 / sensors.fingertip.rate
+        self._pokes = sorted((self.clock.steps(p.time), p) for p in trial.perturbations)
+        self._touching = False
+        self._saturated = False
+        self._penetration_check = 0
+        self._next_sense = 0
+        shape = trial.object.shape
+        corners = [(float(x), float(y)) for x, y in shape.vertices]
+        box = shape.size if isinstance(shape, Rectangle) else None
+        self._scene = scene.SceneRenderer(corners, trial.object.height, box, trial.robot.finger.radius, trial.goal)
+        self.stats = RunStats(start=self.world.object_pose)
+
+    def event(self, t: int, message: str, level: int = scene.INFO) -> None:
+        """Record an event on ``/events``."""
+        self.stats.events.append(message)
+        self.log.write("/events", t, scene.event(t, message, level))
+
+    def run(self) -> RunStats:
+        """Step until the robot is done and the object rests, or the time limit; return the stats."""
+        limit = self.clock.steps(self.trial.time_limit)
+        started = time.perf_counter()
+        step = 0
+        self.event(0, f"start: {self.trial.task} trial {self.trial.name}")
+        try:
+            while True:
+                t = self.clock.ns(step)
+                if step >= self._next_sense:
+                    self._sense(step, t)
+                if self.robot.done and self.world.object_at_rest and not self.world.arm.tip_velocity.any():
+                    self.stats.stop_reason = "finished: the robot is done and the object rests"
+                    break
+                if step >= limit:
+                    self.stats.stop_reason = f"time limit {self.trial.time_limit:g} s"
+                    break
+                while self._pokes and self._pokes[0][0] == step:
+                    _, poke = self._pokes.pop(0)
+                    self.world.apply_impulse(poke.impulse, poke.point)
+                    self.event(
+                        t, f"perturbation: impulse {list(poke.impulse)} N s at {list(poke.point)} m (object frame)"
+                    )
+                self.world.step()
+                step += 1
+        finally:
+            self.stats.steps = step
+            self.stats.wall_time = time.perf_counter() - started
+            self.stats.end = self.world.object_pose
+            self.stats.camera_captured, self.stats.camera_dropped = self.camera.captured, self.camera.dropped
+        self.event(self.clock.ns(step), f"stop: {self.stats.stop_reason}")
+        return self.stats
+
+    def _sense(self, step: int, t: int) -> None:
+        world, log = self.world, self.log
+        if self._truth_due.due(step):
+            self._record_truth(t)
+        if self._tip_due.due(step):
+            tip = self.fingertip.measure(t, world.finger_position, world.contact.force)
+            q, qd = world.arm.q.tolist(), world.arm.qd.tolist()
+            joints = JointState(t, tuple(q), tuple(qd))
+            log.write("/sensors/fingertip", t, {"t": t, "x": tip.x, "y": tip.y, "fx": tip.fx, "fy": tip.fy})
+            log.write("/arm/joints", t, {"t": t, "q": q, "qd": qd})
+            self.robot.on_joints(joints)
+            self.robot.on_fingertip(tip)
+            command = self.robot.command(t)
+            world.arm.command((command.vx, command.vy), self._period)
+            if world.arm.saturated != self._saturated:
+                self._saturated = world.arm.saturated
+                state = (
+                    "cannot follow the commanded fingertip velocity (limits or reach)"
+                    if self._saturated
+                    else "follows again"
+                )
+                self.event(t, f"arm {state}", scene.WARNING if self._saturated else scene.INFO)
+        if self._camera_due.due(step):
+            self.camera.capture(t, world.object_pose)
+        for seen in self.camera.deliveries(t):
+            log.write("/sensors/camera", seen.t, {"t": seen.t, "x": seen.x, "y": seen.y, "theta": seen.theta})
+            self.robot.on_camera(seen)
+        if self._scene_due.due(step):
+            self._record_scene(t)
+        schedules = (self._truth_due, self._tip_due, self._camera_due, self._scene_due)
+        self._next_sense = min(s.next for s in schedules)
+        arrival = self.camera.next_delivery
+        if arrival is not None:
+            self._next_sense = min(self._next_sense, self.clock.step_at(arrival))
+
+    def _record_truth(self, t: int) -> None:
+        world = self.world
+        x, y, theta = world.object_pose
+        fx, fy = world.finger_position
+        self._check(t, (x, y, theta), (fx, fy))
+        self.log.write("/truth/object", t, {"t": t, "x": x, "y": y, "theta": theta})
+        self.log.write("/truth/finger", t, {"t": t, "x": fx, "y": fy, "theta": 0.0})
+        contact = world.contact
+        self.stats.max_force = max(self.stats.max_force, math.hypot(*contact.force))
+        if contact.touching != self._touching:
+            self._touching = contact.touching
+            self.event(t, "contact" if contact.touching else "contact lost")
+
+    def _check(self, t: int, pose: tuple[float, float, float], finger: tuple[float, float]) -> None:
+        """Stop a diverging run: non-finite state, object off the table, finger sunk into the object."""
+        when = f"at t = {t / NS:.3f} s"
+        if not all(math.isfinite(v) for v in (*pose, *finger)):
+            raise SimulationError(f"the simulation diverged {when}: non-finite state")
+        lo, hi = self.trial.table.min, self.trial.table.max
+        if not (lo[0] <= pose[0] <= hi[0] and lo[1] <= pose[1] <= hi[1]):
+            raise SimulationError(
+                f"the object left the table {when}: its centre is at ({pose[0]:.3f}, {pose[1]:.3f}) m"
+            )
+        if not self.world.contact.touching:
+            return  # the finger can only sink into the object through a contact
+        self._penetration_check += 1
+        if self._penetration_check % PENETRATION_EVERY:
+            return
+        finger_O = transform_points(invert(np.asarray(pose)), np.asarray(finger))
+        gap = float(self.trial.object.shape.closest_boundary_point(finger_O).distance)
+        radius = self.trial.robot.finger.radius
+        if gap < 0.5 * radius:
+            raise SimulationError(f"the finger sank {1000 * (radius - gap):.1f} mm into the object {when}")
+
+    def _record_scene(self, t: int) -> None:
+        world = self.world
+        pose = world.object_pose
+        finger = world.finger_position
+        arm = [(float(px), float(py)) for px, py in link_points(world.arm.geometry, world.arm.q)]
+        frames: dict[str, tuple[float, float, float]] = {"object": pose, "finger": (*finger, 0.0)}
+        if self.trial.goal is not None:
+            frames["goal"] = self.trial.goal
+        for i, (px, py) in enumerate(arm):
+            frames[f"arm_link_{i}"] = (px, py, 0.0)
+        self.log.write_json("/tf", t, scene.transforms(t, frames))
+        self.log.write_json("/scene", t, self._scene.render(t, pose, finger, world.contact.force, arm))
+
+
+def simulate_metrics(stats: RunStats) -> dict[str, Any]:
+    """The simulate metrics of DESIGN §6 from a run's stats."""
+    return {
+        "object_travel_m": math.hypot(stats.end[0] - stats.start[0], stats.end[1] - stats.start[1]),
+        "object_rotation_rad": stats.end[2] - stats.start[2],
+        "max_finger_force_n": stats.max_force,
+    }

@@ -1,0 +1,104 @@
+"""The messages that flow between the world (simulated or recorded) and the robot-side stack.
+
+They are what a real robot sees: fingertip position and force, camera poses, joint state; and
+what it sends: a fingertip velocity. Times are integer nanoseconds since the trial start
+(DESIGN §5). Plain frozen dataclasses, so the simulator, the robot stack, the log writer and
+readers share them without depending on each other.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+
+NS = 1_000_000_000
+
+
+@dataclass(frozen=True)
+class Pose2D:
+    """A planar pose in the table frame: ``x``, ``y`` (m), ``theta`` (rad), at time ``t`` (ns)."""
+
+    t: int
+    x: float
+    y: float
+    theta: float
+
+
+@dataclass(frozen=True)
+class Fingertip:
+    """A fingertip measurement: centre ``x``, ``y`` (m) and the force ``fx``, ``fy`` (N) it applies, table frame."""
+
+    t: int
+    x: float
+    y: float
+    fx: float
+    fy: float
+
+
+@dataclass(frozen=True)
+class JointState:
+    """Joint angles ``q`` (rad) and velocities ``qd`` (rad/s) of the arm."""
+
+    t: int
+    q: tuple[float, ...]
+    qd: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class FingerCommand:
+    """A fingertip velocity command in the table frame (m/s)."""
+
+    t: int
+    vx: float
+    vy: float
+
+
+class Clock:
+    """Step times in integer nanoseconds, computed from the step index (no drift).
+
+    Parameters
+    ----------
+    rate : float
+        Steps per second (Hz).
+    """
+
+    def __init__(self, rate: float) -> None:
+        self._rate = Fraction(rate).limit_denominator(1_000_000)
+        self._ns_num, self._ns_den = NS * self._rate.denominator, self._rate.numerator
+
+    def ns(self, step: int) -> int:
+        """Time of a step (ns), rounded down."""
+        return step * self._ns_num // self._ns_den
+
+    def step_at(self, t: int) -> int:
+        """The first step whose time is at or after ``t`` (ns)."""
+        return -(-t * self._ns_den // self._ns_num)
+
+    def steps(self, seconds: float) -> int:
+        """Number of whole steps in a duration (rounded to the nearest step)."""
+        return round(Fraction(seconds).limit_denominator(1_000_000_000) * self._rate)
+
+
+class Schedule:
+    """When a stream at ``rate`` samples, in steps of a clock at ``step_rate``: sample k at round(k step_rate / rate).
+
+    Parameters
+    ----------
+    rate : float
+        Samples per second (Hz).
+    step_rate : float
+        Steps per second (Hz) of the loop that asks.
+    """
+
+    def __init__(self, rate: float, step_rate: float) -> None:
+        self._ratio = Fraction(step_rate).limit_denominator(1_000_000) / Fraction(rate).limit_denominator(1_000_000)
+        self._k = 0
+        self.next = 0  # the step of the next sample
+
+    def due(self, step: int) -> bool:
+        """Whether a sample falls on this step (call with non-decreasing steps)."""
+        if step < self.next:
+            return False
+        self._k += 1
+        self.next = round(self._k * self._ratio)
+        return True
