@@ -88,6 +88,7 @@ class TrialLoop:
         self._saturated = False
         self._penetration_check = 0
         self._next_sense = 0
+        self.now = 0  # ns: the time of the step being handled
         shape = trial.object.shape
         corners = [(float(x), float(y)) for x, y in shape.vertices]
         box = shape.size if isinstance(shape, Rectangle) else None
@@ -107,7 +108,7 @@ class TrialLoop:
         self.event(0, f"start: {self.trial.task} trial {self.trial.name}")
         try:
             while True:
-                t = self.clock.ns(step)
+                t = self.now = self.clock.ns(step)
                 if step >= self._next_sense:
                     self._sense(step, t)
                 if self.robot.done and self.world.object_at_rest and not self.world.arm.tip_velocity.any():
