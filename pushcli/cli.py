@@ -314,13 +314,10 @@ def simulate(
         factor = summary["sim_time_s"] / max(summary["wall_time_s"], 1e-9)
         travel, turn = metrics["object_travel_m"] * 1000, math.degrees(metrics["object_rotation_rad"])
         _say(f"log      {summary['log']}")
-        _say(
-            f"ran      {summary['sim_time_s']:.2f} s simulated in {summary['wall_time_s']:.2f} s ({factor:.0f}x real time)"
-        )
+        sim, wall, force = summary["sim_time_s"], summary["wall_time_s"], metrics["max_finger_force_n"]
+        _say(f"ran      {sim:.2f} s simulated in {wall:.2f} s ({factor:.0f}x real time)")
         _say(f"stopped  {summary['stop_reason']}")
-        _say(
-            f"object   moved {travel:.1f} mm, turned {turn:.1f} deg; largest finger force {metrics['max_finger_force_n']:.3f} N"
-        )
+        _say(f"object   moved {travel:.1f} mm, turned {turn:.1f} deg; largest finger force {force:.3f} N")
         if json_out:
             print(json.dumps(summary, indent=2))
 

@@ -133,7 +133,7 @@ def test_foxglove_and_pushcli_messages_validate_against_their_schemas(idle: tupl
     _, path = idle
     found = schemas(path)
     logged = messages(path)
-    for topic, (name, encoding, schema) in found.items():
+    for topic, (_, encoding, schema) in found.items():
         assert encoding == "jsonschema"
         for _, _, body in logged.get(topic, [])[:50]:
             jsonschema.validate(body, schema)
