@@ -40,6 +40,33 @@ def _timed(fn) -> float:  # type: ignore[no-untyped-def]
     return time.perf_counter() - start
 
 
+def realtime() -> None:
+    """Real-time factor of the default scripted push: the run itself, and the whole process."""
+    import tempfile
+
+    from pushcli.config import load_trial
+    from pushcli.runner.simulate import simulate
+
+    trial_file = ROOT / "configs" / "trials" / "predict-icetea.yaml"
+    trial = load_trial(trial_file)
+    with tempfile.TemporaryDirectory() as folder:
+        runs = [simulate(trial, Path(folder) / f"run{i}.mcap", 0) for i in range(3)]
+        best = min(runs, key=lambda r: r["wall_time_s"])
+        start = time.perf_counter()
+        subprocess.run(
+            [PUSHCLI, "simulate", str(trial_file), "-o", str(Path(folder) / "cli.mcap")],
+            capture_output=True,
+            check=True,
+        )
+        process = time.perf_counter() - start
+    sim = best["sim_time_s"]
+    print(
+        f"simulate {trial.name} ({sim:.1f} s simulated, {trial.sim.rate:g} Hz, {trial.sim.support_grid[0]}x{trial.sim.support_grid[1]} support)"
+    )
+    print(f"  run (sim + sensors + log)    {sim / best['wall_time_s']:6.1f}x real time  (bar: >= 50x; best of 3)")
+    print(f"  whole process with start-up {sim / process:6.1f}x real time")
+
+
 def main() -> None:
     print("start-up (wall time, median / worst of 10 runs)")
     for label, argv in [
@@ -54,6 +81,8 @@ def main() -> None:
         median, worst = wall(argv, 10)
         flag = "  (bar: < 0.5 s)" if label == "pushcli --help" else ""
         print(f"  {label:28s} {median:6.3f} s / {worst:6.3f} s{flag}")
+
+    realtime()
 
     from pushcli.model.contact import finger_contact
     from pushcli.model.kinematics import object_twist
