@@ -24,12 +24,14 @@ $(DEV): pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install --quiet -e '.[dev]'
 	@touch $@ $(RUNTIME)
 
-demo: $(RUNTIME)  ## Set up, check the shipped configs and ask the model about the ice tea box
+demo: $(RUNTIME)  ## Set up, check the configs, ask the model about a push, simulate one
 	$(BIN)/pushcli validate configs
 	$(BIN)/pushcli model configs/objects/icetea.yaml --contact -0.045 0.01 --push 0.02 0.0 --force 1.3 0.0
+	$(BIN)/pushcli simulate configs/trials/predict-icetea.yaml -o logs/demo-simulate.mcap
 	@echo
-	@echo "demo done: shipped configs are valid; the table above is the model's answer for a push"
-	@echo "of the ice tea box 1 cm left of its centre line (see README, 'What will this push do?')."
+	@echo "demo done: the shipped configs are valid; the table is the model's answer for a push of the"
+	@echo "ice tea box 1 cm left of its centre line; the simulated push is in logs/demo-simulate.mcap"
+	@echo "(inspect it with: .venv/bin/pushcli info logs/demo-simulate.mcap)."
 
 test: $(DEV)  ## Set up with dev extras and run the test suite (slow tests excluded)
 	$(BIN)/python -m pytest
