@@ -18,7 +18,7 @@ import numpy as np
 
 from pushcli.config.types import TrialSpec
 from pushcli.errors import SimulationError
-from pushcli.log import scene
+from pushcli.log import encode, scene
 from pushcli.log.writer import LogWriter
 from pushcli.model.arm import link_points
 from pushcli.model.se2 import invert, transform_points
@@ -139,10 +139,11 @@ class TrialLoop:
             self._record_truth(t)
         if self._tip_due.due(step):
             tip = self.fingertip.measure(t, world.finger_position, world.contact.force)
+            world.arm.sync()
             q, qd = world.arm.q.tolist(), world.arm.qd.tolist()
             joints = JointState(t, tuple(q), tuple(qd))
-            log.write("/sensors/fingertip", t, {"t": t, "x": tip.x, "y": tip.y, "fx": tip.fx, "fy": tip.fy})
-            log.write("/arm/joints", t, {"t": t, "q": q, "qd": qd})
+            log.write_json("/sensors/fingertip", t, encode.fingertip(t, tip.x, tip.y, tip.fx, tip.fy))
+            log.write_json("/arm/joints", t, encode.joints(t, q, qd))
             self.robot.on_joints(joints)
             self.robot.on_fingertip(tip)
             command = self.robot.command(t)
@@ -158,7 +159,7 @@ class TrialLoop:
         if self._camera_due.due(step):
             self.camera.capture(t, world.object_pose)
         for seen in self.camera.deliveries(t):
-            log.write("/sensors/camera", seen.t, {"t": seen.t, "x": seen.x, "y": seen.y, "theta": seen.theta})
+            log.write_json("/sensors/camera", seen.t, encode.pose(seen.t, seen.x, seen.y, seen.theta))
             self.robot.on_camera(seen)
         if self._scene_due.due(step):
             self._record_scene(t)
@@ -173,8 +174,8 @@ class TrialLoop:
         x, y, theta = world.object_pose
         fx, fy = world.finger_position
         self._check(t, (x, y, theta), (fx, fy))
-        self.log.write("/truth/object", t, {"t": t, "x": x, "y": y, "theta": theta})
-        self.log.write("/truth/finger", t, {"t": t, "x": fx, "y": fy, "theta": 0.0})
+        self.log.write_json("/truth/object", t, encode.pose(t, x, y, theta))
+        self.log.write_json("/truth/finger", t, encode.pose(t, fx, fy, 0.0))
         contact = world.contact
         self.stats.max_force = max(self.stats.max_force, math.hypot(*contact.force))
         if contact.touching != self._touching:
@@ -206,6 +207,7 @@ class TrialLoop:
         world = self.world
         pose = world.object_pose
         finger = world.finger_position
+        world.arm.sync()
         arm = [(float(px), float(py)) for px, py in link_points(world.arm.geometry, world.arm.q)]
         frames: dict[str, tuple[float, float, float]] = {"object": pose, "finger": (*finger, 0.0)}
         if self.trial.goal is not None:

@@ -37,12 +37,14 @@ class ArmSim:
         self.q = np.array(spec.home, dtype=float)
         self.qd = np.zeros_like(self.q)
         self._lower, self._upper = self.geometry.lower, self.geometry.upper
-        self._inv_speed = 1.0 / np.asarray(spec.joint_speed_limits, dtype=float)
+        self._inv_speed = [1.0 / limit for limit in spec.joint_speed_limits]
+        self._lo, self._hi = self._lower.tolist(), self._upper.tolist()
         self.tip = fingertip(self.geometry, self.q)
         self.tip_velocity = np.zeros(2)
         self.saturated = False
         self._tip_x, self._tip_y = float(self.tip[0]), float(self.tip[1])
         self._vx = self._vy = 0.0
+        self._elapsed = 0.0  # s since the joints were last brought up to date
 
     def command(self, v_T: tuple[float, float] | NDArray[np.float64], horizon: float) -> None:
         """Set the joint velocities that best follow a fingertip velocity (table frame, m/s).
@@ -52,48 +54,65 @@ class ArmSim:
         :attr:`saturated` tells whether the achieved tip velocity differs from the command.
         The joint velocities hold until the next command, which must come within ``horizon``.
         """
+        self.sync()
         vx, vy = float(v_T[0]), float(v_T[1])
-        self.tip, J = tip_and_jacobian(self.geometry, self.q)  # re-anchor the integrated tip
-        free = None
-        while True:
-            Jf = J if free is None else J * free  # held joints contribute nothing
-            (a, b), (c, d) = (Jf @ Jf.T).tolist()
-            a, d = a + DLS_DAMPING**2, d + DLS_DAMPING**2
-            det = a * d - b * c
-            qd = Jf.T @ np.array([(d * vx - b * vy) / det, (a * vy - c * vx) / det])
-            ahead = self.q + qd * horizon
-            blocked = ((ahead < self._lower) & (qd < 0)) | ((ahead > self._upper) & (qd > 0))
-            if free is not None:
-                blocked &= free
-            if not blocked.any():
+        tip, J = tip_and_jacobian(self.geometry, self.q)  # re-anchor the integrated tip
+        jx, jy = J.tolist()
+        q = self.q.tolist()
+        n = len(q)
+        free = [True] * n
+        damping = DLS_DAMPING**2
+        qd = [0.0] * n
+        # Damped least squares, qd = J^T (J J^T + lambda^2 I)^-1 v, in plain floats (2 x n, n <= 4):
+        # numpy's per-call overhead would dominate at this size.
+        for _ in range(n):
+            a = damping + sum(jx[k] * jx[k] for k in range(n) if free[k])
+            b = sum(jx[k] * jy[k] for k in range(n) if free[k])
+            d = damping + sum(jy[k] * jy[k] for k in range(n) if free[k])
+            det = a * d - b * b
+            ux, uy = (d * vx - b * vy) / det, (a * vy - b * vx) / det
+            qd = [(jx[k] * ux + jy[k] * uy) if free[k] else 0.0 for k in range(n)]
+            blocked = [
+                free[k]
+                and (
+                    (q[k] + qd[k] * horizon < self._lo[k] and qd[k] < 0)
+                    or (q[k] + qd[k] * horizon > self._hi[k] and qd[k] > 0)
+                )
+                for k in range(n)
+            ]
+            if not any(blocked):
                 break
-            free = ~blocked if free is None else free & ~blocked
-            if not free.any():
-                qd = np.zeros_like(self.q)
-                break
-        # Approach a limit no faster than reaching it exactly at the horizon.
-        qd = np.minimum(np.maximum(qd, (self._lower - self.q) / horizon), (self._upper - self.q) / horizon)
-        ratio = float(np.max(np.abs(qd) * self._inv_speed))
+            free = [free[k] and not blocked[k] for k in range(n)]
+        # Approach a limit no faster than reaching it exactly at the horizon; then the speed limits.
+        qd = [min(max(qd[k], (self._lo[k] - q[k]) / horizon), (self._hi[k] - q[k]) / horizon) for k in range(n)]
+        ratio = max(abs(qd[k]) * self._inv_speed[k] for k in range(n))
         if ratio > 1.0:
-            qd /= ratio
-        self.qd = qd
-        tip_v = J @ qd
-        self.tip_velocity = tip_v
-        self._tip_x, self._tip_y = float(self.tip[0]), float(self.tip[1])
-        self._vx, self._vy = float(tip_v[0]), float(tip_v[1])
+            qd = [v / ratio for v in qd]
+        self.qd = np.array(qd)
+        self._vx = sum(jx[k] * qd[k] for k in range(n))
+        self._vy = sum(jy[k] * qd[k] for k in range(n))
+        self.tip = tip
+        self.tip_velocity = np.array([self._vx, self._vy])
+        self._tip_x, self._tip_y = float(tip[0]), float(tip[1])
         fraction, floor = SATURATION_TOLERANCE
         miss = math.hypot(self._vx - vx, self._vy - vy)
         self.saturated = miss > max(floor, fraction * math.hypot(vx, vy))
 
     def step(self, dt: float) -> tuple[float, float, float, float]:
-        """Advance the joints (and the tip, to first order) by one step.
+        """Advance the tip (to first order) by one step; the joints follow at the next command.
 
         Returns
         -------
         tuple of float
             The tip's position and velocity ``(x, y, vx, vy)`` in the table frame.
         """
-        self.q += self.qd * dt
+        self._elapsed += dt
         self._tip_x += self._vx * dt
         self._tip_y += self._vy * dt
         return self._tip_x, self._tip_y, self._vx, self._vy
+
+    def sync(self) -> None:
+        """Bring the joint angles up to date (they move at ``qd`` since the last command)."""
+        if self._elapsed:
+            self.q = self.q + self.qd * self._elapsed
+            self._elapsed = 0.0

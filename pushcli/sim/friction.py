@@ -106,14 +106,14 @@ class TableFriction:
             or reverse it or raise its kinetic energy.
         """
         fx, fy, moment = self.wrench(twist, kinetic=True).tolist()
-        u = twist.tolist()
-        m = self._mass
-        after = [u[0] + fx * dt / m[0], u[1] + fy * dt / m[1], u[2] + moment * dt / m[2]]
-        along = m[0] * (u[0] * after[0] + u[1] * after[1]) + m[2] * u[2] * after[2]
-        energy_before = m[0] * (u[0] * u[0] + u[1] * u[1]) + m[2] * u[2] * u[2]
-        energy_after = m[0] * (after[0] * after[0] + after[1] * after[1]) + m[2] * after[2] * after[2]
+        u0, u1, u2 = twist.tolist()
+        m, _, inertia = self._mass
+        a0, a1, a2 = u0 + fx * dt / m, u1 + fy * dt / m, u2 + moment * dt / inertia
+        along = m * (u0 * a0 + u1 * a1) + inertia * u2 * a2
+        energy_before = m * (u0 * u0 + u1 * u1) + inertia * u2 * u2
+        energy_after = m * (a0 * a0 + a1 * a1) + inertia * a2 * a2
         if along > 0.0 and energy_after < energy_before:
-            return np.array(after)
+            return np.array([a0, a1, a2])
         self.stuck = True
         return np.zeros(3)
 
