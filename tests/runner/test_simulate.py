@@ -187,3 +187,30 @@ def test_info_refuses_what_is_not_a_log(tmp_path: Path) -> None:
     ):
         result = runner.invoke(app, ["info", str(path)])
         assert result.exit_code == 2 and words in result.output
+
+
+@pytest.mark.parametrize(("sig", "code"), [("SIGINT", 130), ("SIGTERM", 143)])
+def test_a_killed_run_finishes_its_log(tmp_path: Path, sig: str, code: int) -> None:
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from pushcli.log.reader import read_info
+
+    log = tmp_path / "long.mcap"
+    cmd = [sys.executable, "-m", "pushcli", "simulate", str(PREDICT), "--set", "time_limit=600", "-o", str(log)]
+    cmd += ["--set", "finger_path=[{to: [0.449, -0.199], speed: 0.0002}]"]  # 500 s of creeping
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    part = tmp_path / "long.mcap.part"
+    deadline = time.monotonic() + 30
+    while not part.exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(1.0)  # let it run and write for a while
+    proc.send_signal(getattr(signal, sig))
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == code, err
+    assert "Traceback" not in err
+    assert log.exists() and not part.exists()
+    found = read_info(log)
+    assert found.finished and found.counts["/truth/object"] > 100
