@@ -91,7 +91,8 @@ class Schedule:
     """
 
     def __init__(self, rate: float, step_rate: float) -> None:
-        self._ratio = Fraction(step_rate).limit_denominator(1_000_000) / Fraction(rate).limit_denominator(1_000_000)
+        ratio = Fraction(step_rate).limit_denominator(1_000_000) / Fraction(rate).limit_denominator(1_000_000)
+        self._num, self._den = ratio.numerator, ratio.denominator
         self._k = 0
         self.next = 0  # the step of the next sample
 
@@ -100,5 +101,5 @@ class Schedule:
         if step < self.next:
             return False
         self._k += 1
-        self.next = round(self._k * self._ratio)
+        self.next = (2 * self._k * self._num + self._den) // (2 * self._den)  # round half up, in integers
         return True

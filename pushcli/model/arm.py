@@ -96,10 +96,10 @@ def link_points(arm: ArmGeometry, q: ArrayLike) -> Array:
         Point 0 is the base, point ``n`` the fingertip (m, table frame).
     """
     phi = link_angles(arm, q)
-    steps = np.asarray(arm.links) * np.stack([np.cos(phi), np.sin(phi)], axis=-1).swapaxes(-1, -2)
-    offsets = np.cumsum(steps.swapaxes(-1, -2), axis=-2)
-    base = np.broadcast_to(np.asarray(arm.base[:2], dtype=float), (*offsets.shape[:-2], 1, 2))
-    return np.concatenate([base, base + offsets], axis=-2)
+    zero = np.zeros((*phi.shape[:-1], 1))
+    x = arm.base[0] + np.concatenate([zero, np.cumsum(arm.lengths * np.cos(phi), axis=-1)], axis=-1)
+    y = arm.base[1] + np.concatenate([zero, np.cumsum(arm.lengths * np.sin(phi), axis=-1)], axis=-1)
+    return np.stack([x, y], axis=-1)
 
 
 def tip_and_jacobian(arm: ArmGeometry, q: ArrayLike) -> tuple[Array, Array]:

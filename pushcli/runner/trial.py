@@ -106,14 +106,15 @@ class TrialLoop:
         started = time.perf_counter()
         step = 0
         self.event(0, f"start: {self.trial.task} trial {self.trial.name}")
+        step_world = self.world.step
         try:
             while True:
                 t = self.now = self.clock.ns(step)
                 if step >= self._next_sense:
                     self._sense(step, t)
-                if self.robot.done and self.world.object_at_rest and not self.world.arm.tip_velocity.any():
-                    self.stats.stop_reason = "finished: the robot is done and the object rests"
-                    break
+                    if self.robot.done and self.world.object_at_rest and not self.world.arm.tip_velocity.any():
+                        self.stats.stop_reason = "finished: the robot is done and the object rests"
+                        break
                 if step >= limit:
                     self.stats.stop_reason = f"time limit {self.trial.time_limit:g} s"
                     break
@@ -123,8 +124,13 @@ class TrialLoop:
                     self.event(
                         t, f"perturbation: impulse {list(poke.impulse)} N s at {list(poke.point)} m (object frame)"
                     )
-                self.world.step()
+                # Nothing but physics happens until the next sample, poke or the time limit.
+                until = min(self._next_sense, limit, self._pokes[0][0] if self._pokes else limit)
+                step_world()
                 step += 1
+                while step < until:
+                    step_world()
+                    step += 1
         finally:
             self.stats.steps = step
             self.stats.wall_time = time.perf_counter() - started

@@ -6,7 +6,8 @@ Top-down and gravity-free in pymunk's sense: the table is not a body; its fricti
 1. the arm integrates its joints; the fingertip is pulled towards the arm's tip by the
    Cartesian impedance ``F = K (x_tip - x) + D (v_tip - v)``, limited to ``finger.force_limit``;
 2. pymunk integrates and resolves the finger-object contact, whose Coulomb coefficient is
-   switched between static and kinetic on the slip it detects (pymunk has one coefficient);
+   switched between static and kinetic on the slip detected at about 120 Hz (pymunk has one
+   coefficient);
 3. table friction acts on the object's velocity.
 """
 
@@ -31,6 +32,8 @@ Array = NDArray[np.float64]
 OBJECT, FINGER = 1, 2
 #: Relative tangential speed (m/s) above which the finger counts as slipping on the object.
 SLIP_SPEED = 1e-4
+#: How often (Hz) the finger's slip is checked to switch its static and kinetic coefficient.
+SLIP_CHECK_RATE = 120.0
 #: Contact solver settings for metre-sized bodies (pymunk's defaults suit pixels).
 COLLISION_SLOP = 1e-4  # m of allowed overlap
 SOLVER_ITERATIONS = 20
@@ -88,7 +91,8 @@ class World:
         self.finger.position = tuple(self.arm.tip)
         tip = pymunk.Circle(self.finger, robot.finger.radius)
         tip.collision_type = FINGER
-        tip.friction = 1.0
+        tip.friction = obj.finger.static  # the object's shape has 1.0: the pair's coefficient is this
+        self._tip = tip
         self.space.add(self.finger, tip)
         self._finger_radius = robot.finger.radius
         self._stiffness = robot.finger.stiffness
@@ -101,19 +105,28 @@ class World:
 
         self.contact = Contact()
         self._contact_seen = False
-        self.space.on_collision(OBJECT, FINGER, pre_solve=self._pre_solve, post_solve=self._post_solve)
+        self.space.on_collision(OBJECT, FINGER, post_solve=self._post_solve)
+        self._slip_every = max(1, round(trial.sim.rate / SLIP_CHECK_RATE))
+        self._slip_count = 0
 
     # --- contact callbacks (pymunk calls them inside space.step) --------------------------------
 
-    def _pre_solve(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
-        # Slip: the finger's velocity relative to the object's material at the contact point,
-        # one radius from the finger's centre against the normal (which points object -> finger).
+    def _check_slip(self, arbiter: pymunk.Arbiter) -> None:
+        """Set the finger's Coulomb coefficient from the slip the last step resolved.
+
+        Slip is the finger's velocity relative to the object's material at the contact point,
+        one radius from the finger's centre against the normal (which points object -> finger),
+        across the normal. Sticking contacts leave none; a sliding finger gets the kinetic
+        coefficient until it sticks again. Checked every few steps (about 120 Hz), not every
+        step: the Python callback per step would cost a tenth of the simulator's time.
+        """
         finger = self.finger
-        normal = arbiter.normal
+        # An arbiter from the finger's side lists the finger first and its normal points away.
+        normal = -arbiter.normal if arbiter.shapes[0] is self._tip else arbiter.normal
         point = finger.position - normal * self._finger_radius
         relative = finger.velocity - self.object.velocity_at_world_point(point)
         slipping = abs(relative.cross(normal)) > SLIP_SPEED
-        arbiter.friction = self._mu_slide if slipping else self._mu_stick
+        self._tip.friction = self._mu_slide if slipping else self._mu_stick
         self.contact.slipping = slipping
 
     def _post_solve(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
@@ -142,12 +155,17 @@ class World:
         self._contact_seen = False
         self._contact_point = None
         self.space.step(dt)
-        if not self._contact_seen and self.contact.touching:
+        if self._contact_seen:
+            self._slip_count += 1
+            if self._slip_count >= self._slip_every:
+                self._slip_count = 0
+                self.finger.each_arbiter(self._check_slip)
+        elif self.contact.touching:
             self.contact = Contact()
+            self._tip.friction = self._mu_stick
         if not self.table.stuck:
             return
-        body = self.object
-        if body.body_type == pymunk.Body.DYNAMIC:
+        if not self._frozen:
             # Friction stopped the object in this step; the contacts may have moved it again.
             twist = self._twist()
             if not twist.any() or self.table.hold(twist, dt):
@@ -170,6 +188,7 @@ class World:
         body.body_type = pymunk.Body.KINEMATIC
         body.velocity_func = pymunk.Body.update_velocity  # nothing to do while at rest
         self.table.stuck = True
+        self._frozen = True
 
     def _strike(self, impulse: pymunk.Vec2d, point: pymunk.Vec2d, sudden: bool = False) -> None:
         """An impulse (table frame) at a world point of the resting object: does it break away?
@@ -202,6 +221,7 @@ class World:
         body.velocity_func = self._slide
         self._set_twist(twist)
         self.table.stuck = False
+        self._frozen = False
 
     def _twist(self) -> Array:
         """The object's twist about its centre of mass, body frame."""
