@@ -80,11 +80,11 @@ class TableFriction:
         kinetic : bool
             Use the kinetic coefficient (else the static one).
         """
-        vx, vy = self._Ax @ twist, self._Ay @ twist
+        vx, vy = np.dot(self._Ax, twist), np.dot(self._Ay, twist)
         limit = self._limit_kinetic if kinetic else self._limit_static
         # A point at rest (speed 0) has v = 0, so the tiny floor only avoids 0 / 0.
         scale = limit / (np.hypot(vx, vy) + 1e-300)
-        return np.asarray(-(self._AxT @ (vx * scale) + self._AyT @ (vy * scale)))
+        return np.asarray(-(np.dot(self._AxT, vx * scale) + np.dot(self._AyT, vy * scale)))
 
     def slide(self, twist: Array, dt: float) -> Array:
         """Apply one step of kinetic friction to a sliding object's twist, before the contacts.

@@ -178,7 +178,11 @@ class World:
 
     def _slide(self, body: pymunk.Body, gravity: pymunk.Vec2d, damping: float, dt: float) -> None:
         """pymunk's velocity update of the sliding object: kinetic table friction, before contacts."""
-        self._set_twist(self.table.slide(self._twist(), dt))
+        angle = body.angle
+        v = body.velocity.rotated(-angle)
+        vx, vy, omega = self.table.slide(np.array((v.x, v.y, body.angular_velocity)), dt).tolist()
+        body.velocity = pymunk.Vec2d(vx, vy).rotated(angle)
+        body.angular_velocity = omega
 
     def _freeze(self) -> None:
         """Hold the object at rest: immovable for the contact solver while static friction holds."""
