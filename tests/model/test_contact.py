@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
+from reference_shapes import IRREGULAR_PENTAGON, MCUBE_HEX, PAPER_BOXES
 
 from pushcli.model.contact import (
     ContactState,
@@ -24,16 +25,9 @@ from pushcli.model.contact import (
     velocity_cone_edges,
 )
 from pushcli.model.limit_surface import mean_distance
-from pushcli.model.shapes import Polygon, Rectangle
+from pushcli.model.shapes import Rectangle
 
-SHAPES = [
-    Rectangle((0.09, 0.09)),  # ice tea, paper/NOTES.md §3
-    Rectangle((0.062, 0.093)),  # coffee, paper/NOTES.md §3
-    Rectangle((0.052, 0.192)),  # cereal, paper/NOTES.md §3
-    # MIT push dataset hexagon, circumradius 0.0605 m, corners at k x 60 degrees (paper/NOTES.md §5)
-    Polygon(tuple((0.0605 * np.cos(k * np.pi / 3.0), 0.0605 * np.sin(k * np.pi / 3.0)) for k in range(6))),
-    Polygon(((-0.03, -0.02), (0.05, -0.035), (0.07, 0.01), (0.02, 0.06), (-0.04, 0.03))),
-]
+SHAPES = [*PAPER_BOXES, MCUBE_HEX, IRREGULAR_PENTAGON]
 #: Finger-object coefficients up to 1 cover paper Table I (0.567 to 0.938).
 MU = st.floats(0.05, 1.0)
 #: Up to 3, where a velocity-cone edge can point out of the face near a corner (mu > ~1.2).

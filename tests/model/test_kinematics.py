@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from reference_shapes import IRREGULAR_PENTAGON, MCUBE_HEX, PAPER_BOXES, TRIANGLE
 
 from pushcli.errors import GeometryError
 from pushcli.model.kinematics import (
@@ -26,17 +27,8 @@ from pushcli.model.kinematics import (
     velocity_direction,
 )
 from pushcli.model.limit_surface import ellipsoid, ellipsoid_normal, mean_distance
-from pushcli.model.shapes import Polygon, Rectangle
 
-SHAPES = [
-    Rectangle((0.09, 0.09)),  # ice tea, paper/NOTES.md §3
-    Rectangle((0.062, 0.093)),  # coffee, paper/NOTES.md §3
-    Rectangle((0.052, 0.192)),  # cereal, paper/NOTES.md §3
-    # MIT push dataset hexagon, circumradius 0.0605 m, corners at k x 60 degrees (paper/NOTES.md §5)
-    Polygon(tuple((0.0605 * np.cos(k * np.pi / 3.0), 0.0605 * np.sin(k * np.pi / 3.0)) for k in range(6))),
-    Polygon(((-0.03, -0.02), (0.05, -0.035), (0.07, 0.01), (0.02, 0.06), (-0.04, 0.03))),
-    Polygon(((-0.04, -0.03), (0.06, -0.01), (-0.01, 0.05))),
-]
+SHAPES = [*PAPER_BOXES, MCUBE_HEX, IRREGULAR_PENTAGON, TRIANGLE]
 
 
 # --- the paper's matrices, as printed ----------------------------------------------------------
