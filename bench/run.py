@@ -60,10 +60,8 @@ def realtime() -> None:
         )
         process = time.perf_counter() - start
     sim = best["sim_time_s"]
-    print(
-        nx, ny = trial.sim.support_grid
-        print(f"simulate {trial.name} ({sim:.1f} s simulated, {trial.sim.rate:g} Hz, {nx}x{ny} support)")
-    )
+    nx, ny = trial.sim.support_grid
+    print(f"simulate {trial.name} ({sim:.1f} s simulated, {trial.sim.rate:g} Hz, {nx}x{ny} support)")
     print(f"  run (sim + sensors + log)    {sim / best['wall_time_s']:6.1f}x real time  (bar: >= 50x; best of 3)")
     print(f"  whole process with start-up {sim / process:6.1f}x real time")
 
