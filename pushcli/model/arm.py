@@ -81,6 +81,12 @@ def link_angles(arm: ArmGeometry, q: ArrayLike) -> Array:
     return np.asarray(arm.base[2] + np.cumsum(np.asarray(q, dtype=float), axis=-1))
 
 
+def _links(arm: ArmGeometry, q: ArrayLike) -> tuple[Array, Array]:
+    """Each link as a vector in the table frame: ``l_k (cos phi_k, sin phi_k)``, x and y parts (..., n)."""
+    phi = link_angles(arm, q)
+    return arm.lengths * np.cos(phi), arm.lengths * np.sin(phi)
+
+
 def link_points(arm: ArmGeometry, q: ArrayLike) -> Array:
     """Return the base, every joint and the fingertip in the table frame.
 
@@ -95,11 +101,19 @@ def link_points(arm: ArmGeometry, q: ArrayLike) -> Array:
     ndarray, shape (..., n + 1, 2)
         Point 0 is the base, point ``n`` the fingertip (m, table frame).
     """
-    phi = link_angles(arm, q)
-    zero = np.zeros((*phi.shape[:-1], 1))
-    x = arm.base[0] + np.concatenate([zero, np.cumsum(arm.lengths * np.cos(phi), axis=-1)], axis=-1)
-    y = arm.base[1] + np.concatenate([zero, np.cumsum(arm.lengths * np.sin(phi), axis=-1)], axis=-1)
+    lx, ly = _links(arm, q)
+    zero = np.zeros((*lx.shape[:-1], 1))
+    x = arm.base[0] + np.concatenate([zero, np.cumsum(lx, axis=-1)], axis=-1)
+    y = arm.base[1] + np.concatenate([zero, np.cumsum(ly, axis=-1)], axis=-1)
     return np.stack([x, y], axis=-1)
+
+
+def fingertip(arm: ArmGeometry, q: ArrayLike) -> Array:
+    """Return the fingertip position in the table frame (m), shape (..., 2): forward kinematics."""
+    lx, ly = _links(arm, q)
+    if lx.ndim == 1:
+        return np.array([arm.base[0] + lx.sum(), arm.base[1] + ly.sum()])
+    return np.stack([arm.base[0] + lx.sum(axis=-1), arm.base[1] + ly.sum(axis=-1)], axis=-1)
 
 
 def tip_and_jacobian(arm: ArmGeometry, q: ArrayLike) -> tuple[Array, Array]:
@@ -118,20 +132,14 @@ def tip_and_jacobian(arm: ArmGeometry, q: ArrayLike) -> tuple[Array, Array]:
     J : ndarray, shape (..., 2, n)
         ``d p_T / d q`` (m/rad): joint j moves every link from j on.
     """
-    phi = link_angles(arm, q)
-    lx, ly = arm.lengths * np.cos(phi), arm.lengths * np.sin(phi)
+    lx, ly = _links(arm, q)
     # Joint j moves every link from j on: reverse cumulative sums; joint 0's sum is the tip.
     cx = np.cumsum(lx[..., ::-1], axis=-1)[..., ::-1]
     cy = np.cumsum(ly[..., ::-1], axis=-1)[..., ::-1]
-    if phi.ndim == 1:  # one posture: the common case in a control loop, without stacking
+    if lx.ndim == 1:  # one posture: the common case in a control loop, without stacking
         return np.array([arm.base[0] + cx[0], arm.base[1] + cy[0]]), np.array([-cy, cx])
     p = np.stack([arm.base[0] + cx[..., 0], arm.base[1] + cy[..., 0]], axis=-1)
     return p, np.stack([-cy, cx], axis=-2)
-
-
-def fingertip(arm: ArmGeometry, q: ArrayLike) -> Array:
-    """Return the fingertip position in the table frame (m), shape (..., 2): forward kinematics."""
-    return tip_and_jacobian(arm, q)[0]
 
 
 def jacobian(arm: ArmGeometry, q: ArrayLike) -> Array:
