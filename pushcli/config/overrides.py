@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -32,8 +33,12 @@ class Override:
 
 
 def parse_key(text: str) -> Key:
-    """Split a dotted key path; all-digit parts become list indices (``shape.vertices.0.1``)."""
-    return tuple(int(part) if part.isdigit() else part for part in text.split("."))
+    """Split a dotted key path; all-digit parts become list indices.
+
+    ``shape.vertices.0.1`` and ``shape.vertices[0][1]`` are the same key.
+    """
+    dotted = re.sub(r"\[(\d+)\]", r".\1", text)
+    return tuple(int(part) if part.isdigit() else part for part in dotted.split("."))
 
 
 def make_override(key: str, value: Any, source: str, base_dir: Path) -> Override:

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from pushcli.config.types import TrialSpec
-from pushcli.errors import InputError, PushcliError
+from pushcli.errors import InputError
 from pushcli.log import scene
 from pushcli.log.writer import LogWriter
 from pushcli.model.arm import fingertip
@@ -49,7 +49,7 @@ def simulate(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
         loop.event(0, f"finger path from the home fingertip ({home[0]:.3f}, {home[1]:.3f}) m")
         try:
             stats = loop.run()
-        except (PushcliError, KeyboardInterrupt) as exc:
+        except BaseException as exc:  # any way the run ends early (error, Ctrl-C, SIGTERM): record it
             t = loop.clock.ns(loop.stats.steps)
             loop.event(t, f"run stopped: {exc or type(exc).__name__}", scene.ERROR)
             summary.update(sim_time_s=t / NS, wall_time_s=loop.stats.wall_time, success=None, error=str(exc))

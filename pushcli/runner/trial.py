@@ -20,7 +20,7 @@ from pushcli.config.types import TrialSpec
 from pushcli.errors import SimulationError
 from pushcli.log import encode, scene
 from pushcli.log.writer import LogWriter
-from pushcli.model.arm import link_points
+from pushcli.model.arm import link_angles, link_points
 from pushcli.model.se2 import invert, transform_points
 from pushcli.model.shapes import Rectangle
 from pushcli.robot.base import RobotStack
@@ -112,7 +112,8 @@ class TrialLoop:
                 t = self.now = self.clock.ns(step)
                 if step >= self._next_sense:
                     self._sense(step, t)
-                    if self.robot.done and self.world.object_at_rest and not self.world.arm.tip_velocity.any():
+                    at_rest = self.world.object_at_rest and not self.world.arm.tip_velocity.any()
+                    if self.robot.done and at_rest and not self._pokes:
                         self.stats.stop_reason = "finished: the robot is done and the object rests"
                         break
                 if step >= limit:
@@ -218,8 +219,9 @@ class TrialLoop:
         frames: dict[str, tuple[float, float, float]] = {"object": pose, "finger": (*finger, 0.0)}
         if self.trial.goal is not None:
             frames["goal"] = self.trial.goal
-        for i, (px, py) in enumerate(arm):
-            frames[f"arm_link_{i}"] = (px, py, 0.0)
+        angles = link_angles(world.arm.geometry, world.arm.q).tolist()
+        for i, (px, py) in enumerate(arm[:-1]):
+            frames[f"arm_link_{i}"] = (px, py, angles[i])  # link i starts at joint i
         self.log.write_json("/tf", t, scene.transforms(t, frames))
         self.log.write_json("/scene", t, self._scene.render(t, pose, finger, world.contact.force, arm))
 

@@ -7,10 +7,11 @@ paper's ellipsoid (paper/NOTES.md §4): the model is judged against this.
 
 Static and kinetic friction are applied at two moments of a step:
 
-* A sliding object gets the kinetic friction impulse *before* the engine resolves the contacts
-  (:meth:`TableFriction.slide`), so the finger's contact sees the slowed object and its stick
-  or slip stays consistent with it. When the impulse would stop or reverse the motion, or
-  raise the kinetic energy, the object comes to rest and is ``stuck``.
+* A sliding object gets the whole kinetic friction impulse *before* the engine resolves the
+  contacts (:meth:`TableFriction.kinetic_step`), so the finger's contact sees the slowed object
+  and its stick or slip stays consistent with it. After the contacts
+  (:meth:`TableFriction.moves_on`), an object whose motion reversed, or whose energy rose with
+  nothing pushing it, comes to rest and is ``stuck``.
 * A resting object (``stuck``) is checked *after* the contacts have acted
   (:meth:`TableFriction.hold`): if the static friction impulse would stop or reverse the motion
   they gave it, the applied wrench is inside the static limit and the object stays exactly at
@@ -86,11 +87,13 @@ class TableFriction:
         scale = limit / (np.hypot(vx, vy) + 1e-300)
         return np.asarray(-(np.dot(self._AxT, vx * scale) + np.dot(self._AyT, vy * scale)))
 
-    def slide(self, twist: Array, dt: float) -> Array:
-        """Apply one step of kinetic friction to a sliding object's twist, before the contacts.
+    def kinetic_step(self, twist: Array, dt: float) -> Array:
+        """Return a sliding object's twist after one step of kinetic friction, before the contacts.
 
-        Applied before the contact solver, the finger's contact sees the slowed object and
-        keeps its own stick or slip consistent with it.
+        The whole impulse ``mu_k N dt`` of every point is applied, even where it would reverse the
+        motion by itself: within the step the contacts may push back (a finger pushing slower
+        than ``mu_k g dt`` per step still slides the object at the kinetic force). Whether the
+        object moves on is decided after the contacts, by :meth:`moves_on`.
 
         Parameters
         ----------
@@ -98,26 +101,33 @@ class TableFriction:
             Twist at the start of the step, body frame, about the centre of mass.
         dt : float
             Step length (s).
-
-        Returns
-        -------
-        ndarray, shape (3,)
-            The slowed twist, or exactly zero (and :attr:`stuck` set) when friction would stop
-            or reverse it or raise its kinetic energy.
         """
         fx, fy, moment = self.wrench(twist, kinetic=True).tolist()
         u0, u1, u2 = twist.tolist()
         m, _, inertia = self._mass
-        a0, a1, a2 = u0 + fx * dt / m, u1 + fy * dt / m, u2 + moment * dt / inertia
-        along = m * (u0 * a0 + u1 * a1) + inertia * u2 * a2
-        energy_before = m * (u0 * u0 + u1 * u1) + inertia * u2 * u2
-        energy_after = m * (a0 * a0 + a1 * a1) + inertia * a2 * a2
-        if along > 0.0 and energy_after < energy_before:
-            return np.array([a0, a1, a2])
-        self.stuck = True
-        return np.zeros(3)
+        return np.array([u0 + fx * dt / m, u1 + fy * dt / m, u2 + moment * dt / inertia])
 
-    def hold(self, twist: Array, dt: float) -> bool:
+    def moves_on(self, before: Array, after: Array, pushed: bool) -> bool:
+        """Whether a sliding object is still sliding after a step; if not, it is :attr:`stuck`.
+
+        It stops when its motion reversed against the direction it slid in (friction alone
+        cannot reverse it) or, unless something pushed it in the step, when its kinetic energy
+        did not fall (friction alone cannot raise it).
+        """
+        m, _, inertia = self._mass
+        u, a = before.tolist(), after.tolist()
+        along = m * (u[0] * a[0] + u[1] * a[1]) + inertia * u[2] * a[2]
+        energy_before = m * (u[0] * u[0] + u[1] * u[1]) + inertia * u[2] * u[2]
+        energy_after = m * (a[0] * a[0] + a[1] * a[1]) + inertia * a[2] * a[2]
+        self.stuck = not (along > 0.0 and (pushed or energy_after < energy_before))
+        return not self.stuck
+
+    def slide(self, twist: Array, dt: float) -> Array:
+        """One step of kinetic friction with nothing else acting: the slowed twist, or zero if it stops."""
+        after = self.kinetic_step(twist, dt)
+        return after if self.moves_on(twist, after, pushed=False) else np.zeros(3)
+
+    def hold(self, twist: Array, dt: float, kinetic: bool = False) -> bool:
         """Whether static friction keeps a resting object at rest against a step's contact impulses.
 
         Parameters
@@ -127,14 +137,23 @@ class TableFriction:
             centre of mass.
         dt : float
             Step length (s).
+        kinetic : bool
+            Test against kinetic friction: for an object that was sliding until this step.
 
         Returns
         -------
         bool
-            True if the static friction impulse would stop (or reverse) that motion: the object
-            stays at rest. False if it breaks away (:attr:`stuck` is cleared).
+            True if the friction impulse would stop (or reverse) that motion: the object stays
+            at rest. False if it breaks away or keeps sliding (:attr:`stuck` is cleared).
+
+        Notes
+        -----
+        The test is made along the direction the contacts alone would move the object
+        (``M^-1 W``), which is exact for pure forces and pure moments about the centre; for a
+        wrench mixing both it can hold an object a few per cent beyond the static limit surface
+        (measured up to 7 % on a 6:1 box), delaying an off-centre break-away slightly.
         """
-        fx, fy, moment = self.wrench(twist, kinetic=False).tolist()
+        fx, fy, moment = self.wrench(twist, kinetic=kinetic).tolist()
         u = twist.tolist()
         m = self._mass
         after = [u[0] + fx * dt / m[0], u[1] + fy * dt / m[1], u[2] + moment * dt / m[2]]

@@ -46,6 +46,13 @@ def _tilt(points: Array, base: Array, target: Array) -> Array:
     The exponential family stays positive for any target inside the convex hull of the points;
     ``g`` minimises the convex function ``log sum base exp(g . (r - target))`` (Newton's method).
     """
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    if np.any(target <= lo) or np.any(target >= hi):
+        raise GeometryError(
+            f"the centre of pressure {target.tolist()} m is beyond the support points "
+            f"(x {lo[0]:.4f}..{hi[0]:.4f}, y {lo[1]:.4f}..{hi[1]:.4f} m); "
+            "use a finer sim.support_grid or a smaller com_offset"
+        )
     rel = points - target
     g = np.zeros(2)
     for _ in range(50):
@@ -55,7 +62,10 @@ def _tilt(points: Array, base: Array, target: Array) -> Array:
         if np.hypot(*mean) < 1e-13:
             break
         cov = (rel * w[:, None]).T @ rel - np.outer(mean, mean)
-        g -= np.linalg.solve(cov, mean)
+        try:
+            g -= np.linalg.solve(cov, mean)
+        except np.linalg.LinAlgError:
+            break
     else:
         raise GeometryError(f"cannot place the centre of pressure at {target.tolist()} m on this support")
     return np.asarray(w)

@@ -21,7 +21,6 @@ import pymunk
 from numpy.typing import NDArray
 
 from pushcli.config.types import TrialSpec
-from pushcli.model.se2 import rotate
 from pushcli.model.shapes import Shape
 from pushcli.sim.arm import ArmSim
 from pushcli.sim.friction import TableFriction
@@ -72,12 +71,12 @@ class World:
 
         inertia = moment_of_inertia(obj.shape, obj.mass)
         self.object = pymunk.Body(obj.mass, inertia)
-        # pymunk's body position is its centre of gravity; frame O (the footprint centroid)
-        # is the body's local origin, the centre of gravity sits at com_offset in it.
+        # Frame O (the footprint centroid) is the body's local origin and pymunk's body position;
+        # the centre of gravity sits at com_offset in it. The body turns about its centre of
+        # gravity, so the angle is set before the position.
         self.object.center_of_gravity = obj.com_offset
         self.object.angle = trial.start[2]
-        cog = rotate(trial.start[2], obj.com_offset)
-        self.object.position = (trial.start[0] + float(cog[0]), trial.start[1] + float(cog[1]))
+        self.object.position = (trial.start[0], trial.start[1])
         box = pymunk.Poly(self.object, [tuple(v) for v in obj.shape.vertices])
         box.collision_type = OBJECT
         box.friction = 1.0
@@ -101,6 +100,7 @@ class World:
 
         self._mass, self._inertia, self._cog = obj.mass, inertia, obj.com_offset
         self._contact_point: pymunk.Vec2d | None = None
+        self._before = np.zeros(3)  # the sliding object's twist at the start of the step
         self._freeze()
 
         self.contact = Contact()
@@ -163,12 +163,8 @@ class World:
         elif self.contact.touching:
             self.contact = Contact()
             self._tip.friction = self._mu_stick
-        if not self.table.stuck:
-            return
         if not self._frozen:
-            # Friction stopped the object in this step; the contacts may have moved it again.
-            twist = self._twist()
-            if not twist.any() or self.table.hold(twist, dt):
+            if not self.table.moves_on(self._before, self._twist(), pushed=self._contact_seen):
                 self._freeze()
         elif self._contact_point is not None:
             impulse = pymunk.Vec2d(*self.contact.force) * dt
@@ -180,7 +176,8 @@ class World:
         """pymunk's velocity update of the sliding object: kinetic table friction, before contacts."""
         angle = body.angle
         v = body.velocity.rotated(-angle)
-        vx, vy, omega = self.table.slide(np.array((v.x, v.y, body.angular_velocity)), dt).tolist()
+        self._before = np.array((v.x, v.y, body.angular_velocity))
+        vx, vy, omega = self.table.kinetic_step(self._before, dt).tolist()
         body.velocity = pymunk.Vec2d(vx, vy).rotated(angle)
         body.angular_velocity = omega
 
@@ -203,7 +200,7 @@ class World:
         short coast from overshooting by ``v dt / 2``.
         """
         body = self.object
-        cog = body.position
+        cog = body.local_to_world(body.center_of_gravity)
         moment = (point - cog).cross(impulse)
         v = impulse.rotated(-body.angle) / self._mass
         twist = np.array([v.x, v.y, moment / self._inertia])

@@ -77,6 +77,7 @@ def test_noise_is_what_the_config_says(idle: tuple[dict, Path]) -> None:  # type
     obj = truth_at(logged)
     seen = [(b, obj[b["t"]]) for _, _, b in logged["/sensors/camera"]]
     assert len(seen) >= 800
+    assert np.std([b["x"] - o["x"] for b, o in seen]) == pytest.approx(0.003, rel=0.1)
     assert np.std([b["y"] - o["y"] for b, o in seen]) == pytest.approx(0.003, rel=0.1)
     assert np.std([b["theta"] - o["theta"] for b, o in seen]) == pytest.approx(0.02, rel=0.1)
 
@@ -85,7 +86,7 @@ def test_dropout_fraction(idle: tuple[dict, Path]) -> None:  # type: ignore[type
     summary, path = idle
     captured = round(summary["sim_time_s"] * 120) + 1
     delivered = len(messages(path)["/sensors/camera"])
-    late = 6  # frames captured in the last 0.05 s (latency) have not arrived when the run stops
+    late = round(0.05 * 120)  # frames captured in the last latency (0.05 s) have not arrived at the end
     assert (captured - delivered - late) / captured == pytest.approx(0.2, abs=0.03)
 
 
@@ -117,7 +118,11 @@ def test_same_seed_same_log_other_seed_other_noise(tmp_path: Path) -> None:
     _, b = run(tmp_path, sets, seed=1, name="b.mcap")
     _, c = run(tmp_path, sets, seed=2, name="c.mcap")
     la, lb, lc = messages(a), messages(b), messages(c)
-    assert {k: v for k, v in la.items() if k != "/summary"} == {k: v for k, v in lb.items() if k != "/summary"}
+    # Everything but the summary's wall-clock time and the log's own file name is identical.
+    for summary in (la["/summary"][0][2], lb["/summary"][0][2]):
+        summary.pop("wall_time_s")
+        summary.pop("log")
+    assert la == lb
     assert la["/truth/object"] == lc["/truth/object"]  # a scripted run: noise does not touch the truth
     assert la["/sensors/fingertip"] != lc["/sensors/fingertip"]
     assert la["/sensors/camera"] != lc["/sensors/camera"]
@@ -214,3 +219,29 @@ def test_a_killed_run_finishes_its_log(tmp_path: Path, sig: str, code: int) -> N
     assert log.exists() and not part.exists()
     found = read_info(log)
     assert found.finished and found.counts["/truth/object"] > 100
+    assert found.counts["/summary"] == 1  # the summary records how the run ended
+
+
+def test_camera_bias_shifts_every_pose(tmp_path: Path) -> None:
+    bias = "robot.sensors.camera={rate: 15, position_noise: 0.0, angle_noise: 0.0, bias: [0.01, -0.02, 0.05]}"
+    _, path = run(tmp_path, ["time_limit=1.0", bias])
+    logged = messages(path)
+    obj = truth_at(logged)
+    for _, _, seen in logged["/sensors/camera"]:
+        truth = obj[seen["t"]]
+        assert (seen["x"] - truth["x"], seen["y"] - truth["y"], seen["theta"] - truth["theta"]) == pytest.approx(
+            (0.01, -0.02, 0.05), abs=1e-12
+        )
+
+
+def test_a_poke_after_the_path_still_happens(tmp_path: Path) -> None:
+    summary, path = run(tmp_path, ["perturbations=[{time: 20.0, impulse: [0.0, 0.05]}]"])
+    assert summary["sim_time_s"] > 20.0
+    assert any("perturbation" in body["message"] for _, _, body in messages(path)["/events"])
+
+
+def test_an_unreachable_centre_of_pressure_is_bad_input(tmp_path: Path) -> None:
+    coffee = CONFIGS / "objects" / "coffee.yaml"
+    args = ["simulate", str(PREDICT), "--set", f"object={coffee}", "--set", "object.com_offset=[0.03, 0.0]"]
+    result = runner.invoke(app, [*args, "-o", str(tmp_path / "x.mcap")])
+    assert result.exit_code == 2 and "beyond the support points" in result.output

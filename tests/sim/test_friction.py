@@ -26,8 +26,10 @@ def test_ramped_push_breaks_away_at_mu_s_and_slides_at_mu_k() -> None:
     assert len(moving) > 0, "the box never broke away"
     breakaway = force[moving[0] - 1 : moving[0] + 1].max()
     assert breakaway == pytest.approx(MU_S * MASS * GRAVITY, rel=0.02)
-    # After break-away the finger keeps pushing at 2 cm/s: steady sliding.
-    sliding = drive(world, np.array([0.02, 0.0]), 3.0)[120:]  # skip the first second
+    # The finger keeps pushing slowly, at 5 mm/s: the box must keep sliding, not stick and slip,
+    # at the kinetic force. (At 2 mm/s, below mu_k g dt = 4.4 mm/s per step, it also slides but
+    # the force reads 2.5 % low: a time-step effect of the 600 Hz simulator.)
+    sliding = drive(world, np.array([0.005, 0.0]), 4.0)[120:]  # skip the first second
     assert (sliding[:, 10] == 0).mean() > 0.95, "the box should slide, not stick"
     assert np.hypot(sliding[:, 6], sliding[:, 7]).mean() == pytest.approx(MU_K * MASS * GRAVITY, rel=0.02)
 
@@ -46,13 +48,37 @@ def test_finger_outside_the_cone_slides_with_the_force_on_the_kinetic_edge() -> 
     assert np.median(angle) == pytest.approx(math.atan(finger_mu), rel=0.05)
 
 
-def test_untouched_object_does_not_drift() -> None:
+@pytest.mark.parametrize("coast_first", [False, True])
+def test_untouched_object_does_not_drift(coast_first: bool) -> None:
     world = World(ICETEA)
+    if coast_first:  # come to rest by friction, then nothing may creep
+        world.apply_impulse((MASS * 0.1, MASS * 0.03), (0.01, 0.02))
+        for _ in range(int(2.0 / world.dt)):
+            world.step()
+        assert world.table.stuck
     start = world.object_pose
     for _ in range(int(10.0 / world.dt)):
         world.step()
     assert np.hypot(world.object_pose[0] - start[0], world.object_pose[1] - start[1]) < 1e-6
     assert abs(world.object_pose[2] - start[2]) < 1e-6
+
+
+def test_offset_centre_of_mass() -> None:
+    """Frame O stays at the footprint centroid; impulses act about the centre of mass."""
+    offset = (0.02, 0.01)
+    spec = trial("start=[0.6, 0.05, 0.5]", f"object.com_offset=[{offset[0]}, {offset[1]}]")
+    world = World(spec)
+    assert world.object_pose == pytest.approx((0.6, 0.05, 0.5), abs=1e-12)
+    # An impulse aimed through the centre of mass translates the box without turning it ...
+    com_O = np.array(offset)
+    world.apply_impulse((MASS * 0.2, 0.0), tuple(com_O))
+    assert abs(world.object.angular_velocity) < 1e-9
+    # ... and it coasts the friction distance of its speed.
+    start = world.object_pose
+    for _ in range(int(3.0 / world.dt)):
+        world.step()
+    assert world.object_pose[0] - start[0] == pytest.approx(0.2**2 / (2 * MU_K * GRAVITY), rel=0.03)
+    assert world.object_pose[2] == pytest.approx(0.5, abs=1e-9)
 
 
 @pytest.mark.parametrize("speed", [0.02, 0.05, 0.2, 0.5])

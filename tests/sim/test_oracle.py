@@ -105,3 +105,33 @@ def test_simulator_matches_the_quasi_static_oracle(obj: str, offset: float, thet
     assert np.hypot(*(sim[:2] - oracle[:2])) <= 0.002 + 0.03 * travel
     assert abs(sim[2] - oracle[2]) <= max(np.radians(1.0), 0.05 * rotation)
     assert travel > 0.03  # the push really moved the object
+
+
+PENTAGON = [
+    [round(float(0.05 * np.cos(a)), 6), round(float(0.05 * np.sin(a)), 6)] for a in np.radians([180, 252, 324, 36, 108])
+]
+
+
+@pytest.mark.parametrize(
+    ("shape", "offset", "theta"),
+    [
+        (f"{{type: polygon, vertices: {PENTAGON}}}", 0.01, np.radians(36)),  # a face towards -x
+        ("{type: rectangle, size: [0.03, 0.15]}", 0.003, 0.0),  # 5:1, pushed on a long side
+        ("{type: rectangle, size: [0.15, 0.03]}", 0.005, 0.0),  # 5:1, pushed on a short side
+    ],
+)
+def test_oracle_on_other_shapes_masses_and_friction(shape: str, offset: float, theta: float) -> None:
+    friction = "{table: {static: 0.5, kinetic: 0.45}, finger: {static: 0.8, kinetic: 0.7}}"
+    spec = trial(
+        f"object.shape={shape}", f"start=[0.6, 0.0, {theta}]", "object.mass=0.7", f"object.friction={friction}"
+    )
+    world = World(spec)
+    approach(world, behind(spec, offset))
+    samples = drive(world, np.array([0.02, 0.0]), 2.5)
+    assert not samples[samples[:, 8] > 0, 9].any(), "the oracle assumes a sticking finger"
+    start, oracle = integrate_oracle(spec.object.shape, samples)
+    sim = samples[-1, 1:4]
+    travel = float(np.hypot(*(sim[:2] - start[:2])))
+    assert travel > 0.03
+    assert np.hypot(*(sim[:2] - oracle[:2])) <= 0.002 + 0.03 * travel
+    assert abs(sim[2] - oracle[2]) <= max(np.radians(1.0), 0.05 * abs(float(sim[2] - start[2])))
