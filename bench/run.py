@@ -50,8 +50,14 @@ def realtime() -> None:
     trial_file = ROOT / "configs" / "trials" / "predict-icetea.yaml"
     trial = load_trial(trial_file)
     with tempfile.TemporaryDirectory() as folder:
-        runs = [simulate(trial, Path(folder) / f"run{i}.mcap", 0) for i in range(3)]
-        best = min(runs, key=lambda r: r["wall_time_s"])
+        # Timed around the whole call: the log is finished (index written, file renamed) too.
+        runs = []
+        for i in range(5):
+            start = time.perf_counter()
+            summary = simulate(trial, Path(folder) / f"run{i}.mcap", 0)
+            runs.append((time.perf_counter() - start, summary))
+        elapsed, best = min(runs, key=lambda r: r[0])
+        median = statistics.median(r[0] for r in runs)
         start = time.perf_counter()
         subprocess.run(
             [PUSHCLI, "simulate", str(trial_file), "-o", str(Path(folder) / "cli.mcap")],
@@ -62,7 +68,7 @@ def realtime() -> None:
     sim = best["sim_time_s"]
     nx, ny = trial.sim.support_grid
     print(f"simulate {trial.name} ({sim:.1f} s simulated, {trial.sim.rate:g} Hz, {nx}x{ny} support)")
-    print(f"  run (sim + sensors + log)    {sim / best['wall_time_s']:6.1f}x real time  (bar: >= 50x; best of 3)")
+    print(f"  run (sim + sensors + log)    {sim / elapsed:6.1f}x real time best, {sim / median:.1f}x median of 5  (bar: >= 50x)")
     print(f"  whole process with start-up {sim / process:6.1f}x real time")
 
 

@@ -3,11 +3,21 @@
 The file is written as ``NAME.mcap.part``, flushed (chunk finished, stream flushed) every
 second of simulated time so that a crash loses at most that much, and finished and renamed to
 ``NAME.mcap`` when the run ends, however it ends.
+
+Encoding MCAP records in Python costs about as much as the physics of a step, so by default a
+second process writes the file while the run goes on (the machine has a core for it): the run
+hands it batches of encoded messages. Where a process may not have children (a daemonic pool
+worker) the file is written in the run's own process. Either way the file is the same. If the
+run's process dies without a word, the writer process still finishes the ``.part`` file.
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
+import multiprocessing
+import signal
+from multiprocessing.connection import Connection
 from pathlib import Path
 from types import TracebackType
 from typing import Any
@@ -16,6 +26,7 @@ from mcap.writer import CompressionType, Writer
 
 from pushcli import __version__
 from pushcli.errors import LogWriteError
+from pushcli.log import encode, scene
 from pushcli.log.schemas import LOG_FORMAT, PROFILE, TOPICS, schema
 from pushcli.streams import NS
 
@@ -23,6 +34,93 @@ from pushcli.streams import NS
 def part_path(path: Path) -> Path:
     """Where a log is written until it is finished: ``NAME.mcap.part``."""
     return path.with_name(path.name + ".part")
+
+
+class _McapFile:
+    """The MCAP file itself: header, metadata, attachment, channels, then messages."""
+
+    def __init__(self, part: Path, meta: dict[str, str]) -> None:
+        self._file = open(part, "wb")  # noqa: SIM115 - closed in finish()
+        self._writer = Writer(self._file, compression=CompressionType.LZ4)  # fast enough for 120 Hz
+        self._writer.start(profile=PROFILE, library=f"pushcli {__version__}")
+        self._writer.add_metadata("pushcli", meta)
+        self._writer.add_attachment(0, 0, "config.yaml", "application/yaml", meta["config"].encode())
+        schemas: dict[str, int] = {}
+        self.channels: list[int] = []
+        for topic, name in TOPICS.items():
+            if name not in schemas:
+                schemas[name] = self._writer.register_schema(name, "jsonschema", json.dumps(schema(name)).encode())
+            self.channels.append(self._writer.register_channel(topic, "json", schemas[name]))
+        self._file.flush()
+
+    def add(self, channel: int, t: int, data: bytes) -> None:
+        self._writer.add_message(self.channels[channel], log_time=t, data=data, publish_time=t)
+
+    def flush(self) -> None:
+        self._writer.flush()  # type: ignore[no-untyped-call]
+
+    def finish(self) -> None:
+        try:
+            self._writer.finish()  # type: ignore[no-untyped-call]
+        finally:
+            self._file.close()
+
+
+# A batch item: (encoder, channel index, time, payload): payload is the JSON bytes for RAW, or
+# the numbers of a fixed-layout message that the writer process encodes itself.
+RAW, POSE, FINGERTIP, JOINTS, TF, SCENE = 0, 1, 2, 3, 4, 5
+Batch = list[tuple[int, int, int, Any]]
+
+
+def _encode(kind: int, t: int, payload: Any, renderer: scene.SceneRenderer | None) -> bytes:
+    if kind == RAW:
+        data: bytes = payload
+        return data
+    if kind == POSE:
+        return encode.pose(t, *payload).encode()
+    if kind == FINGERTIP:
+        return encode.fingertip(t, *payload).encode()
+    if kind == JOINTS:
+        return encode.joints(t, *payload).encode()
+    if kind == TF:
+        return scene.transforms(t, payload).encode()
+    if renderer is None:
+        raise LogWriteError("a scene was logged before its renderer was set")
+    return renderer.render(t, *payload).encode()
+
+
+def _serve(conn: Connection, part: Path, meta: dict[str, str]) -> None:
+    """The writer process: take batches of messages until told to finish, or the run is gone."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the run's process handles Ctrl-C and SIGTERM
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    try:
+        file = _McapFile(part, meta)
+    except OSError as exc:
+        conn.send(("error", f"cannot write the log {part}: {exc.strerror}"))
+        return
+    conn.send(("ready", ""))
+    renderer = None
+    try:
+        while True:
+            try:
+                item = conn.recv()
+            except EOFError:
+                break  # the run's process died: finish what arrived
+            if item is None:
+                break
+            if item == "flush":
+                file.flush()
+                continue
+            if isinstance(item, scene.SceneRenderer):
+                renderer = item
+                continue
+            for kind, channel, t, payload in item:
+                file.add(channel, t, _encode(kind, t, payload, renderer))
+        file.finish()
+        conn.send(("done", ""))
+    except (OSError, EOFError, BrokenPipeError, LogWriteError) as exc:
+        with contextlib.suppress(OSError):  # nobody is listening any more
+            conn.send(("error", f"writing the log {part} failed: {exc}"))
 
 
 class LogWriter:
@@ -40,23 +138,23 @@ class LogWriter:
         The resolved config (metadata and attachment ``config.yaml``).
     flush_every : int
         Simulated time between flushes (ns).
+    background : bool, optional
+        Write in a second process; by default whenever this process may have children.
     """
 
-    def __init__(self, path: Path, command: str, seed: int, config_yaml: str, flush_every: int = NS) -> None:
+    BATCH = 256  # messages handed to the writer process at once
+
+    def __init__(
+        self,
+        path: Path,
+        command: str,
+        seed: int,
+        config_yaml: str,
+        flush_every: int = NS,
+        background: bool | None = None,
+    ) -> None:
         self.path = path
         self.part = part_path(path)
-        try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            self._file = open(self.part, "wb")  # noqa: SIM115 - closed in close()
-        except OSError as exc:
-            raise LogWriteError(f"cannot write the log {self.part}: {exc.strerror}") from None
-        self._writer = Writer(self._file, compression=CompressionType.LZ4)  # fast enough to write at 120 Hz
-        self._writer.start(profile=PROFILE, library=f"pushcli {__version__}")
-        self._channels: dict[str, int] = {}
-        self._schemas: dict[str, int] = {}
-        self._flush_every = flush_every
-        self._next_flush = flush_every
-        self._closed = False
         meta = {
             "version": __version__,
             "format": str(LOG_FORMAT),
@@ -64,20 +162,50 @@ class LogWriter:
             "seed": str(seed),
             "config": config_yaml,
         }
-        self._writer.add_metadata("pushcli", meta)
-        self._writer.add_attachment(0, 0, "config.yaml", "application/yaml", config_yaml.encode())
-        for topic in TOPICS:
-            self._channel(topic)
-        self._file.flush()
+        self._index = {topic: i for i, topic in enumerate(TOPICS)}
+        self._flush_every = flush_every
+        self._next_flush = flush_every
+        self._closed = False
+        self._batch: Batch = []
+        self._renderer: scene.SceneRenderer | None = None
+        self._file: _McapFile | None = None
+        self._conn: Connection | None = None
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise LogWriteError(f"cannot write the log {self.part}: {exc.strerror}") from None
+        if background is None:
+            background = not multiprocessing.current_process().daemon
+        if not background:
+            try:
+                self._file = _McapFile(self.part, meta)
+            except OSError as exc:
+                raise LogWriteError(f"cannot write the log {self.part}: {exc.strerror}") from None
+            return
+        methods = multiprocessing.get_all_start_methods()
+        context: Any = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+        self._conn, child = context.Pipe()
+        self._process = context.Process(target=_serve, args=(child, self.part, meta), daemon=True)
+        self._process.start()
+        child.close()
+        self._expect("ready")
 
-    def _channel(self, topic: str) -> int:
-        if topic not in self._channels:
-            name = TOPICS[topic]
-            if name not in self._schemas:
-                data = json.dumps(schema(name)).encode()
-                self._schemas[name] = self._writer.register_schema(name, "jsonschema", data)
-            self._channels[topic] = self._writer.register_channel(topic, "json", self._schemas[name])
-        return self._channels[topic]
+    def _expect(self, word: str) -> None:
+        assert self._conn is not None
+        try:
+            kind, message = self._conn.recv()
+        except EOFError:
+            kind, message = "error", f"the log writer of {self.part} stopped"
+        if kind != word:
+            raise LogWriteError(message)
+
+    def _send(self, item: object) -> None:
+        assert self._conn is not None
+        try:
+            self._conn.send(item)
+        except OSError:
+            self._expect("done")  # reports the writer's own error
+            raise LogWriteError(f"the log writer of {self.part} stopped") from None
 
     def write(self, topic: str, t: int, message: dict[str, Any]) -> None:
         """Add a message; ``t`` (ns) is its log and publish time (and its own ``t``/``timestamp``)."""
@@ -85,24 +213,79 @@ class LogWriter:
 
     def write_json(self, topic: str, t: int, text: str) -> None:
         """Add a message already encoded as JSON text (see :func:`write`)."""
-        self._writer.add_message(self._channels[topic], log_time=t, data=text.encode(), publish_time=t)
+        self._add(RAW, topic, t, text.encode())
+
+    def write_pose(self, topic: str, t: int, x: float, y: float, theta: float) -> None:
+        """Add a ``pushcli.Pose2D`` message."""
+        self._add(POSE, topic, t, (x, y, theta))
+
+    def write_fingertip(self, t: int, x: float, y: float, fx: float, fy: float) -> None:
+        """Add a ``pushcli.Fingertip`` message on ``/sensors/fingertip``."""
+        self._add(FINGERTIP, "/sensors/fingertip", t, (x, y, fx, fy))
+
+    def write_joints(self, t: int, q: list[float], qd: list[float]) -> None:
+        """Add a ``pushcli.JointState`` message on ``/arm/joints``."""
+        self._add(JOINTS, "/arm/joints", t, (q, qd))
+
+    def set_scene(self, renderer: scene.SceneRenderer) -> None:
+        """Say how ``/scene`` is drawn (see :meth:`write_scene`)."""
+        self._renderer = renderer
+        if self._file is None:
+            self._send(renderer)
+
+    def write_transforms(self, t: int, frames: dict[str, tuple[float, float, float]]) -> None:
+        """Add a ``foxglove.FrameTransforms`` on ``/tf``: the table frame to each planar pose."""
+        self._add(TF, "/tf", t, frames)
+
+    def write_scene(
+        self,
+        t: int,
+        pose: tuple[float, float, float],
+        finger: tuple[float, float],
+        force: tuple[float, float],
+        arm_points: list[tuple[float, float]],
+    ) -> None:
+        """Add a ``foxglove.SceneUpdate`` on ``/scene``, drawn by the renderer of :meth:`set_scene`."""
+        self._add(SCENE, "/scene", t, (pose, finger, force, arm_points))
+
+    def _add(self, kind: int, topic: str, t: int, payload: Any) -> None:
+        if self._file is not None:
+            self._file.add(self._index[topic], t, _encode(kind, t, payload, self._renderer))
+        else:
+            # The writer process encodes (and refuses non-finite numbers, which ends the run
+            # with its error at the next hand-over).
+            self._batch.append((kind, self._index[topic], t, payload))
+            if len(self._batch) >= self.BATCH:
+                self._send(self._batch)
+                self._batch = []
         if t >= self._next_flush:
             self.flush()
             self._next_flush = (t // self._flush_every + 1) * self._flush_every
 
     def flush(self) -> None:
         """Finish the chunk in progress and push everything to the file."""
-        self._writer.flush()  # type: ignore[no-untyped-call]
+        if self._file is not None:
+            self._file.flush()
+            return
+        if self._batch:
+            self._send(self._batch)
+            self._batch = []
+        self._send("flush")
 
     def close(self) -> Path:
         """Finish the file (summary and index) and rename it to its final name; return that."""
-        if not self._closed:
-            self._closed = True
-            try:
-                self._writer.finish()  # type: ignore[no-untyped-call]
-            finally:
-                self._file.close()
-            self.part.replace(self.path)
+        if self._closed:
+            return self.path
+        self._closed = True
+        if self._file is not None:
+            self._file.finish()
+        else:
+            if self._batch:
+                self._send(self._batch)
+            self._send(None)
+            self._expect("done")
+            self._process.join()
+        self.part.replace(self.path)
         return self.path
 
     def __enter__(self) -> LogWriter:

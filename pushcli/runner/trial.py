@@ -18,7 +18,7 @@ import numpy as np
 
 from pushcli.config.types import TrialSpec
 from pushcli.errors import SimulationError
-from pushcli.log import encode, scene
+from pushcli.log import scene
 from pushcli.log.writer import LogWriter
 from pushcli.model.arm import link_angles, link_points
 from pushcli.model.se2 import invert, transform_points
@@ -92,7 +92,7 @@ class TrialLoop:
         shape = trial.object.shape
         corners = [(float(x), float(y)) for x, y in shape.vertices]
         box = shape.size if isinstance(shape, Rectangle) else None
-        self._scene = scene.SceneRenderer(corners, trial.object.height, box, trial.robot.finger.radius, trial.goal)
+        log.set_scene(scene.SceneRenderer(corners, trial.object.height, box, trial.robot.finger.radius, trial.goal))
         self.stats = RunStats(start=self.world.object_pose)
 
     def event(self, t: int, message: str, level: int = scene.INFO) -> None:
@@ -149,8 +149,8 @@ class TrialLoop:
             world.arm.sync()
             q, qd = world.arm.q.tolist(), world.arm.qd.tolist()
             joints = JointState(t, tuple(q), tuple(qd))
-            log.write_json("/sensors/fingertip", t, encode.fingertip(t, tip.x, tip.y, tip.fx, tip.fy))
-            log.write_json("/arm/joints", t, encode.joints(t, q, qd))
+            log.write_fingertip(t, tip.x, tip.y, tip.fx, tip.fy)
+            log.write_joints(t, q, qd)
             self.robot.on_joints(joints)
             self.robot.on_fingertip(tip)
             command = self.robot.command(t)
@@ -166,7 +166,7 @@ class TrialLoop:
         if self._camera_due.due(step):
             self.camera.capture(t, world.object_pose)
         for seen in self.camera.deliveries(t):
-            log.write_json("/sensors/camera", seen.t, encode.pose(seen.t, seen.x, seen.y, seen.theta))
+            log.write_pose("/sensors/camera", seen.t, seen.x, seen.y, seen.theta)
             self.robot.on_camera(seen)
         if self._scene_due.due(step):
             self._record_scene(t)
@@ -181,8 +181,8 @@ class TrialLoop:
         x, y, theta = world.object_pose
         fx, fy = world.finger_position
         self._check(t, (x, y, theta), (fx, fy))
-        self.log.write_json("/truth/object", t, encode.pose(t, x, y, theta))
-        self.log.write_json("/truth/finger", t, encode.pose(t, fx, fy, 0.0))
+        self.log.write_pose("/truth/object", t, x, y, theta)
+        self.log.write_pose("/truth/finger", t, fx, fy, 0.0)
         contact = world.contact
         self.stats.max_force = max(self.stats.max_force, math.hypot(*contact.force))
         if contact.touching != self._touching:
@@ -222,8 +222,8 @@ class TrialLoop:
         angles = link_angles(world.arm.geometry, world.arm.q).tolist()
         for i, (px, py) in enumerate(arm[:-1]):
             frames[f"arm_link_{i}"] = (px, py, angles[i])  # link i starts at joint i
-        self.log.write_json("/tf", t, scene.transforms(t, frames))
-        self.log.write_json("/scene", t, self._scene.render(t, pose, finger, world.contact.force, arm))
+        self.log.write_transforms(t, frames)
+        self.log.write_scene(t, pose, finger, world.contact.force, arm)
 
 
 def simulate_metrics(stats: RunStats) -> dict[str, Any]:

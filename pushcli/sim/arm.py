@@ -66,9 +66,11 @@ class ArmSim:
         # Damped least squares, qd = J^T (J J^T + lambda^2 I)^-1 v, in plain floats (2 x n, n <= 4):
         # numpy's per-call overhead would dominate at this size.
         for _ in range(n):
-            a = damping + sum(jx[k] * jx[k] for k in range(n) if free[k])
-            b = sum(jx[k] * jy[k] for k in range(n) if free[k])
-            d = damping + sum(jy[k] * jy[k] for k in range(n) if free[k])
+            a, b, d = damping, 0.0, damping
+            for k in range(n):
+                if free[k]:
+                    x, y = jx[k], jy[k]
+                    a, b, d = a + x * x, b + x * y, d + y * y
             det = a * d - b * b
             ux, uy = (d * vx - b * vy) / det, (a * vy - b * vx) / det
             qd = [(jx[k] * ux + jy[k] * uy) if free[k] else 0.0 for k in range(n)]

@@ -22,6 +22,8 @@ So friction never adds energy, and an object at rest does not creep.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -107,15 +109,16 @@ class TableFriction:
         m, _, inertia = self._mass
         return np.array([u0 + fx * dt / m, u1 + fy * dt / m, u2 + moment * dt / inertia])
 
-    def moves_on(self, before: Array, after: Array, pushed: bool) -> bool:
+    def moves_on(self, before: Sequence[float], after: Sequence[float], pushed: bool) -> bool:
         """Whether a sliding object is still sliding after a step; if not, it is :attr:`stuck`.
 
         It stops when its motion reversed against the direction it slid in (friction alone
         cannot reverse it) or, unless something pushed it in the step, when its kinetic energy
-        did not fall (friction alone cannot raise it).
+        did not fall (friction alone cannot raise it). Both twists about the centre of mass, in
+        any one frame (the test does not depend on which).
         """
         m, _, inertia = self._mass
-        u, a = before.tolist(), after.tolist()
+        u, a = before, after
         along = m * (u[0] * a[0] + u[1] * a[1]) + inertia * u[2] * a[2]
         energy_before = m * (u[0] * u[0] + u[1] * u[1]) + inertia * u[2] * u[2]
         energy_after = m * (a[0] * a[0] + a[1] * a[1]) + inertia * a[2] * a[2]
@@ -125,7 +128,7 @@ class TableFriction:
     def slide(self, twist: Array, dt: float) -> Array:
         """One step of kinetic friction with nothing else acting: the slowed twist, or zero if it stops."""
         after = self.kinetic_step(twist, dt)
-        return after if self.moves_on(twist, after, pushed=False) else np.zeros(3)
+        return after if self.moves_on(twist.tolist(), after.tolist(), pushed=False) else np.zeros(3)
 
     def hold(self, twist: Array, dt: float, kinetic: bool = False) -> bool:
         """Whether static friction keeps a resting object at rest against a step's contact impulses.

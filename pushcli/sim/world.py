@@ -100,7 +100,7 @@ class World:
 
         self._mass, self._inertia, self._cog = obj.mass, inertia, obj.com_offset
         self._contact_point: pymunk.Vec2d | None = None
-        self._before = np.zeros(3)  # the sliding object's twist at the start of the step
+        self._before = (0.0, 0.0, 0.0)  # the sliding object's twist at the start of the step
         self._freeze()
 
         self.contact = Contact()
@@ -164,7 +164,9 @@ class World:
             self.contact = Contact()
             self._tip.friction = self._mu_stick
         if not self._frozen:
-            if not self.table.moves_on(self._before, self._twist(), pushed=self._contact_seen):
+            body = self.object
+            v = body.velocity
+            if not self.table.moves_on(self._before, (v.x, v.y, body.angular_velocity), pushed=self._contact_seen):
                 self._freeze()
         elif self._contact_point is not None:
             impulse = pymunk.Vec2d(*self.contact.force) * dt
@@ -175,9 +177,10 @@ class World:
     def _slide(self, body: pymunk.Body, gravity: pymunk.Vec2d, damping: float, dt: float) -> None:
         """pymunk's velocity update of the sliding object: kinetic table friction, before contacts."""
         angle = body.angle
-        v = body.velocity.rotated(-angle)
-        self._before = np.array((v.x, v.y, body.angular_velocity))
-        vx, vy, omega = self.table.kinetic_step(self._before, dt).tolist()
+        v, omega = body.velocity, body.angular_velocity
+        self._before = (v.x, v.y, omega)  # table frame: moves_on compares in any one frame
+        local = v.rotated(-angle)
+        vx, vy, omega = self.table.kinetic_step(np.array((local.x, local.y, omega)), dt).tolist()
         body.velocity = pymunk.Vec2d(vx, vy).rotated(angle)
         body.angular_velocity = omega
 
@@ -248,7 +251,7 @@ class World:
     @property
     def object_pose(self) -> tuple[float, float, float]:
         """Pose of frame O (footprint centroid) in the table frame."""
-        p = self.object.local_to_world((0.0, 0.0))
+        p = self.object.position  # pymunk's body position is its local origin: frame O
         return (p.x, p.y, self.object.angle)
 
     @property

@@ -245,3 +245,22 @@ def test_an_unreachable_centre_of_pressure_is_bad_input(tmp_path: Path) -> None:
     args = ["simulate", str(PREDICT), "--set", f"object={coffee}", "--set", "object.com_offset=[0.03, 0.0]"]
     result = runner.invoke(app, [*args, "-o", str(tmp_path / "x.mcap")])
     assert result.exit_code == 2 and "beyond the support points" in result.output
+
+
+def test_writing_in_process_gives_the_same_log(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The background writer process and the in-process writer (daemonic workers) agree exactly."""
+    import pushcli.runner.simulate as sim_module
+    from pushcli.log.writer import LogWriter
+
+    _, background = run(tmp_path, ["time_limit=2.0"], name="bg.mcap")
+
+    def in_process(*args, **kwargs):  # type: ignore[no-untyped-def]
+        return LogWriter(*args, **kwargs, background=False)
+
+    monkeypatch.setattr(sim_module, "LogWriter", in_process)
+    _, direct = run(tmp_path, ["time_limit=2.0"], name="direct.mcap")
+    a, b = messages(background), messages(direct)
+    for logged in (a, b):
+        logged["/summary"][0][2].pop("wall_time_s")
+        logged["/summary"][0][2].pop("log")
+    assert a == b
