@@ -68,7 +68,8 @@ def realtime() -> None:
     sim = best["sim_time_s"]
     nx, ny = trial.sim.support_grid
     print(f"simulate {trial.name} ({sim:.1f} s simulated, {trial.sim.rate:g} Hz, {nx}x{ny} support)")
-    print(f"  run (sim + sensors + log)    {sim / elapsed:6.1f}x real time best, {sim / median:.1f}x median of 5  (bar: >= 50x)")
+    best_x, median_x = sim / elapsed, sim / median
+    print(f"  run (sim + sensors + log)    {best_x:6.1f}x real time best, {median_x:.1f}x median of 5  (bar: >= 50x)")
     print(f"  whole process with start-up {sim / process:6.1f}x real time")
 
 
