@@ -18,9 +18,9 @@ CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 PREDICT = CONFIGS / "trials" / "predict-icetea.yaml"
 runner = CliRunner()
 
-# A quiet run: the finger creeps 10 cm in free space for 10 s; noisy, lossy, fast camera.
+# A quiet run: the finger creeps 10 cm in free space for 12.5 s; noisy, lossy, fast camera.
 IDLE = [
-    "finger_path=[{to: [0.449, -0.199], speed: 0.01}]",
+    "finger_path=[{to: [0.449, -0.199], speed: 0.008}]",
     "robot.sensors.camera={rate: 120, position_noise: 0.003, angle_noise: 0.02, latency: 0.05, dropout: 0.2}",
     "robot.sensors.fingertip={rate: 120, force_noise: 0.05, position_noise: 0.001}",
 ]
@@ -76,7 +76,7 @@ def test_noise_is_what_the_config_says(idle: tuple[dict, Path]) -> None:  # type
     assert np.std(fx) == pytest.approx(0.05, rel=0.1)
     obj = truth_at(logged)
     seen = [(b, obj[b["t"]]) for _, _, b in logged["/sensors/camera"]]
-    assert len(seen) >= 800
+    assert len(seen) >= 1000
     assert np.std([b["x"] - o["x"] for b, o in seen]) == pytest.approx(0.003, rel=0.1)
     assert np.std([b["y"] - o["y"] for b, o in seen]) == pytest.approx(0.003, rel=0.1)
     assert np.std([b["theta"] - o["theta"] for b, o in seen]) == pytest.approx(0.02, rel=0.1)
@@ -264,3 +264,9 @@ def test_writing_in_process_gives_the_same_log(tmp_path: Path, monkeypatch: pyte
         logged["/summary"][0][2].pop("wall_time_s")
         logged["/summary"][0][2].pop("log")
     assert a == b
+
+
+def test_a_command_the_arm_cannot_follow_raises_an_event(tmp_path: Path) -> None:
+    _, path = run(tmp_path, ["finger_path=[{to: [0.6, -0.2], speed: 3.0}]"])  # far beyond the joint speeds
+    events = [body["message"] for _, _, body in messages(path)["/events"]]
+    assert any("cannot follow the commanded fingertip velocity" in e for e in events)

@@ -101,3 +101,17 @@ def test_a_weak_strike_does_not_move_a_resting_object() -> None:
     for _ in range(60):
         world.step()
     assert world.object_pose == start and world.table.stuck
+
+
+def test_friction_never_adds_energy() -> None:
+    """A struck box that slides and spins loses kinetic energy at every step until it rests."""
+    world = World(ICETEA)
+    world.apply_impulse((MASS * 0.3, MASS * 0.1), (0.03, 0.04))  # off the centre: slides and turns
+    inertia = world.object.moment
+    energies = []
+    for _ in range(int(1.0 / world.dt)):
+        world.step()
+        v, w = world.object.velocity, world.object.angular_velocity
+        energies.append(0.5 * MASS * (v.x**2 + v.y**2) + 0.5 * inertia * w**2)
+    assert energies[0] > 0 and energies[-1] == 0.0
+    assert all(b <= a for a, b in zip(energies, energies[1:], strict=False))
