@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -114,4 +115,4 @@ def test_friction_never_adds_energy() -> None:
         v, w = world.object.velocity, world.object.angular_velocity
         energies.append(0.5 * MASS * (v.x**2 + v.y**2) + 0.5 * inertia * w**2)
     assert energies[0] > 0 and energies[-1] == 0.0
-    assert all(b <= a for a, b in zip(energies, energies[1:], strict=False))
+    assert all(b <= a for a, b in itertools.pairwise(energies))
