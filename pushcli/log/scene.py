@@ -16,6 +16,7 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
+from pushcli.model.se2 import transform_points
 from pushcli.streams import NS
 
 INFO, WARNING, ERROR = 2, 3, 4  # foxglove.LogLevel
@@ -112,8 +113,7 @@ class SceneRenderer:
         if self._box is not None:
             size = '{"x":%.7g,"y":%.7g,"z":%.7g}' % (self._box[0], self._box[1], h)
             return "cubes", f'{{"pose":{_pose_json(x, y, h / 2.0, theta)},"size":{size},"color":{colour}}}'
-        c, s = math.cos(theta), math.sin(theta)
-        ring = [(x + c * px - s * py, y + s * px + c * py) for px, py in self._corners]
+        ring = [(float(px), float(py)) for px, py in transform_points(pose, self._corners)]
         segments = []
         for (ax, ay), (bx, by) in zip(ring, ring[1:] + ring[:1], strict=True):
             segments += [(ax, ay, 0.0), (bx, by, 0.0), (ax, ay, h), (bx, by, h), (ax, ay, 0.0), (ax, ay, h)]
