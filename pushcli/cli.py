@@ -360,6 +360,57 @@ def info(
             print(json.dumps(payload, indent=2))
 
 
+@app.command(rich_help_panel=PANEL_LOGS)
+def analyze(
+    log: Annotated[Path, typer.Argument(metavar="LOG", help="A pushcli log (.mcap, or an unfinished .mcap.part).")],
+    json_out: JsonOption = False,
+) -> None:
+    """Recompute a run's metrics from its log alone (the same code that made its summary)."""
+    with _errors():
+        from pushcli.analysis.metrics import simulate_metrics
+        from pushcli.errors import InputError
+        from pushcli.log.reader import read_log
+
+        data = read_log(log)
+        if not data.complete:
+            _say(f"warning: {log}: {data.problem}; analysed what could be read")
+        command = data.metadata.get("command", "")
+        if command != "simulate":
+            raise InputError(f"{log}: analysis of '{command}' runs is not available yet (simulate runs only)")
+        metrics = simulate_metrics(
+            data.column("/truth/object", "x", "y", "theta"), data.column("/sensors/fingertip", "fx", "fy")
+        )
+        _say(f"log      {log} ({command}, seed {data.metadata.get('seed', '?')})")
+        for name, value in metrics.items():
+            _say(f"  {name:22s} {value:.6g}")
+        if json_out:
+            payload = {"command": "analyze", "log": str(log), "run_command": command, "complete": data.complete}
+            print(json.dumps({**payload, "metrics": metrics}, indent=2))
+
+
+@app.command(rich_help_panel=PANEL_LOGS)
+def recover(
+    log: Annotated[
+        Path, typer.Argument(metavar="LOG", help="A log cut short by a crash (.mcap.part or damaged .mcap).")
+    ],
+    out: Annotated[Path | None, typer.Option("--out", "-o", help="Finished file (default: LOG without .part).")] = None,
+    json_out: JsonOption = False,
+) -> None:
+    """Write a finished, indexed log from one cut short; say how much was kept."""
+    with _errors():
+        from pushcli.log.reader import read_info
+        from pushcli.log.recover import recover as run_recover
+
+        read_info(log)  # refuses what is not a pushcli log
+        kept = run_recover(log, out)
+        _say(f"wrote    {kept.path}: {kept.messages} messages, {kept.span:.3f} s of log time")
+        if kept.problem:
+            _say(f"stopped  at the damage: {kept.problem}")
+        if json_out:
+            payload = {"command": "recover", "log": str(log), "out": str(kept.path), "messages": kept.messages}
+            print(json.dumps({**payload, "span_s": kept.span, "problem": kept.problem}, indent=2))
+
+
 def main() -> None:
     """Entry point of the ``pushcli`` console script."""
     app()

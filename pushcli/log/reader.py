@@ -1,14 +1,20 @@
-"""Read pushcli logs: what a log holds (topics, counts, rates, duration, config)."""
+"""Read pushcli logs: what a log holds (topics, counts, rates, duration, config) and its streams.
+
+Records are read in file order with the stream reader, so a finished file, an unfinished
+``.part`` and a damaged file are read the same way: up to the end, or up to the damage.
+"""
 
 from __future__ import annotations
 
+import json
 from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
-from mcap.exceptions import McapError
+import numpy as np
 from mcap.reader import make_reader
-from mcap.records import Channel, Message, Metadata
+from mcap.records import Channel, Footer, Message, Metadata
 from mcap.stream_reader import StreamReader
 
 from pushcli.errors import InputError
@@ -75,22 +81,28 @@ def read_info(path: Path) -> LogInfo:
         For a missing, empty or non-MCAP file, or an MCAP file pushcli did not write.
     """
     _check_file(path)
+    try:
+        info = _from_index(path)
+    except Exception:  # a damaged index or summary: read the records themselves instead
+        info = None
+    return _checked(info if info is not None else _scan(path))
+
+
+def _from_index(path: Path) -> LogInfo | None:
+    """The summary section's statistics and metadata, or None for a file without them."""
     with open(path, "rb") as f:
-        try:
-            reader = make_reader(f)
-            summary = reader.get_summary()
-        except (McapError, ValueError, EOFError):
-            summary = None
-        if summary is not None and summary.statistics is not None:
-            stats = summary.statistics
-            topics = {cid: ch.topic for cid, ch in summary.channels.items()}
-            info = LogInfo(path, True, start=stats.message_start_time, end=stats.message_end_time)
-            info.counts = {topics[cid]: n for cid, n in stats.channel_message_counts.items()}
-            for record in reader.iter_metadata():
-                if record.name == "pushcli":
-                    info.metadata = dict(record.metadata)
-            return _checked(info)
-    return _checked(_scan(path))
+        reader = make_reader(f)
+        summary = reader.get_summary()
+        if summary is None or summary.statistics is None:
+            return None
+        stats = summary.statistics
+        topics = {cid: ch.topic for cid, ch in summary.channels.items()}
+        info = LogInfo(path, True, start=stats.message_start_time, end=stats.message_end_time)
+        info.counts = {topics[cid]: n for cid, n in stats.channel_message_counts.items()}
+        for record in reader.iter_metadata():
+            if record.name == "pushcli":
+                info.metadata = dict(record.metadata)
+        return info
 
 
 def _scan(path: Path) -> LogInfo:
@@ -109,9 +121,65 @@ def _scan(path: Path) -> LogInfo:
                     times.append(record.log_time)
                 elif isinstance(record, Metadata) and record.name == "pushcli":
                     info.metadata = dict(record.metadata)
-        except (McapError, ValueError, EOFError, OSError):
-            pass  # the damaged tail: keep what came before it
+        except Exception:  # any parse failure marks the damage: keep what came before it
+            pass
     info.counts = dict(counts)
     if times:
         info.start, info.end = min(times), max(times)
     return info
+
+
+@dataclass
+class LogData:
+    """A log's decoded messages, by topic, sorted by time, and how much of the file was read."""
+
+    path: Path
+    metadata: dict[str, str]
+    messages: dict[str, list[dict[str, Any]]]
+    complete: bool  # read to a proper end (False: unfinished or damaged, salvaged up to there)
+    problem: str = ""  # what stopped the reading early
+
+    def column(self, topic: str, *fields: str) -> np.ndarray:
+        """The named fields of a topic's messages as an array, shape (n, len(fields))."""
+        rows = [[m[f] for f in fields] for m in self.messages.get(topic, [])]
+        return np.asarray(rows, dtype=float).reshape(-1, len(fields))
+
+    def summary(self) -> dict[str, Any] | None:
+        """The run's ``/summary``, if it got that far."""
+        found = self.messages.get("/summary")
+        return found[-1] if found else None
+
+
+def read_log(path: Path) -> LogData:
+    """Decode every message of a log (JSON, once), salvaging what precedes any damage.
+
+    Raises
+    ------
+    LogReadError
+        For a missing, empty or non-MCAP file, or an MCAP file pushcli did not write.
+    """
+    _check_file(path)
+    topics: dict[int, str] = {}
+    found: dict[str, list[tuple[int, dict[str, Any]]]] = {}
+    metadata: dict[str, str] = {}
+    complete, problem = False, ""
+    with open(path, "rb") as f:
+        try:
+            for record in StreamReader(f, skip_magic=False, emit_chunks=False).records:
+                if isinstance(record, Channel):
+                    topics[record.id] = record.topic
+                elif isinstance(record, Message):
+                    topic = topics.get(record.channel_id)
+                    if topic is not None:
+                        found.setdefault(topic, []).append((record.log_time, json.loads(record.data)))
+                elif isinstance(record, Metadata) and record.name == "pushcli":
+                    metadata = dict(record.metadata)
+                elif isinstance(record, Footer):
+                    complete = True
+        except Exception as exc:  # any parse failure marks the damage: keep what came before it
+            problem = f"{type(exc).__name__}: {exc}"
+    _checked(LogInfo(path, complete, metadata=metadata))
+    messages = {topic: [m for _, m in sorted(items, key=lambda item: item[0])] for topic, items in found.items()}
+    if not complete and not problem:
+        problem = "the file ends before its summary (the run did not finish writing it)"
+    return LogData(path, metadata, messages, complete, problem)

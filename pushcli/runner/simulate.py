@@ -6,13 +6,14 @@ import datetime
 from pathlib import Path
 from typing import Any
 
+from pushcli.analysis.metrics import simulate_metrics
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.log import scene
 from pushcli.log.writer import LogWriter
 from pushcli.model.arm import fingertip
 from pushcli.robot.script import ScriptedPath
-from pushcli.runner.trial import TrialLoop, simulate_metrics
+from pushcli.runner.trial import TrialLoop
 from pushcli.streams import NS
 
 
@@ -60,7 +61,7 @@ def simulate(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
             sim_time_s=t / NS,
             wall_time_s=stats.wall_time,
             success=None,
-            metrics=simulate_metrics(stats),
+            metrics=simulate_metrics(stats.truth_object, stats.fingertip_force),
             stop_reason=stats.stop_reason,
         )
         log.write("/summary", t, summary)

@@ -12,7 +12,6 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 
@@ -38,14 +37,15 @@ class RunStats:
     """What a run measured of the truth, for the summary metrics."""
 
     steps: int = 0
-    start: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    end: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    max_force: float = 0.0
     stop_reason: str = ""
     wall_time: float = 0.0
     camera_captured: int = 0
     camera_dropped: int = 0
     events: list[str] = field(default_factory=list)
+    # What the log records, kept for the metrics (pushcli.analysis computes them the same way
+    # from the log): /truth/object poses and /sensors/fingertip forces.
+    truth_object: list[tuple[float, float, float]] = field(default_factory=list)
+    fingertip_force: list[tuple[float, float]] = field(default_factory=list)
 
 
 def sensor_generators(seed: int) -> tuple[np.random.Generator, np.random.Generator]:
@@ -93,7 +93,7 @@ class TrialLoop:
         corners = [(float(x), float(y)) for x, y in shape.vertices]
         box = shape.size if isinstance(shape, Rectangle) else None
         log.set_scene(scene.SceneRenderer(corners, trial.object.height, box, trial.robot.finger.radius, trial.goal))
-        self.stats = RunStats(start=self.world.object_pose)
+        self.stats = RunStats()
 
     def event(self, t: int, message: str, level: int = scene.INFO) -> None:
         """Record an event on ``/events``."""
@@ -135,7 +135,6 @@ class TrialLoop:
         finally:
             self.stats.steps = step
             self.stats.wall_time = time.perf_counter() - started
-            self.stats.end = self.world.object_pose
             self.stats.camera_captured, self.stats.camera_dropped = self.camera.captured, self.camera.dropped
         self.event(self.clock.ns(step), f"stop: {self.stats.stop_reason}")
         return self.stats
@@ -150,6 +149,7 @@ class TrialLoop:
             q, qd = world.arm.q.tolist(), world.arm.qd.tolist()
             joints = JointState(t, tuple(q), tuple(qd))
             log.write_fingertip(t, tip.x, tip.y, tip.fx, tip.fy)
+            self.stats.fingertip_force.append((tip.fx, tip.fy))
             log.write_joints(t, q, qd)
             self.robot.on_joints(joints)
             self.robot.on_fingertip(tip)
@@ -182,9 +182,9 @@ class TrialLoop:
         fx, fy = world.finger_position
         self._check(t, (x, y, theta), (fx, fy))
         self.log.write_pose("/truth/object", t, x, y, theta)
+        self.stats.truth_object.append((x, y, theta))
         self.log.write_pose("/truth/finger", t, fx, fy, 0.0)
         contact = world.contact
-        self.stats.max_force = max(self.stats.max_force, math.hypot(*contact.force))
         if contact.touching != self._touching:
             self._touching = contact.touching
             self.event(t, "contact" if contact.touching else "contact lost")
@@ -224,12 +224,3 @@ class TrialLoop:
             frames[f"arm_link_{i}"] = (px, py, angles[i])  # link i starts at joint i
         self.log.write_transforms(t, frames)
         self.log.write_scene(t, pose, finger, world.contact.force, arm)
-
-
-def simulate_metrics(stats: RunStats) -> dict[str, Any]:
-    """The simulate metrics of DESIGN §6 from a run's stats."""
-    return {
-        "object_travel_m": math.hypot(stats.end[0] - stats.start[0], stats.end[1] - stats.start[1]),
-        "object_rotation_rad": stats.end[2] - stats.start[2],
-        "max_finger_force_n": stats.max_force,
-    }

@@ -1,0 +1,1 @@
+"""Analysis of runs: metrics on arrays (pure) and, in ``plots``, figures (the only matplotlib importer)."""

@@ -1,0 +1,133 @@
+"""Offline commands on logs: analyze equals the run's summary, recover finishes cut logs, bad input."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from pushcli.cli import app
+from pushcli.log.reader import read_info, read_log
+
+CONFIGS = Path(__file__).resolve().parents[2] / "configs"
+PREDICT = CONFIGS / "trials" / "predict-icetea.yaml"
+runner = CliRunner()
+
+
+@pytest.fixture(scope="module")
+def run_log(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:  # type: ignore[type-arg]
+    log = tmp_path_factory.mktemp("run") / "run.mcap"
+    result = runner.invoke(app, ["simulate", str(PREDICT), "--set", "time_limit=4.0", "-o", str(log), "--json"])
+    assert result.exit_code == 0, result.output
+    return log, json.loads(result.stdout[result.stdout.index("{") :])
+
+
+def test_analyze_equals_the_summary_exactly(run_log: tuple[Path, dict]) -> None:  # type: ignore[type-arg]
+    log, summary = run_log
+    result = runner.invoke(app, ["analyze", str(log), "--json"])
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.stdout[result.stdout.index("{") :])["metrics"] == summary["metrics"]
+    assert read_log(log).summary()["metrics"] == summary["metrics"]  # type: ignore[index]
+
+
+def test_reader_gives_sorted_arrays(run_log: tuple[Path, dict]) -> None:  # type: ignore[type-arg]
+    data = read_log(run_log[0])
+    assert data.complete
+    camera = data.messages["/sensors/camera"]
+    assert [m["t"] for m in camera] == sorted(m["t"] for m in camera)
+    assert data.column("/truth/object", "x", "y", "theta").shape == (len(data.messages["/truth/object"]), 3)
+
+
+def truncated(log: Path, fraction: float, folder: Path) -> Path:
+    data = log.read_bytes()
+    cut = folder / f"cut-{fraction}.mcap.part"
+    cut.write_bytes(data[: int(len(data) * fraction)])
+    return cut
+
+
+def test_recover_finishes_a_truncated_log(run_log: tuple[Path, dict], tmp_path: Path) -> None:  # type: ignore[type-arg]
+    cut = truncated(run_log[0], 0.6, tmp_path)
+    info = runner.invoke(app, ["info", str(cut)])
+    assert info.exit_code == 0 and "unfinished" in info.output
+    result = runner.invoke(app, ["recover", str(cut)])
+    assert result.exit_code == 0, result.output
+    fixed = tmp_path / "cut-0.6.mcap"
+    found = read_info(fixed)
+    assert found.finished and found.counts["/truth/object"] > 100
+    assert "messages" in result.output and "s of log time" in result.output
+
+
+def test_a_killed_run_loses_at_most_a_second(tmp_path: Path) -> None:
+    """SIGKILL both the run and its log writer: chunks flushed each simulated second survive."""
+    log = tmp_path / "killed.mcap"
+    cmd = [sys.executable, "-m", "pushcli", "simulate", str(PREDICT), "--set", "time_limit=600", "-o", str(log)]
+    cmd += ["--set", "finger_path=[{to: [0.449, -0.199], speed: 0.0002}]"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    part = tmp_path / "killed.mcap.part"
+    deadline = time.monotonic() + 30
+    while not part.exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(1.5)
+    os.killpg(proc.pid, signal.SIGKILL)  # the whole group: the run and its writer process
+    proc.wait(timeout=10)
+    assert part.exists()
+    found = read_info(part)
+    assert not found.finished and found.counts.get("/truth/object", 0) > 0
+    result = runner.invoke(app, ["recover", str(part)])
+    assert result.exit_code == 0, result.output
+    recovered = read_log(log)
+    kept = recovered.column("/truth/object", "x")  # 120 Hz: seconds kept = count / 120
+    assert len(kept) > 0
+    # Flushes come every simulated second: what was lost is at most the last second before the kill.
+    last = recovered.messages["/truth/object"][-1]["t"] / 1e9
+    assert last >= 1.0
+
+
+def test_fuzzed_logs_never_crash(run_log: tuple[Path, dict], tmp_path: Path) -> None:  # type: ignore[type-arg]
+    rng = np.random.default_rng(0)
+    data = bytearray(run_log[0].read_bytes())
+    for i in range(200):
+        mutated = bytearray(data)
+        if i % 2:
+            mutated = mutated[: int(rng.integers(1, len(mutated)))]
+        else:
+            for offset in rng.integers(0, len(mutated), size=int(rng.integers(1, 20))):
+                mutated[offset] ^= 0xFF
+        path = tmp_path / f"fuzz{i}.mcap"
+        path.write_bytes(bytes(mutated))
+        for command in ("info", "analyze"):
+            result = runner.invoke(app, [command, str(path)])
+            assert result.exit_code in (0, 2), (command, i, result.output)
+            assert "Traceback" not in result.output and "internal error" not in result.output, (command, i, result.output)
+
+
+@pytest.mark.parametrize(
+    ("content", "words"),
+    [
+        (b"", "empty"),
+        (b"name: icetea\n", "not an MCAP file"),
+        (b"\x89MCAP0\r\n" + b"\x00" * 40, "not a pushcli log"),
+    ],
+)
+@pytest.mark.parametrize("command", ["info", "analyze", "recover"])
+def test_bad_files(tmp_path: Path, content: bytes, words: str, command: str) -> None:
+    path = tmp_path / "bad.mcap"
+    path.write_bytes(content)
+    result = runner.invoke(app, [command, str(path)])
+    assert result.exit_code == 2, result.output
+    assert words in result.output and "Traceback" not in result.output
+
+
+@pytest.mark.parametrize("command", ["info", "analyze", "recover"])
+def test_missing_file_and_config_given_as_log(tmp_path: Path, command: str) -> None:
+    for path, words in ((tmp_path / "none.mcap", "no such file"), (PREDICT, "not an MCAP file"), (tmp_path, "is a folder")):
+        result = runner.invoke(app, [command, str(path)])
+        assert result.exit_code == 2 and words in result.output, (command, path, result.output)
