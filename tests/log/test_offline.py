@@ -106,7 +106,11 @@ def test_fuzzed_logs_never_crash(run_log: tuple[Path, dict], tmp_path: Path) -> 
         for command in ("info", "analyze"):
             result = runner.invoke(app, [command, str(path)])
             assert result.exit_code in (0, 2), (command, i, result.output)
-            assert "Traceback" not in result.output and "internal error" not in result.output, (command, i, result.output)
+            assert "Traceback" not in result.output and "internal error" not in result.output, (
+                command,
+                i,
+                result.output,
+            )
 
 
 @pytest.mark.parametrize(
@@ -128,6 +132,10 @@ def test_bad_files(tmp_path: Path, content: bytes, words: str, command: str) -> 
 
 @pytest.mark.parametrize("command", ["info", "analyze", "recover"])
 def test_missing_file_and_config_given_as_log(tmp_path: Path, command: str) -> None:
-    for path, words in ((tmp_path / "none.mcap", "no such file"), (PREDICT, "not an MCAP file"), (tmp_path, "is a folder")):
+    for path, words in (
+        (tmp_path / "none.mcap", "no such file"),
+        (PREDICT, "not an MCAP file"),
+        (tmp_path, "is a folder"),
+    ):
         result = runner.invoke(app, [command, str(path)])
         assert result.exit_code == 2 and words in result.output, (command, path, result.output)
