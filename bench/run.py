@@ -73,6 +73,60 @@ def realtime() -> None:
     print(f"  whole process with start-up {sim / process:6.1f}x real time")
 
 
+def logging_cost() -> None:
+    """Share of a scripted run's wall time spent on its log, and reading a 60 s log back."""
+    import tempfile
+
+    from pushcli.config import load_trial, parse_override
+    from pushcli.log import writer as log_writer
+    from pushcli.log.reader import read_log
+    from pushcli.runner.simulate import simulate
+
+    trial = load_trial(ROOT / "configs" / "trials" / "predict-icetea.yaml")
+
+    def best(runs: int) -> float:
+        times = []
+        with tempfile.TemporaryDirectory() as folder:
+            for i in range(runs):
+                start = time.perf_counter()
+                simulate(trial, Path(folder) / f"r{i}.mcap", 0)
+                times.append(time.perf_counter() - start)
+        return min(times)
+
+    with_log = best(5)
+    saved = {name: getattr(log_writer.LogWriter, name) for name in ("__init__", "_add", "flush", "close", "set_scene")}
+
+    def quiet_init(self, path, *args, **kwargs):  # type: ignore[no-untyped-def]
+        self.path = path
+        self._closed = True
+
+    log_writer.LogWriter.__init__ = quiet_init  # type: ignore[method-assign]
+    log_writer.LogWriter._add = lambda self, *a: None  # type: ignore[method-assign]
+    log_writer.LogWriter.flush = lambda self: None  # type: ignore[method-assign]
+    log_writer.LogWriter.close = lambda self: self.path  # type: ignore[method-assign]
+    log_writer.LogWriter.set_scene = lambda self, renderer: None  # type: ignore[method-assign]
+    try:
+        without = best(5)
+    finally:
+        for name, method in saved.items():
+            setattr(log_writer.LogWriter, name, method)
+    print(f"  log writing share of the run   {100 * (1 - without / with_log):5.1f} %  (bar: <= 15 %)")
+    long_trial = load_trial(
+        ROOT / "configs" / "trials" / "predict-icetea.yaml",
+        [parse_override("time_limit=60"), parse_override("finger_path=[{to: [0.449, -0.199], speed: 0.0015}]")],
+    )
+    with tempfile.TemporaryDirectory() as folder:
+        log = Path(folder) / "long.mcap"
+        simulate(long_trial, log, 0)
+        start = time.perf_counter()
+        subprocess.run([PUSHCLI, "analyze", str(log)], capture_output=True, check=True)
+        analyze_s = time.perf_counter() - start
+        start = time.perf_counter()
+        read_log(log)
+        read_s = time.perf_counter() - start
+    print(f"  analyze a 60 s log             {analyze_s:5.2f} s  (bar: < 2 s; reading alone {read_s:.2f} s)")
+
+
 def main() -> None:
     print("start-up (wall time, median / worst of 10 runs)")
     for label, argv in [
@@ -89,6 +143,7 @@ def main() -> None:
         print(f"  {label:28s} {median:6.3f} s / {worst:6.3f} s{flag}")
 
     realtime()
+    logging_cost()
 
     from pushcli.model.contact import finger_contact
     from pushcli.model.kinematics import object_twist

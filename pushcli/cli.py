@@ -411,6 +411,58 @@ def recover(
             print(json.dumps({**payload, "span_s": kept.span, "problem": kept.problem}, indent=2))
 
 
+@app.command(rich_help_panel=PANEL_LOGS)
+def plot(
+    log: Annotated[Path, typer.Argument(metavar="LOG", help="A pushcli log (.mcap, or an unfinished .mcap.part).")],
+    out: Annotated[Path | None, typer.Option("--out", "-o", help="PNG to write (default: LOG with .png).")] = None,
+    json_out: JsonOption = False,
+) -> None:
+    """Draw a run: object outlines, camera poses, prediction, goal and finger path; force and pose over time."""
+    with _errors():
+        import numpy as np
+
+        from pushcli.analysis.plots import Scene, Streams, plot_run
+        from pushcli.config import load_trial_text, make_override
+        from pushcli.log.reader import read_log
+
+        data = read_log(log)
+        if not data.complete:
+            _say(f"warning: {log}: {data.problem}; plotted what could be read")
+        text = data.metadata.get("config", "")
+        # The figure needs the world, not the beliefs (whose file may not be on this machine).
+        nominal = make_override("belief", "nominal", f"{log} (plot)", Path.cwd())
+        trial = load_trial_text(text, f"{log} (its config)", [nominal])
+        arm = trial.robot.arm
+        scene = Scene(
+            title=f"{trial.name}: {data.metadata.get('command', '?')}, seed {data.metadata.get('seed', '?')}",
+            corners=trial.object.shape.vertices,
+            table_min=trial.table.min,
+            table_max=trial.table.max,
+            arm_base=(arm.base[0], arm.base[1]),
+            arm_reach=arm.geometry.reach,
+            goal=trial.goal,
+        )
+
+        def timed(topic: str, *fields: str) -> np.ndarray:
+            values = data.column(topic, "t", *fields)
+            values[:, 0] /= 1e9
+            return values
+
+        prediction = timed("/predict/object", "x", "y", "theta") if "/predict/object" in data.messages else None
+        streams = Streams(
+            truth=timed("/truth/object", "x", "y", "theta"),
+            camera=timed("/sensors/camera", "x", "y", "theta"),
+            finger=timed("/truth/finger", "x", "y"),
+            force=timed("/sensors/fingertip", "fx", "fy"),
+            prediction=prediction,
+        )
+        target = out or log.with_name(log.name.removesuffix(".part").removesuffix(".mcap") + ".png")
+        plot_run(scene, streams, target)
+        _say(f"wrote    {target}")
+        if json_out:
+            print(json.dumps({"command": "plot", "log": str(log), "png": str(target)}, indent=2))
+
+
 def main() -> None:
     """Entry point of the ``pushcli`` console script."""
     app()

@@ -16,6 +16,7 @@ _LAZY = {
     "load_object": "loader",
     "load_robot": "loader",
     "load_trial": "loader",
+    "load_trial_text": "loader",
     "load_sweep": "loader",
     "detect_kind": "loader",
     "parse_override": "overrides",

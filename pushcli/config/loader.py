@@ -17,7 +17,7 @@ from pydantic import BaseModel, ValidationError
 
 from pushcli.config import build
 from pushcli.config.checks import check_object, check_robot, check_trial
-from pushcli.config.document import Document, Key, display_path, dump_yaml, read_yaml, step
+from pushcli.config.document import Document, Key, Origin, display_path, dump_yaml, parse_yaml, read_yaml, step
 from pushcli.config.overrides import Override, apply_override, make_override
 from pushcli.config.schema import ObjectConfig, RobotConfig, SweepConfig, TrialConfig
 from pushcli.config.types import ConfigSpec, ObjectSpec, RobotSpec, SweepSpec, TrialSpec
@@ -336,6 +336,30 @@ def load(path: Path | str, overrides: Iterable[Override] = (), expect: Kind | No
     """
     kind, doc = load_document(path, overrides, expect)
     return validate_document(kind, doc, Path(path).resolve())
+
+
+def load_trial_text(text: str, source: str, overrides: Iterable[Override] = ()) -> TrialSpec:
+    """Load a trial from YAML text, e.g. the resolved config a log carries (see :func:`load`).
+
+    Parameters
+    ----------
+    text : str
+        The YAML of a whole trial (object and robot inline, paths absolute).
+    source : str
+        How to name the text in messages.
+    overrides : iterable of Override
+        Applied before validation.
+    """
+    doc = parse_yaml(text, Origin(source, Path.cwd()))
+    kind = _kind_or_fail(doc, "trial")
+    issues: list[ConfigIssue] = []
+    _expand_includes(doc, issues)
+    for override in overrides:
+        apply_override(doc, override)
+        _expand_includes(doc, issues)
+    if issues:
+        raise ConfigError(issues)
+    return typing.cast(TrialSpec, validate_document(kind, doc, None))
 
 
 def load_object(path: Path | str, overrides: Iterable[Override] = ()) -> ObjectSpec:

@@ -91,7 +91,7 @@ def test_a_killed_run_loses_at_most_a_second(tmp_path: Path) -> None:
     assert last >= 1.0
 
 
-def test_fuzzed_logs_never_crash(run_log: tuple[Path, dict], tmp_path: Path) -> None:  # type: ignore[type-arg]
+def fuzz(run_log: tuple[Path, dict], tmp_path: Path, plot_every: int) -> None:  # type: ignore[type-arg]
     rng = np.random.default_rng(0)
     data = bytearray(run_log[0].read_bytes())
     for i in range(200):
@@ -103,7 +103,8 @@ def test_fuzzed_logs_never_crash(run_log: tuple[Path, dict], tmp_path: Path) -> 
                 mutated[offset] ^= 0xFF
         path = tmp_path / f"fuzz{i}.mcap"
         path.write_bytes(bytes(mutated))
-        for command in ("info", "analyze"):
+        commands = ("info", "analyze", "plot") if i % plot_every == 0 else ("info", "analyze")
+        for command in commands:
             result = runner.invoke(app, [command, str(path)])
             assert result.exit_code in (0, 2), (command, i, result.output)
             assert "Traceback" not in result.output and "internal error" not in result.output, (
@@ -111,6 +112,26 @@ def test_fuzzed_logs_never_crash(run_log: tuple[Path, dict], tmp_path: Path) -> 
                 i,
                 result.output,
             )
+
+
+def test_fuzzed_logs_never_crash(run_log: tuple[Path, dict], tmp_path: Path) -> None:  # type: ignore[type-arg]
+    """200 truncated or byte-flipped copies through info and analyze, every 5th through plot too."""
+    fuzz(run_log, tmp_path, plot_every=5)
+
+
+@pytest.mark.slow
+def test_fuzzed_logs_never_crash_plot_all(run_log: tuple[Path, dict], tmp_path: Path) -> None:  # type: ignore[type-arg]
+    fuzz(run_log, tmp_path, plot_every=1)
+
+
+def test_plot_writes_a_png(run_log: tuple[Path, dict], tmp_path: Path) -> None:  # type: ignore[type-arg]
+    """A scripted run has no prediction topic: the figure is drawn without it."""
+    png = tmp_path / "run.png"
+    result = runner.invoke(app, ["plot", str(run_log[0]), "-o", str(png)])
+    assert result.exit_code == 0, result.output
+    assert "/predict/object" not in read_log(run_log[0]).messages
+    data = png.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20_000
 
 
 @pytest.mark.parametrize(
@@ -121,7 +142,7 @@ def test_fuzzed_logs_never_crash(run_log: tuple[Path, dict], tmp_path: Path) -> 
         (b"\x89MCAP0\r\n" + b"\x00" * 40, "not a pushcli log"),
     ],
 )
-@pytest.mark.parametrize("command", ["info", "analyze", "recover"])
+@pytest.mark.parametrize("command", ["info", "analyze", "recover", "plot"])
 def test_bad_files(tmp_path: Path, content: bytes, words: str, command: str) -> None:
     path = tmp_path / "bad.mcap"
     path.write_bytes(content)
@@ -130,7 +151,7 @@ def test_bad_files(tmp_path: Path, content: bytes, words: str, command: str) -> 
     assert words in result.output and "Traceback" not in result.output
 
 
-@pytest.mark.parametrize("command", ["info", "analyze", "recover"])
+@pytest.mark.parametrize("command", ["info", "analyze", "recover", "plot"])
 def test_missing_file_and_config_given_as_log(tmp_path: Path, command: str) -> None:
     for path, words in (
         (tmp_path / "none.mcap", "no such file"),
