@@ -333,7 +333,10 @@ def info(
 
         found = read_info(log)
         meta = found.metadata
-        _say(f"log       {log}{'' if found.finished else '  (unfinished: read up to its end)'}")
+        if found.finished:
+            _say(f"log       {log}")
+        else:
+            _say(f"log       {log}  (not finished: salvaged {sum(found.counts.values())} messages; {found.problem})")
         _say(
             f"written   by pushcli {meta.get('version', '?')}: {meta.get('command', '?')}, seed {meta.get('seed', '?')}"
         )
@@ -449,12 +452,23 @@ def plot(
             return values
 
         prediction = timed("/predict/object", "x", "y", "theta") if "/predict/object" in data.messages else None
+        slips, began = [], None
+        for event in data.messages.get("/events", []):
+            when = event["timestamp"]["sec"] + event["timestamp"]["nsec"] / 1e9
+            if event["message"] == "finger slips":
+                began = when
+            elif event["message"] == "finger sticks" and began is not None:
+                slips.append((began, when))
+                began = None
+        if began is not None and data.messages.get("/truth/object"):
+            slips.append((began, data.messages["/truth/object"][-1]["t"] / 1e9))
         streams = Streams(
             truth=timed("/truth/object", "x", "y", "theta"),
             camera=timed("/sensors/camera", "x", "y", "theta"),
             finger=timed("/truth/finger", "x", "y"),
             force=timed("/sensors/fingertip", "fx", "fy"),
             prediction=prediction,
+            slips=tuple(slips),
         )
         target = out or log.with_name(log.name.removesuffix(".part").removesuffix(".mcap") + ".png")
         plot_run(scene, streams, target)

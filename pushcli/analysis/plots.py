@@ -48,6 +48,7 @@ class Streams:
     finger: Array  # (k, 3): t, x, y
     force: Array  # (k, 3): t, fx, fy
     prediction: Array | None = None  # (p, 4)
+    slips: tuple[tuple[float, float], ...] = ()  # (start, end) s of the finger slipping on the object
 
 
 def _outline(ax: Axes, corners: Array, pose: Array, **style: Any) -> None:
@@ -117,6 +118,10 @@ def plot_run(scene: Scene, streams: Streams, out: Path, outlines_every: float = 
         force.plot(t, np.hypot(fx, fy), color="k", linewidth=1.0, label="|F|")
         force.plot(t, fx, color="tab:red", linewidth=0.7, label="Fx")
         force.plot(t, fy, color="tab:blue", linewidth=0.7, label="Fy")
+        force.legend(loc="upper left", fontsize=8)
+    for k, (begin, end) in enumerate(streams.slips):
+        force.axvspan(begin, end, color="tab:purple", alpha=0.15, label="finger slips" if k == 0 else None)
+    if streams.slips:
         force.legend(loc="upper left", fontsize=8)
     force.set_ylabel("fingertip force (N)")
     position = fig.add_subplot(grid[1, 1], sharex=force)

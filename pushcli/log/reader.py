@@ -38,6 +38,7 @@ class LogInfo:
     start: int = 0  # ns
     end: int = 0  # ns
     metadata: dict[str, str] = field(default_factory=dict)
+    problem: str = ""  # for an unfinished file: where and why reading stopped
 
     @property
     def duration(self) -> float:
@@ -121,8 +122,10 @@ def _scan(path: Path) -> LogInfo:
                     times.append(record.log_time)
                 elif isinstance(record, Metadata) and record.name == "pushcli":
                     info.metadata = dict(record.metadata)
-        except Exception:  # any parse failure marks the damage: keep what came before it
-            pass
+        except Exception as exc:  # any parse failure marks the damage: keep what came before it
+            info.problem = f"read up to damage ({type(exc).__name__}: {exc})"
+        else:
+            info.problem = "read to its end; it has no summary (the run did not finish it)"
     info.counts = dict(counts)
     if times:
         info.start, info.end = min(times), max(times)

@@ -85,6 +85,7 @@ class TrialLoop:
         self._period = 1.0 / sensors.fingertip.rate
         self._pokes = sorted((self.clock.steps(p.time), p) for p in trial.perturbations)
         self._touching = False
+        self._slipping = False
         self._saturated = False
         self._penetration_check = 0
         self._next_sense = 0
@@ -188,6 +189,10 @@ class TrialLoop:
         if contact.touching != self._touching:
             self._touching = contact.touching
             self.event(t, "contact" if contact.touching else "contact lost")
+        slipping = contact.touching and contact.slipping
+        if slipping != self._slipping:
+            self._slipping = slipping
+            self.event(t, "finger slips" if slipping else "finger sticks")
 
     def _check(self, t: int, pose: tuple[float, float, float], finger: tuple[float, float]) -> None:
         """Stop a diverging run: non-finite state, object off the table, finger sunk into the object."""

@@ -56,7 +56,7 @@ def truncated(log: Path, fraction: float, folder: Path) -> Path:
 def test_recover_finishes_a_truncated_log(run_log: tuple[Path, dict], tmp_path: Path) -> None:  # type: ignore[type-arg]
     cut = truncated(run_log[0], 0.6, tmp_path)
     info = runner.invoke(app, ["info", str(cut)])
-    assert info.exit_code == 0 and "unfinished" in info.output
+    assert info.exit_code == 0 and "not finished: salvaged" in info.output
     result = runner.invoke(app, ["recover", str(cut)])
     assert result.exit_code == 0, result.output
     fixed = tmp_path / "cut-0.6.mcap"
@@ -160,3 +160,24 @@ def test_missing_file_and_config_given_as_log(tmp_path: Path, command: str) -> N
     ):
         result = runner.invoke(app, [command, str(path)])
         assert result.exit_code == 2 and words in result.output, (command, path, result.output)
+
+
+def test_plot_draws_a_prediction_when_there_is_one(run_log: tuple[Path, dict], tmp_path: Path) -> None:  # type: ignore[type-arg]
+    """A log with /predict/object (here: the truth shifted by 1 cm) is drawn with it."""
+    from pushcli.log.writer import LogWriter
+
+    source = read_log(run_log[0])
+    log = tmp_path / "predicted.mcap"
+    with LogWriter(log, "simulate", 0, source.metadata["config"]) as out:
+        for body in source.messages["/truth/object"]:
+            out.write_pose("/truth/object", body["t"], body["x"], body["y"], body["theta"])
+            out.write_pose("/predict/object", body["t"], body["x"] + 0.01, body["y"], body["theta"])
+        for body in source.messages["/sensors/fingertip"]:
+            out.write_fingertip(body["t"], body["x"], body["y"], body["fx"], body["fy"])
+    assert "/predict/object" in read_log(log).messages
+    without = tmp_path / "without.png"
+    with_prediction = tmp_path / "with.png"
+    assert runner.invoke(app, ["plot", str(run_log[0]), "-o", str(without)]).exit_code == 0
+    result = runner.invoke(app, ["plot", str(log), "-o", str(with_prediction)])
+    assert result.exit_code == 0, result.output
+    assert with_prediction.read_bytes()[:4] == b"\x89PNG"
