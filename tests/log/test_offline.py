@@ -181,3 +181,15 @@ def test_plot_draws_a_prediction_when_there_is_one(run_log: tuple[Path, dict], t
     result = runner.invoke(app, ["plot", str(log), "-o", str(with_prediction)])
     assert result.exit_code == 0, result.output
     assert with_prediction.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_a_log_from_a_newer_pushcli_is_refused_clearly(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import pushcli.log.writer as writer_module
+
+    monkeypatch.setattr(writer_module, "LOG_FORMAT", 99)
+    log = tmp_path / "future.mcap"
+    with writer_module.LogWriter(log, "simulate", 0, "name: x\n", background=False) as out:
+        out.write_pose("/truth/object", 0, 0.0, 0.0, 0.0)
+    for command in ("info", "analyze"):
+        result = runner.invoke(app, [command, str(log)])
+        assert result.exit_code == 2 and "log format 99" in result.output and "upgrade pushcli" in result.output
