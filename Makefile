@@ -28,10 +28,12 @@ demo: $(RUNTIME)  ## Set up, check the configs, ask the model about a push, simu
 	$(BIN)/pushcli validate configs
 	$(BIN)/pushcli model configs/objects/icetea.yaml --contact -0.045 0.01 --push 0.02 0.0 --force 1.3 0.0
 	$(BIN)/pushcli simulate configs/trials/predict-icetea.yaml -o logs/demo-simulate.mcap
+	$(BIN)/pushcli plot logs/demo-simulate.mcap -o logs/demo-simulate.png
 	@echo
 	@echo "demo done: the shipped configs are valid; the table is the model's answer for a push of the"
-	@echo "ice tea box 1 cm left of its centre line; the simulated push is in logs/demo-simulate.mcap"
-	@echo "(inspect it with: .venv/bin/pushcli info logs/demo-simulate.mcap)."
+	@echo "ice tea box 1 cm left of its centre line; the simulated push is logs/demo-simulate.mcap"
+	@echo "(open it in Foxglove, or: .venv/bin/pushcli info logs/demo-simulate.mcap) and its figure"
+	@echo "is logs/demo-simulate.png."
 
 test: $(DEV)  ## Set up with dev extras and run the test suite (slow tests excluded)
 	$(BIN)/python -m pytest
