@@ -18,6 +18,8 @@ _LAZY = {
     "load_trial": "loader",
     "load_trial_text": "loader",
     "load_sweep": "loader",
+    "load_estimates": "loader",
+    "estimates_text": "loader",
     "detect_kind": "loader",
     "parse_override": "overrides",
     "make_override": "overrides",

@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 from pushcli.config import types as t
 from pushcli.config.checks import shape_of
 from pushcli.config.schema import (
     BeliefConfig,
     ChoiceVary,
+    Estimate,
+    EstimatesConfig,
     GridVary,
     ObjectConfig,
     RobotConfig,
@@ -16,6 +19,7 @@ from pushcli.config.schema import (
     TrialConfig,
 )
 from pushcli.model.params import FrictionPair
+from pushcli.model.shapes import Rectangle, Shape
 
 
 def _vec2(values: list[float]) -> t.Vec2:
@@ -61,23 +65,44 @@ def robot_spec(c: RobotConfig) -> t.RobotSpec:
     )
 
 
-def belief_spec(belief: str | BeliefConfig) -> t.BeliefSpec:
+def belief_spec(belief: str | BeliefConfig, estimates: t.EstimatesSpec | None = None) -> t.BeliefSpec:
     """Build a :class:`~pushcli.config.types.BeliefSpec` (a path is already absolute here)."""
     if isinstance(belief, BeliefConfig):
         return t.BeliefSpec("inline", None, **belief.model_dump())
     if belief == "nominal":
         return t.BeliefSpec("nominal")
-    return t.BeliefSpec("file", Path(belief))
+    return t.BeliefSpec("file", Path(belief), estimates=estimates)
 
 
-def trial_spec(c: TrialConfig, source: Path | None, resolved_yaml: str) -> t.TrialSpec:
-    """Build a :class:`~pushcli.config.types.TrialSpec`."""
+def estimates_spec(c: EstimatesConfig, source: Path | None) -> t.EstimatesSpec:
+    """Build an :class:`~pushcli.config.types.EstimatesSpec`."""
+    e = c.estimates
+
+    def one(value: Estimate) -> t.Estimate:
+        return t.Estimate(value.value, value.std, value.n)
+
+    return t.EstimatesSpec(
+        object=c.object,
+        shape=shape_of(c.shape),
+        mass=one(e.mass),
+        table_static=one(e.table_static),
+        table_kinetic=one(e.table_kinetic),
+        finger_static=one(e.finger_static),
+        finger_kinetic=one(e.finger_kinetic),
+        source=source,
+    )
+
+
+def trial_spec(
+    c: TrialConfig, source: Path | None, resolved_yaml: str, estimates: t.EstimatesSpec | None = None
+) -> t.TrialSpec:
+    """Build a :class:`~pushcli.config.types.TrialSpec` (with the belief's estimates, if a file)."""
     return t.TrialSpec(
         name=c.name,
         task=c.task,
         object=object_spec(c.object),
         robot=robot_spec(c.robot),
-        belief=belief_spec(c.belief),
+        belief=belief_spec(c.belief, estimates),
         table=t.TableSpec(_vec2(c.table.min), _vec2(c.table.max)),
         start=_pose(c.start),
         goal=None if c.goal is None else _pose(c.goal),
@@ -105,3 +130,10 @@ def sweep_spec(c: SweepConfig, source: Path | None) -> t.SweepSpec:
         else:
             vary.append(t.VarySpec(key, "uniform", low=v.uniform.low, high=v.uniform.high))
     return t.SweepSpec(Path(c.base), c.trials, c.seed, tuple(vary), source)
+
+
+def shape_config(shape: Shape) -> dict[str, Any]:
+    """The config mapping of a footprint (the inverse of :func:`~pushcli.config.checks.shape_of`)."""
+    if isinstance(shape, Rectangle):
+        return {"type": "rectangle", "size": [shape.size[0], shape.size[1]]}
+    return {"type": "polygon", "vertices": [[float(x), float(y)] for x, y in shape.vertices]}

@@ -11,6 +11,7 @@ import numpy as np
 from pushcli.config.document import Key
 from pushcli.config.schema import (
     BeliefConfig,
+    EstimatesConfig,
     FrictionPairConfig,
     ObjectConfig,
     PolygonShape,
@@ -178,3 +179,17 @@ def _reach(trial: TrialConfig) -> Problems:
         for (key, p), fine in zip(points, ok, strict=True)
         if not fine
     ]
+
+
+def check_estimates(estimates: EstimatesConfig) -> Problems:
+    """Estimated kinetic coefficients no larger than the static ones; a usable footprint."""
+    values = estimates.estimates
+    problems: Problems = []
+    for surface in ("table", "finger"):
+        static, kinetic = getattr(values, f"{surface}_static").value, getattr(values, f"{surface}_kinetic").value
+        if kinetic > static:
+            key = ("estimates", f"{surface}_kinetic", "value")
+            problems.append((key, f"kinetic {kinetic} > static {static}; need kinetic <= static"))
+    if values.mass.value <= 0:
+        problems.append((("estimates", "mass", "value"), f"must be > 0 kg, got {values.mass.value}"))
+    return problems

@@ -16,19 +16,20 @@ from typing import Any, Literal, TypeVar
 from pydantic import BaseModel, ValidationError
 
 from pushcli.config import build
-from pushcli.config.checks import check_object, check_robot, check_trial
+from pushcli.config.checks import check_estimates, check_object, check_robot, check_trial
 from pushcli.config.document import Document, Key, Origin, display_path, dump_yaml, parse_yaml, read_yaml, step
 from pushcli.config.overrides import Override, apply_override, make_override
-from pushcli.config.schema import ObjectConfig, RobotConfig, SweepConfig, TrialConfig
-from pushcli.config.types import ConfigSpec, ObjectSpec, RobotSpec, SweepSpec, TrialSpec
+from pushcli.config.schema import EstimatesConfig, ObjectConfig, RobotConfig, SweepConfig, TrialConfig
+from pushcli.config.types import ConfigSpec, Estimate, EstimatesSpec, ObjectSpec, RobotSpec, SweepSpec, TrialSpec
 from pushcli.errors import ConfigError, ConfigIssue
 
-Kind = Literal["object", "robot", "trial", "sweep"]
+Kind = Literal["object", "robot", "trial", "sweep", "estimates"]
 SCHEMAS: dict[Kind, type[BaseModel]] = {
     "object": ObjectConfig,
     "robot": RobotConfig,
     "trial": TrialConfig,
     "sweep": SweepConfig,
+    "estimates": EstimatesConfig,
 }
 #: Keys of a trial that may name another config file, and the kind that file must be.
 INCLUDES: dict[str, Kind] = {"object": "object", "robot": "robot"}
@@ -39,7 +40,8 @@ def detect_kind(data: Any) -> Kind | None:
     """Tell a config's kind from its keys: ``task`` trial, ``vary``/``base`` sweep, ``arm`` robot, ``shape`` object."""
     if not isinstance(data, dict):
         return None
-    for key, kind in (("task", "trial"), ("vary", "sweep"), ("base", "sweep"), ("arm", "robot"), ("shape", "object")):
+    kinds = (("task", "trial"), ("vary", "sweep"), ("base", "sweep"), ("estimates", "estimates"), ("arm", "robot"))
+    for key, kind in (*kinds, ("shape", "object")):
         if key in data:
             return typing.cast(Kind, kind)
     return None
@@ -56,7 +58,7 @@ def _kind_or_fail(doc: Document, expect: Kind | None) -> Kind:
                 doc.issue(
                     (),
                     "cannot tell what config this is: a trial has 'task', a sweep 'base' and 'vary', "
-                    "a robot 'arm', an object 'shape'",
+                    "a robot 'arm', an object 'shape', an estimates file 'estimates'",
                 )
             ]
         )
@@ -241,7 +243,9 @@ def validate_document(kind: Kind, doc: Document, source: Path | None = None) -> 
     if issues:
         raise ConfigError(issues)
     config = _validate(doc, SCHEMAS[kind])
-    if isinstance(config, ObjectConfig):
+    if isinstance(config, EstimatesConfig):
+        problems = check_estimates(config)
+    elif isinstance(config, ObjectConfig):
         problems = check_object(config)
     elif isinstance(config, RobotConfig):
         problems = check_robot(config)
@@ -255,10 +259,27 @@ def validate_document(kind: Kind, doc: Document, source: Path | None = None) -> 
         return build.object_spec(config)
     if isinstance(config, RobotConfig):
         return build.robot_spec(config)
+    if isinstance(config, EstimatesConfig):
+        return build.estimates_spec(config, source)
     if isinstance(config, TrialConfig):
-        return build.trial_spec(config, source, dump_yaml(config.model_dump(mode="json")))
+        estimates = _estimates_of(config, doc)
+        return build.trial_spec(config, source, dump_yaml(config.model_dump(mode="json")), estimates)
     assert isinstance(config, SweepConfig)
     return _sweep(config, doc, source)
+
+
+def _estimates_of(config: TrialConfig, doc: Document) -> EstimatesSpec | None:
+    """Read the estimates file a trial's belief names; it must be about the trial's object."""
+    if not isinstance(config.belief, str) or config.belief == "nominal":
+        return None
+    try:
+        estimates = load_estimates(config.belief)
+    except ConfigError as exc:
+        raise ConfigError([doc.issue(("belief",), "the estimates file is not valid:"), *exc.issues]) from None
+    if estimates.object != config.object.name:
+        message = f"the estimates are for '{estimates.object}', but the trial's object is '{config.object.name}'"
+        raise ConfigError([doc.issue(("belief",), message)])
+    return estimates
 
 
 def _sweep(config: SweepConfig, doc: Document, source: Path | None) -> SweepSpec:
@@ -375,6 +396,41 @@ def load_robot(path: Path | str, overrides: Iterable[Override] = ()) -> RobotSpe
 def load_trial(path: Path | str, overrides: Iterable[Override] = ()) -> TrialSpec:
     """Load a trial config with its object and robot (see :func:`load`)."""
     return typing.cast(TrialSpec, load(path, overrides, "trial"))
+
+
+ESTIMATED = ("mass", "table_static", "table_kinetic", "finger_static", "finger_kinetic")
+
+
+def estimates_text(obj: ObjectSpec, values: dict[str, Estimate], source: dict[str, str | int | float]) -> str:
+    """The estimates YAML a trial's ``belief:`` accepts, for what exploration measured of ``obj``.
+
+    Parameters
+    ----------
+    obj : ObjectSpec
+        The explored object (its name and footprint go into the file).
+    values : dict
+        An :class:`~pushcli.config.types.Estimate` for each of mass (kg), table_static,
+        table_kinetic, finger_static and finger_kinetic.
+    source : dict
+        Where the estimates came from (trial, log, seed, ...), for the reader.
+    """
+    missing = [name for name in ESTIMATED if name not in values]
+    if missing:
+        raise ConfigError([ConfigIssue("estimates", "", f"no value for {', '.join(missing)}")])
+    data = {
+        "object": obj.name,
+        "shape": build.shape_config(obj.shape),
+        "estimates": {
+            name: {"value": values[name].value, "std": values[name].std, "n": values[name].n} for name in ESTIMATED
+        },
+        "source": dict(source),
+    }
+    return "# What exploration measured (pushcli explore); a trial's `belief:` may point here.\n" + dump_yaml(data)
+
+
+def load_estimates(path: Path | str, overrides: Iterable[Override] = ()) -> EstimatesSpec:
+    """Load an estimates file written by exploration (see :func:`load`)."""
+    return typing.cast(EstimatesSpec, load(path, overrides, "estimates"))
 
 
 def load_sweep(path: Path | str, overrides: Iterable[Override] = ()) -> SweepSpec:

@@ -274,3 +274,27 @@ class SweepConfig(Strict):
     trials: Annotated[int, Field(strict=True, ge=1, description="sampled trials (grids multiply)")] = 1
     seed: Annotated[int, Field(strict=True, ge=0)] = 0
     vary: dict[str, VaryConfig] = {}
+
+
+# --- estimates (written by exploration; a trial's belief may point to one) --------------------
+
+
+class Estimate(Strict):
+    value: Annotated[NonNegative, Field(description="the estimate (kg for mass; coefficients are unitless)")]
+    std: Annotated[NonNegative, Field(description="standard deviation over the repetitions")]
+    n: Annotated[int, Field(strict=True, ge=1, description="number of measurements")]
+
+
+class EstimateValues(Strict):
+    mass: Estimate
+    table_static: Estimate
+    table_kinetic: Estimate
+    finger_static: Estimate
+    finger_kinetic: Estimate
+
+
+class EstimatesConfig(Strict):
+    object: Annotated[str, Field(min_length=1, description="name of the explored object")]
+    shape: ShapeConfig
+    estimates: EstimateValues
+    source: dict[str, str | int | float] = {}

@@ -90,6 +90,38 @@ class RobotSpec:
 
 
 @dataclass(frozen=True)
+class Estimate:
+    """One explored parameter: mean, standard deviation, number of measurements."""
+
+    value: float
+    std: float
+    n: int
+
+
+@dataclass(frozen=True)
+class EstimatesSpec:
+    """What exploration measured of an object (an estimates YAML)."""
+
+    object: str  # the explored object's name
+    shape: Shape  # the footprint it was explored with (from its object config)
+    mass: Estimate  # kg
+    table_static: Estimate
+    table_kinetic: Estimate
+    finger_static: Estimate
+    finger_kinetic: Estimate
+    source: Path | None = None
+
+    def model(self) -> ObjectModel:
+        """The model parameters these estimates give."""
+        return ObjectModel(
+            self.shape,
+            self.mass.value,
+            FrictionPair(self.table_static.value, self.table_kinetic.value),
+            FrictionPair(self.finger_static.value, self.finger_kinetic.value),
+        )
+
+
+@dataclass(frozen=True)
 class BeliefSpec:
     """What the robot believes about the object.
 
@@ -105,6 +137,30 @@ class BeliefSpec:
     finger_static: float | None = None
     finger_kinetic: float | None = None
     m_max_scale: float = 1.0
+    estimates: EstimatesSpec | None = None  # kind "file": the file's contents
+
+    def model(self, obj: ObjectSpec) -> ObjectModel:
+        """The model parameters the robot believes for ``obj``.
+
+        ``nominal`` takes the object config's values; ``file`` the estimates' (their shape
+        included); ``inline`` the object config's values with the given ones replaced.
+        """
+        if self.kind == "file":
+            assert self.estimates is not None  # the loader reads the file
+            return self.estimates.model()
+        if self.kind == "nominal":
+            return obj.nominal_model()
+
+        def pick(value: float | None, nominal: float) -> float:
+            return nominal if value is None else value
+
+        return ObjectModel(
+            obj.shape,
+            pick(self.mass, obj.mass),
+            FrictionPair(pick(self.table_static, obj.table.static), pick(self.table_kinetic, obj.table.kinetic)),
+            FrictionPair(pick(self.finger_static, obj.finger.static), pick(self.finger_kinetic, obj.finger.kinetic)),
+            self.m_max_scale,
+        )
 
 
 @dataclass(frozen=True)
@@ -189,4 +245,4 @@ class SweepSpec:
     source: Path | None
 
 
-ConfigSpec = ObjectSpec | RobotSpec | TrialSpec | SweepSpec
+ConfigSpec = ObjectSpec | RobotSpec | TrialSpec | SweepSpec | EstimatesSpec
