@@ -106,28 +106,45 @@ def _from_index(path: Path) -> LogInfo | None:
         return info
 
 
-def _scan(path: Path) -> LogInfo:
-    """Read an unfinished log record by record, up to its end or the first damage."""
-    info = LogInfo(path, False)
-    topics: dict[int, str] = {}
-    counts: Counter[str] = Counter()
-    times: list[int] = []
+@dataclass
+class _Records:
+    """A log read record by record in file order: topics, messages, metadata, and where it stopped."""
+
+    topics: dict[int, str] = field(default_factory=dict)
+    messages: list[tuple[str, int, bytes]] = field(default_factory=list)  # topic, log time, data
+    metadata: dict[str, str] = field(default_factory=dict)
+    complete: bool = False  # reached the footer
+    problem: str = ""  # the damage that stopped the reading, if any
+
+
+def _read_records(path: Path) -> _Records:
+    """Read every record up to the end, or up to the first damage (kept: what came before it)."""
+    found = _Records()
     with open(path, "rb") as f:
         try:
             for record in StreamReader(f, skip_magic=False, emit_chunks=False).records:
                 if isinstance(record, Channel):
-                    topics[record.id] = record.topic
-                elif isinstance(record, Message):
-                    counts[topics.get(record.channel_id, "?")] += 1
-                    times.append(record.log_time)
+                    found.topics[record.id] = record.topic
+                elif isinstance(record, Message) and record.channel_id in found.topics:
+                    found.messages.append((found.topics[record.channel_id], record.log_time, record.data))
                 elif isinstance(record, Metadata) and record.name == "pushcli":
-                    info.metadata = dict(record.metadata)
+                    found.metadata = dict(record.metadata)
+                elif isinstance(record, Footer):
+                    found.complete = True
         except Exception as exc:  # any parse failure marks the damage: keep what came before it
-            info.problem = f"read up to damage ({type(exc).__name__}: {exc})"
-        else:
-            info.problem = "read to its end; it has no summary (the run did not finish it)"
-    info.counts = dict(counts)
-    if times:
+            found.problem = f"{type(exc).__name__}: {exc}"
+    if not found.complete and not found.problem:
+        found.problem = "the file ends before its summary (the run did not finish writing it)"
+    return found
+
+
+def _scan(path: Path) -> LogInfo:
+    """Summarise a log that has no usable index by reading it through."""
+    found = _read_records(path)
+    info = LogInfo(path, False, metadata=found.metadata, problem=found.problem)
+    info.counts = dict(Counter(topic for topic, _, _ in found.messages))
+    if found.messages:
+        times = [t for _, t, _ in found.messages]
         info.start, info.end = min(times), max(times)
     return info
 
@@ -162,27 +179,14 @@ def read_log(path: Path) -> LogData:
         For a missing, empty or non-MCAP file, or an MCAP file pushcli did not write.
     """
     _check_file(path)
-    topics: dict[int, str] = {}
-    found: dict[str, list[tuple[int, dict[str, Any]]]] = {}
-    metadata: dict[str, str] = {}
-    complete, problem = False, ""
-    with open(path, "rb") as f:
-        try:
-            for record in StreamReader(f, skip_magic=False, emit_chunks=False).records:
-                if isinstance(record, Channel):
-                    topics[record.id] = record.topic
-                elif isinstance(record, Message):
-                    topic = topics.get(record.channel_id)
-                    if topic is not None:
-                        found.setdefault(topic, []).append((record.log_time, json.loads(record.data)))
-                elif isinstance(record, Metadata) and record.name == "pushcli":
-                    metadata = dict(record.metadata)
-                elif isinstance(record, Footer):
-                    complete = True
-        except Exception as exc:  # any parse failure marks the damage: keep what came before it
-            problem = f"{type(exc).__name__}: {exc}"
-    _checked(LogInfo(path, complete, metadata=metadata))
-    messages = {topic: [m for _, m in sorted(items, key=lambda item: item[0])] for topic, items in found.items()}
-    if not complete and not problem:
-        problem = "the file ends before its summary (the run did not finish writing it)"
-    return LogData(path, metadata, messages, complete, problem)
+    found = _read_records(path)
+    _checked(LogInfo(path, found.complete, metadata=found.metadata))
+    by_topic: dict[str, list[tuple[int, dict[str, Any]]]] = {}
+    problem = found.problem if not found.complete else ""
+    try:
+        for topic, t, data in found.messages:
+            by_topic.setdefault(topic, []).append((t, json.loads(data)))
+    except ValueError as exc:  # a damaged message: keep those before it
+        problem = f"a message that is not JSON ({exc})"
+    messages = {topic: [m for _, m in sorted(items, key=lambda item: item[0])] for topic, items in by_topic.items()}
+    return LogData(path, found.metadata, messages, found.complete and not problem, problem)
