@@ -66,3 +66,7 @@ class LogWriteError(PushcliError, OSError):
 
 class SimulationError(PushcliError, RuntimeError):
     """The simulation diverged (non-finite state, object off the table, finger sunk into it)."""
+
+
+class EstimationError(PushcliError, RuntimeError):
+    """An exploration action did not give the data an estimate needs; the message says which and why."""
