@@ -1,14 +1,17 @@
 """The pymunk world: the object on the table, the fingertip on its impedance, and the arm.
 
 Top-down and gravity-free in pymunk's sense: the table is not a body; its friction acts through
-:class:`~pushcli.sim.friction.TableFriction` after every engine step. SI units. One step:
+:class:`~pushcli.sim.friction.TableFriction`. SI units. One step:
 
-1. the arm integrates its joints; the fingertip is pulled towards the arm's tip by the
-   Cartesian impedance ``F = K (x_tip - x) + D (v_tip - v)``, limited to ``finger.force_limit``;
-2. pymunk integrates and resolves the finger-object contact, whose Coulomb coefficient is
-   switched between static and kinetic on the slip detected at about 120 Hz (pymunk has one
-   coefficient);
-3. table friction acts on the object's velocity.
+1. the arm's tip moves on with the commanded velocity (the joints catch up at the next command or
+   joint reading); the fingertip is pulled towards it by the Cartesian impedance
+   ``F = K (x_tip - x) + D (v_tip - v)``, limited to ``finger.force_limit``;
+2. pymunk steps: a *sliding* object's velocity update applies kinetic table friction, then the
+   finger-object contact is resolved, its Coulomb coefficient switched between static and
+   kinetic on the slip detected at about 120 Hz (pymunk has one coefficient);
+3. after the step, a sliding object whose motion reversed comes to rest, and a *resting* object
+   (a kinematic body: exactly still) is tested against static friction with the impulse the
+   finger gave it, breaking away if that exceeds the static limit.
 """
 
 from __future__ import annotations
