@@ -131,7 +131,13 @@ class TableFriction:
         return after if self.moves_on(twist.tolist(), after.tolist(), pushed=False) else np.zeros(3)
 
     def hold(self, twist: Array, dt: float, kinetic: bool = False) -> bool:
-        """Whether static friction keeps a resting object at rest against a step's contact impulses.
+        """Whether friction keeps a resting object at rest against a step's contact impulses.
+
+        The impulses ``J = M twist`` are held exactly when the wrench ``J / dt`` lies inside the
+        limit surface of the support, ``{sum_i (f_i, r_i x f_i) : |f_i| <= mu N_i}``; that is,
+        when ``W . d <= h(d) = sum_i mu N_i |v_i(d)|`` for every twist direction ``d`` (``h`` is
+        the surface's support function). :meth:`_worst_direction` finds the direction that
+        comes closest to breaking the inequality.
 
         Parameters
         ----------
@@ -146,20 +152,69 @@ class TableFriction:
         Returns
         -------
         bool
-            True if the friction impulse would stop (or reverse) that motion: the object stays
-            at rest. False if it breaks away or keeps sliding (:attr:`stuck` is cleared).
-
-        Notes
-        -----
-        The test is made along the direction the contacts alone would move the object
-        (``M^-1 W``), which is exact for pure forces and pure moments about the centre; for a
-        wrench mixing both it can hold an object a few per cent beyond the static limit surface
-        (measured up to 7 % on a 6:1 box), delaying an off-centre break-away slightly.
+            True if the object stays at rest; False if it breaks away or keeps sliding
+            (:attr:`stuck` is cleared).
         """
-        fx, fy, moment = self.wrench(twist, kinetic=kinetic).tolist()
-        u = twist.tolist()
-        m = self._mass
-        after = [u[0] + fx * dt / m[0], u[1] + fy * dt / m[1], u[2] + moment * dt / m[2]]
-        along = m[0] * (u[0] * after[0] + u[1] * after[1]) + m[2] * u[2] * after[2]
-        self.stuck = along <= 0.0
+        m, _, inertia = self._mass
+        W = np.array([m * twist[0], m * twist[1], inertia * twist[2]]) / dt
+        limit = self._limit_kinetic if kinetic else self._limit_static
+        self.stuck = self._margin(W, twist, limit) >= 0.0
         return self.stuck
+
+    def _support(self, d: Array, limit: Array) -> tuple[float, Array, Array]:
+        """``h(d)``, its gradient and Hessian (about the centre of mass, body frame)."""
+        vx, vy = np.dot(self._Ax, d), np.dot(self._Ay, d)
+        speed = np.hypot(vx, vy)
+        floor = 1e-12 * (float(speed.max()) + 1e-300)
+        speed = np.maximum(speed, floor)
+        ux, uy = vx / speed, vy / speed
+        gradient = np.dot(self._AxT, limit * ux) + np.dot(self._AyT, limit * uy)
+        w = limit / speed
+        xx, xy, yy = w * (1.0 - ux * ux), -w * ux * uy, w * (1.0 - uy * uy)
+        hessian = (
+            (self._AxT * xx) @ self._Ax
+            + (self._AxT * xy) @ self._Ay
+            + (self._AyT * xy) @ self._Ax
+            + (self._AyT * yy) @ self._Ay
+        )
+        return float(np.dot(limit, speed)), gradient, hessian
+
+    def _margin(self, W: Array, start: Array, limit: Array, iterations: int = 12) -> float:
+        """``min_d h(d) - W . d`` over directions near ``start`` (< 0: ``W`` is outside the surface).
+
+        ``h(d) - W . d`` is convex and positively homogeneous, so it is minimised on the plane
+        through ``start`` orthogonal to it, by Newton's method with a backtracking line search.
+        """
+        if not W.any():
+            return 0.0
+        d0 = start / float(np.linalg.norm(start))
+        # Two unit directions orthogonal to d0 span the plane of search.
+        helper = np.eye(3)[int(np.argmin(np.abs(d0)))]
+        e1 = np.cross(d0, helper)
+        e1 /= float(np.linalg.norm(e1))
+        E = np.stack([e1, np.cross(d0, e1)], axis=1)  # (3, 2)
+        x = np.zeros(2)
+        h, grad, hess = self._support(d0, limit)
+        value = h - float(W @ d0)
+        scale = abs(h) + 1e-300
+        for _ in range(iterations):
+            if value < -1e-9 * scale:
+                return value  # a direction in which the wrench beats friction: it moves
+            g = E.T @ (grad - W)
+            H = E.T @ hess @ E + 1e-12 * scale * np.eye(2)
+            step = -np.linalg.solve(H, g)
+            if -0.5 * float(g @ step) < 0.1 * value:
+                return value  # Newton cannot lower it below zero from here: comfortably inside
+            for _ in range(8):
+                d = d0 + E @ (x + step)
+                h_new, grad_new, hess_new = self._support(d, limit)
+                trial = h_new - float(W @ d)
+                if trial <= value:
+                    break
+                step *= 0.5
+            else:
+                return value
+            x, value, grad, hess = x + step, trial, grad_new, hess_new
+            if float(np.linalg.norm(step)) < 1e-10:
+                break
+        return value

@@ -116,3 +116,22 @@ def test_friction_never_adds_energy() -> None:
         energies.append(0.5 * MASS * (v.x**2 + v.y**2) + 0.5 * inertia * w**2)
     assert energies[0] > 0 and energies[-1] == 0.0
     assert all(b <= a for a, b in itertools.pairwise(energies))
+
+
+@pytest.mark.parametrize("direction", [(1.0, 0.0, 0.0), (0.3, 0.1, 4.0), (0.0, 1.0, -8.0), (0.2, -0.5, 1.5)])
+def test_static_limit_is_exact_for_mixed_wrenches(direction: tuple[float, float, float]) -> None:
+    """A wrench 0.2 % inside the support's limit surface holds, 0.2 % outside breaks away (6:1 box)."""
+    from pushcli.model.shapes import Rectangle
+    from pushcli.sim.friction import TableFriction
+    from pushcli.sim.support import support_grid
+
+    shape = Rectangle((0.30, 0.05))
+    table = TableFriction(support_grid(shape, (8, 8)), 0.5, 0.004, ICETEA.object.table)
+    d = np.array(direction)
+    # The limit surface point whose normal is d: the gradient of the support function h at d.
+    _, boundary, _ = table._support(d, table._limit_static)
+    dt = 1 / 600
+    mass = np.array([0.5, 0.5, 0.004])
+    for factor, holds in ((0.998, True), (1.002, False)):
+        table.stuck = True
+        assert table.hold(factor * boundary * dt / mass, dt) is holds, (factor, direction)
