@@ -13,9 +13,9 @@ Static and kinetic friction are applied at two moments of a step:
   (:meth:`TableFriction.moves_on`), an object whose motion reversed, or whose energy rose with
   nothing pushing it, comes to rest and is ``stuck``.
 * A resting object (``stuck``) is checked *after* the contacts have acted
-  (:meth:`TableFriction.hold`): if the static friction impulse would stop or reverse the motion
-  they gave it, the applied wrench is inside the static limit and the object stays exactly at
-  rest; otherwise it breaks away and slides from the next step on.
+  (:meth:`TableFriction.hold`): while the wrench they applied lies inside the support's static
+  limit surface the object stays exactly at rest; otherwise it breaks away and slides from the
+  next step on.
 
 So friction never adds energy, and an object at rest does not creep.
 """
