@@ -370,25 +370,17 @@ def analyze(
 ) -> None:
     """Recompute a run's metrics from its log alone (the same code that made its summary)."""
     with _errors():
-        from pushcli.analysis.metrics import simulate_metrics
-        from pushcli.errors import InputError
-        from pushcli.log.reader import read_log
+        from pushcli.runner.offline import analyze_log
 
-        data = read_log(log)
-        if not data.complete:
-            _say(f"warning: {log}: {data.problem}; analysed what could be read")
-        command = data.metadata.get("command", "")
-        if command != "simulate":
-            raise InputError(f"{log}: analysis of '{command}' runs is not available yet (simulate runs only)")
-        metrics = simulate_metrics(
-            data.column("/truth/object", "x", "y", "theta"), data.column("/sensors/fingertip", "fx", "fy")
-        )
-        _say(f"log      {log} ({command}, seed {data.metadata.get('seed', '?')})")
-        for name, value in metrics.items():
+        found = analyze_log(log)
+        if not found.data.complete:
+            _say(f"warning: {log}: {found.data.problem}; analysed what could be read")
+        _say(f"log      {log} ({found.command}, seed {found.data.metadata.get('seed', '?')})")
+        for name, value in found.metrics.items():
             _say(f"  {name:22s} {value:.6g}")
         if json_out:
-            payload = {"command": "analyze", "log": str(log), "run_command": command, "complete": data.complete}
-            print(json.dumps({**payload, "metrics": metrics}, indent=2))
+            payload = {"command": "analyze", "log": str(log), "run_command": found.command}
+            print(json.dumps({**payload, "complete": found.data.complete, "metrics": found.metrics}, indent=2))
 
 
 @app.command(rich_help_panel=PANEL_LOGS)
@@ -422,56 +414,11 @@ def plot(
 ) -> None:
     """Draw a run: object outlines, camera poses, prediction, goal and finger path; force and pose over time."""
     with _errors():
-        import numpy as np
+        from pushcli.runner.offline import plot_log
 
-        from pushcli.analysis.plots import Scene, Streams, plot_run
-        from pushcli.config import load_trial_text, make_override
-        from pushcli.log.reader import read_log
-
-        data = read_log(log)
+        target, data = plot_log(log, out)
         if not data.complete:
             _say(f"warning: {log}: {data.problem}; plotted what could be read")
-        text = data.metadata.get("config", "")
-        # The figure needs the world, not the beliefs (whose file may not be on this machine).
-        nominal = make_override("belief", "nominal", f"{log} (plot)", Path.cwd())
-        trial = load_trial_text(text, f"{log} (its config)", [nominal])
-        arm = trial.robot.arm
-        scene = Scene(
-            title=f"{trial.name}: {data.metadata.get('command', '?')}, seed {data.metadata.get('seed', '?')}",
-            corners=trial.object.shape.vertices,
-            table_min=trial.table.min,
-            table_max=trial.table.max,
-            arm_base=(arm.base[0], arm.base[1]),
-            arm_reach=arm.geometry.reach,
-            goal=trial.goal,
-        )
-
-        def timed(topic: str, *fields: str) -> np.ndarray:
-            values = data.column(topic, "t", *fields)
-            values[:, 0] /= 1e9
-            return values
-
-        prediction = timed("/predict/object", "x", "y", "theta") if "/predict/object" in data.messages else None
-        slips, began = [], None
-        for event in data.messages.get("/events", []):
-            when = event["timestamp"]["sec"] + event["timestamp"]["nsec"] / 1e9
-            if event["message"] == "finger slips":
-                began = when
-            elif event["message"] == "finger sticks" and began is not None:
-                slips.append((began, when))
-                began = None
-        if began is not None and data.messages.get("/truth/object"):
-            slips.append((began, data.messages["/truth/object"][-1]["t"] / 1e9))
-        streams = Streams(
-            truth=timed("/truth/object", "x", "y", "theta"),
-            camera=timed("/sensors/camera", "x", "y", "theta"),
-            finger=timed("/truth/finger", "x", "y"),
-            force=timed("/sensors/fingertip", "fx", "fy"),
-            prediction=prediction,
-            slips=tuple(slips),
-        )
-        target = out or log.with_name(log.name.removesuffix(".part").removesuffix(".mcap") + ".png")
-        plot_run(scene, streams, target)
         _say(f"wrote    {target}")
         if json_out:
             print(json.dumps({"command": "plot", "log": str(log), "png": str(target)}, indent=2))

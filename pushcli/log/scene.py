@@ -35,14 +35,13 @@ def _stamp_json(t: int) -> str:
     return '{"sec":%d,"nsec":%d}' % (t // NS, t % NS)
 
 
+def _yaw_json(theta: float) -> str:
+    """The quaternion of a rotation by ``theta`` about z: (0, 0, sin(theta/2), cos(theta/2))."""
+    return '{"x":0,"y":0,"z":%.9g,"w":%.9g}' % (math.sin(theta / 2.0), math.cos(theta / 2.0))
+
+
 def _pose_json(x: float, y: float, z: float, theta: float) -> str:
-    return '{"position":{"x":%.7g,"y":%.7g,"z":%.7g},"orientation":{"x":0,"y":0,"z":%.9g,"w":%.9g}}' % (
-        x,
-        y,
-        z,
-        math.sin(theta / 2.0),
-        math.cos(theta / 2.0),
-    )
+    return '{"position":{"x":%.7g,"y":%.7g,"z":%.7g},"orientation":%s}' % (x, y, z, _yaw_json(theta))
 
 
 def event(t: int, message: str, level: int = INFO) -> dict[str, Any]:
@@ -55,8 +54,7 @@ def transforms(t: int, frames: dict[str, tuple[float, float, float]]) -> str:
     when = _stamp_json(t)
     items = [
         '{"timestamp":%s,"parent_frame_id":"table","child_frame_id":%s,"translation":{"x":%.7g,"y":%.7g,"z":0},'
-        '"rotation":{"x":0,"y":0,"z":%.9g,"w":%.9g}}'
-        % (when, json.dumps(name), x, y, math.sin(theta / 2.0), math.cos(theta / 2.0))
+        '"rotation":%s}' % (when, json.dumps(name), x, y, _yaw_json(theta))
         for name, (x, y, theta) in frames.items()
     ]
     return '{"transforms":[' + ",".join(items) + "]}"

@@ -78,7 +78,6 @@ class PushProbe:
         self._direction = np.zeros(2)
         self._target = np.zeros(2)
         self._contact = np.zeros(2)
-        self._moved_at: float | None = None
         self._poses: list[tuple[float, float, float]] = []
         self._frames = frames
 
@@ -115,7 +114,6 @@ class PushProbe:
 
     def command(self, t: int) -> FingerCommand:
         """The next fingertip velocity, by phase."""
-        now = t / 1e9
         if self._tip is None or self.phase == "done":
             return FingerCommand(t, 0.0, 0.0)
         if self.phase == "wait":
@@ -143,7 +141,6 @@ class PushProbe:
             advance = self.record.load[-1][2] if self.record.load else 0.0
             if advance > 0.003:  # the fingertip advances: the object slides
                 self.phase = "slide"
-                self._moved_at = now
             else:
                 v = self._direction * self._load_speed
                 return FingerCommand(t, float(v[0]), float(v[1]))

@@ -1,0 +1,93 @@
+"""Offline work on a recorded log: recompute its metrics, draw it. No math here: the metrics are
+:mod:`pushcli.analysis.metrics`, the figure :mod:`pushcli.analysis.plots`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pushcli.analysis.metrics import simulate_metrics
+from pushcli.config import load_trial_text, make_override
+from pushcli.errors import InputError
+from pushcli.log.reader import LogData, read_log
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """A log's recomputed metrics and how completely it was read."""
+
+    data: LogData
+    command: str
+    metrics: dict[str, Any]
+
+
+def analyze_log(log: Path) -> Analysis:
+    """Recompute a run's metrics from its log, with the function that wrote its summary.
+
+    Raises
+    ------
+    InputError
+        For logs of commands whose analysis does not exist yet.
+    """
+    data = read_log(log)
+    command = data.metadata.get("command", "")
+    if command != "simulate":
+        raise InputError(f"{log}: analysis of '{command}' runs is not available yet (simulate runs only)")
+    metrics = simulate_metrics(
+        data.column("/truth/object", "x", "y", "theta"), data.column("/sensors/fingertip", "fx", "fy")
+    )
+    return Analysis(data, command, metrics)
+
+
+def _slips(data: LogData) -> tuple[tuple[float, float], ...]:
+    """Intervals (s) between "finger slips" and "finger sticks" events."""
+    spans, began = [], None
+    for event in data.messages.get("/events", []):
+        when = event["timestamp"]["sec"] + event["timestamp"]["nsec"] / 1e9
+        if event["message"] == "finger slips":
+            began = when
+        elif event["message"] == "finger sticks" and began is not None:
+            spans.append((began, when))
+            began = None
+    if began is not None and data.messages.get("/truth/object"):
+        spans.append((began, data.messages["/truth/object"][-1]["t"] / 1e9))
+    return tuple(spans)
+
+
+def plot_log(log: Path, out: Path | None = None) -> tuple[Path, LogData]:
+    """Draw a log's run (see :func:`pushcli.analysis.plots.plot_run`); return the PNG and the data."""
+    from pushcli.analysis.plots import Scene, Streams, plot_run  # matplotlib only when drawing
+
+    data = read_log(log)
+    # The figure needs the world, not the beliefs (whose file may not be on this machine).
+    nominal = make_override("belief", "nominal", f"{log} (plot)", Path.cwd())
+    trial = load_trial_text(data.metadata.get("config", ""), f"{log} (its config)", [nominal])
+    arm = trial.robot.arm
+    scene = Scene(
+        title=f"{trial.name}: {data.metadata.get('command', '?')}, seed {data.metadata.get('seed', '?')}",
+        corners=trial.object.shape.vertices,
+        table_min=trial.table.min,
+        table_max=trial.table.max,
+        arm_base=(arm.base[0], arm.base[1]),
+        arm_reach=arm.geometry.reach,
+        goal=trial.goal,
+    )
+
+    def timed(topic: str, *fields: str) -> np.ndarray:
+        values = data.column(topic, "t", *fields)
+        values[:, 0] /= 1e9
+        return values
+
+    streams = Streams(
+        truth=timed("/truth/object", "x", "y", "theta"),
+        camera=timed("/sensors/camera", "x", "y", "theta"),
+        finger=timed("/truth/finger", "x", "y"),
+        force=timed("/sensors/fingertip", "fx", "fy"),
+        prediction=timed("/predict/object", "x", "y", "theta") if "/predict/object" in data.messages else None,
+        slips=_slips(data),
+    )
+    target = out or log.with_name(log.name.removesuffix(".part").removesuffix(".mcap") + ".png")
+    return plot_run(scene, streams, target), data
