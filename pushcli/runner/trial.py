@@ -145,7 +145,7 @@ class TrialLoop:
         if self._truth_due.due(step):
             self._record_truth(t)
         if self._tip_due.due(step):
-            tip = self.fingertip.measure(t, world.finger_position, world.contact.force)
+            tip = self.fingertip.measure(t, world.finger_position, world.sensed_force())
             world.arm.sync()
             q, qd = world.arm.q.tolist(), world.arm.qd.tolist()
             joints = JointState(t, tuple(q), tuple(qd))

@@ -22,6 +22,7 @@ So friction never adds energy, and an object at rest does not creep.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -72,6 +73,8 @@ class TableFriction:
         self._limit_kinetic = coefficients.kinetic * normal
         self._mass = (mass, mass, inertia)
         self.stuck = True
+        # An inner bound of the limit surface, for a quick answer far from it (see hold).
+        self._pure = {False: _pure_limits(r, self._limit_static), True: _pure_limits(r, self._limit_kinetic)}
 
     def wrench(self, twist: Array, kinetic: bool) -> Array:
         """Return the friction wrench ``[Fx, Fy, M]`` (body frame, about the centre of mass).
@@ -157,6 +160,12 @@ class TableFriction:
         """
         m, _, inertia = self._mass
         W = np.array([m * twist[0], m * twist[1], inertia * twist[2]]) / dt
+        # Quick answer well inside: friction can resist the largest pure force and the largest
+        # pure moment, so by convexity every wrench of their double cone.
+        force, moment, slack = self._pure[kinetic]
+        if math.hypot(W[0], W[1]) / force + abs(W[2]) / moment <= 1.0 - slack:
+            self.stuck = True
+            return True
         limit = self._limit_kinetic if kinetic else self._limit_static
         self.stuck = self._margin(W, twist, limit) >= 0.0
         return self.stuck
@@ -218,3 +227,32 @@ class TableFriction:
             if float(np.linalg.norm(step)) < 1e-10:
                 break
         return value
+
+
+def _pure_limits(r: Array, limit: Array) -> tuple[float, float, float]:
+    """The largest pure force and pure moment friction can resist, and a margin for their cone.
+
+    A pure translation gives the force ``sum_i limit_i`` (its moment about the centre of mass
+    vanishes when that is the support's weighted centre, which the support is built to have; the
+    margin covers what is left). A pure moment comes from turning about the point where the
+    friction forces cancel: ``min_p sum_i limit_i |p - q_i|`` with ``q_i`` the points turned by
+    90 degrees, a weighted geometric median (Weiszfeld's iteration).
+    """
+    force = float(limit.sum())
+    q = np.column_stack([r[:, 1], -r[:, 0]])
+    p = (limit[:, None] * q).sum(axis=0) / force
+    for _ in range(200):
+        distance = np.maximum(np.hypot(*(p - q).T), 1e-12)
+        w = limit / distance
+        p_new = (w[:, None] * q).sum(axis=0) / w.sum()
+        if float(np.hypot(*(p_new - p))) < 1e-12:
+            p = p_new
+            break
+        p = p_new
+    moment = float((limit * np.hypot(*(p - q).T)).sum())
+    # Left-over offset of the weighted centre, and of the pure moment's force balance.
+    offset = float(np.hypot(*((limit[:, None] * r).sum(axis=0)))) / force
+    distance = np.maximum(np.hypot(*(p - q).T), 1e-12)
+    residual = float(np.hypot(*((limit / distance)[:, None] * (p - q)).sum(axis=0)))
+    slack = offset * force / moment + residual / force + 1e-6
+    return force, moment, slack

@@ -110,6 +110,8 @@ class World:
         self._contact_seen = False
         self.space.on_collision(OBJECT, FINGER, post_solve=self._post_solve)
         self._slip_every = max(1, round(trial.sim.rate / SLIP_CHECK_RATE))
+        self._impulse_x = self._impulse_y = 0.0  # contact impulse since the force was last sensed
+        self._steps = 0  # ... and the steps it was summed over
         self._slip_count = 0
 
     # --- contact callbacks (pymunk calls them inside space.step) --------------------------------
@@ -137,6 +139,8 @@ class World:
         impulse = arbiter.total_impulse
         self.contact.touching = True
         self.contact.force = (impulse.x / self.dt, impulse.y / self.dt)
+        self._impulse_x += impulse.x
+        self._impulse_y += impulse.y
         self._contact_seen = True
         if self.table.stuck:
             self._contact_point = arbiter.contact_point_set.points[0].point_a
@@ -146,6 +150,7 @@ class World:
     def step(self) -> None:
         """Advance the world by one step of ``dt``."""
         dt = self.dt
+        self._steps += 1
         x, y, vx, vy = self.arm.step(dt)
         finger = self.finger
         p, v = finger.position, finger.velocity
@@ -250,6 +255,21 @@ class World:
             self.object.apply_impulse_at_world_point(impulse_T, point)
 
     # --- state ----------------------------------------------------------------------------------
+
+    def sensed_force(self) -> tuple[float, float]:
+        """The finger's mean force on the object since the last call (N, table frame).
+
+        What a force sensor sampling at a lower rate than the simulator reports: the impulse over
+        the sampling interval divided by its length (an integrating, anti-aliased reading). A
+        single step's force would alias: every change of the commanded velocity kicks the
+        finger's damper, a sawtooth at the command rate that a sample at one step reads at one
+        phase only.
+        """
+        steps = max(self._steps, 1)
+        force = (self._impulse_x / (steps * self.dt), self._impulse_y / (steps * self.dt))
+        self._impulse_x = self._impulse_y = 0.0
+        self._steps = 0
+        return force
 
     @property
     def object_pose(self) -> tuple[float, float, float]:

@@ -43,7 +43,9 @@ def test_mass_and_friction_from_an_accelerating_push_are_unbiased() -> None:
     t = np.arange(0.0, 0.6, 1 / RATE)
     jerk = 3.0  # m/s^3: the acceleration grows from 0 to 1.8 m/s^2 over the push
     position = 0.01 * t + jerk * t**3 / 6
-    acceleration = jerk * t
+    # The sensor reports each force as the mean over the interval before the sample: for a
+    # linear force, its value half an interval earlier.
+    acceleration = jerk * (t - 0.5 / RATE)
     force = MU_K * MASS * GRAVITY + MASS * acceleration
     masses, frictions = [], []
     for _ in range(50):
@@ -54,20 +56,43 @@ def test_mass_and_friction_from_an_accelerating_push_are_unbiased() -> None:
     assert np.mean(frictions) == pytest.approx(MU_K * MASS * GRAVITY, rel=0.01)
 
 
+def test_mass_from_a_springy_push_is_unbiased() -> None:
+    """The finger is a spring: on a heavy object the force oscillates about the mean push."""
+    rng = np.random.default_rng(4)
+    mass, mu = 2.0, 0.6
+    t = np.arange(0.0, 0.8, 1 / RATE)
+    omega = np.sqrt(400.0 / mass)  # finger stiffness 400 N/m
+    amplitude = 0.8  # m/s^2
+    dt = 1 / RATE  # the mean acceleration over the interval before each sample (the sensor's)
+    acceleration = amplitude * (np.cos(omega * (t - dt)) - np.cos(omega * t)) / (omega * dt)
+    position = 0.01 * t + amplitude / omega * (t - np.sin(omega * t) / omega)
+    force = mu * mass * GRAVITY + mass * acceleration
+    masses = [
+        mass_from_acceleration(t, force + rng.normal(0, NOISE, t.shape), position + rng.normal(0, 2e-4, t.shape))[
+            0
+        ].value
+        for _ in range(50)
+    ]
+    assert np.mean(masses) == pytest.approx(mass, rel=0.01)
+
+
+def finger_slide(rng: np.random.Generator, mu_s: float, mu_k: float, press: float) -> tuple[np.ndarray, ...]:
+    """A pressed finger moved along a face: the force along it ramps to mu_s press, then mu_k press."""
+    t = np.arange(0.0, 3.0, 1 / RATE)
+    ramp = 400.0 * 0.002  # finger stiffness 400 N/m, moved at 2 mm/s
+    slip = 0.3 + mu_s * press / ramp
+    tangential = np.where(t < 0.3, 0.0, np.where(t < slip, ramp * (t - 0.3), mu_k * press))
+    advance = np.where(t < slip, 0.0, 0.005 * (t - slip))
+    noisy = (rng.normal(0, NOISE, t.shape) for _ in range(3))
+    return t, press + next(noisy), tangential + next(noisy), advance + 2e-4 * next(noisy) / NOISE
+
+
 def test_finger_friction_is_unbiased() -> None:
     rng = np.random.default_rng(3)
     mu_s, mu_k = 0.693, 0.567  # ice tea finger, paper Table I
-    n = 400
-    normal = np.full(n, 0.8)
-    ratio = np.concatenate([np.linspace(0.0, mu_s, 200), np.full(200, mu_k)])
-    slipping = np.arange(n) >= 200
-    statics, kinetics = [], []
-    for _ in range(50):
-        s, k = finger_friction(normal + rng.normal(0, NOISE, n), ratio * 0.8 + rng.normal(0, NOISE, n), slipping)
-        statics.append(s.value)
-        kinetics.append(k.value)
-    assert np.mean(statics) == pytest.approx(mu_s, rel=0.01)
-    assert np.mean(kinetics) == pytest.approx(mu_k, rel=0.01)
+    runs = [finger_friction(*finger_slide(rng, mu_s, mu_k, 0.4), noise=NOISE) for _ in range(50)]
+    assert np.mean([s.value for s, _ in runs]) == pytest.approx(mu_s, rel=0.01)
+    assert np.mean([k.value for _, k in runs]) == pytest.approx(mu_k, rel=0.01)
 
 
 def test_coefficient_and_combination() -> None:
@@ -87,8 +112,9 @@ def test_coefficient_and_combination() -> None:
 def test_no_made_up_values(stream: tuple[np.ndarray, ...], words: str) -> None:
     with pytest.raises(EstimationError, match=words):
         breakaway_and_sliding(*stream, noise=NOISE)
-    with pytest.raises(EstimationError, match="never slipped"):
-        finger_friction(np.ones(10), np.zeros(10), np.zeros(10, bool))
-    with pytest.raises(EstimationError, match="mass undetermined"):
+    t, force, advance = stream
+    with pytest.raises(EstimationError, match=words):
+        finger_friction(t, np.full_like(t, 0.4), force, advance, noise=NOISE)
+    with pytest.raises(EstimationError, match="cannot be told apart"):
         t = np.arange(0, 1, 1 / RATE)
         mass_from_acceleration(t, np.ones_like(t), 0.01 * t)

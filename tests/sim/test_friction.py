@@ -135,3 +135,28 @@ def test_static_limit_is_exact_for_mixed_wrenches(direction: tuple[float, float,
     for factor, holds in ((0.998, True), (1.002, False)):
         table.stuck = True
         assert table.hold(factor * boundary * dt / mass, dt) is holds, (factor, direction)
+
+
+@pytest.mark.parametrize("com_offset", [(0.0, 0.0), (0.04, -0.01)])
+def test_quick_static_answer_agrees_with_the_exact_limit(com_offset: tuple[float, float]) -> None:
+    """The quick inner bound of TableFriction.hold never holds a wrench the exact test lets go."""
+    from pushcli.model.shapes import Rectangle
+    from pushcli.sim.friction import TableFriction
+    from pushcli.sim.support import support_grid
+
+    shape = Rectangle((0.30, 0.05))
+    mass = np.array([0.5, 0.5, 0.004])
+    table = TableFriction(support_grid(shape, (8, 8), com_offset), 0.5, 0.004, ICETEA.object.table, com_offset)
+    force, moment, _ = table._pure[False]
+    rng = np.random.default_rng(0)
+    dt = 1 / 600
+    quick = 0
+    for _ in range(400):
+        W = rng.normal(size=3) * np.array([force, force, moment]) * rng.uniform(0.2, 1.2)
+        twist = W * dt / mass
+        table.stuck = True
+        held = table.hold(twist, dt)
+        exact = table._margin(W, twist, table._limit_static) >= 0.0
+        assert held == exact, W
+        quick += np.hypot(W[0], W[1]) / force + abs(W[2]) / moment < 1.0
+    assert quick > 50  # the quick answer was tried

@@ -43,27 +43,112 @@ def combine(repetitions: Sequence[float]) -> Measured:
     return Measured(float(values.mean()), std, len(values))
 
 
-def _ramp_end(t: Array, y: Array, end: int, window: float) -> Measured:
-    """The value a rising ramp reaches at sample ``end``: a line fitted over the ``window`` before it.
+@dataclass(frozen=True)
+class _Breakaway:
+    peak: int  # sample where the force tops out, just before the object gives
+    value: Measured  # the force there (fitted to the ramp)
+    sliding: NDArray[np.bool_]  # samples of steady sliding after it
+    begin: int  # first sample of the ramp fitted
 
-    The largest noisy sample would overshoot by about two noise deviations; the fit does not.
+
+def _breakaway(t: Array, f: Array, x: Array, noise: float, settle: float) -> _Breakaway:
+    touching = np.flatnonzero(f > 5.0 * noise)
+    if len(touching) == 0:
+        raise EstimationError(f"the force never rose above the noise ({5 * noise:.3g} N): no contact")
+    start = int(touching[0])
+    # The object moves once the fingertip advances steadily: 2 mm beyond where the force rose.
+    moved = np.flatnonzero(x[start:] > x[start] + 0.002)
+    if len(moved) == 0:
+        raise EstimationError("it never moved: the push stayed below its static friction")
+    onset = start + int(moved[0])
+    gave = _hinge(t, x, start, onset)
+    peak, value = _ramp_top(t, f, start, onset, gave)
+    sliding = (t > t[peak] + settle) & (f > 5.0 * noise)
+    if sliding.sum() < 10:
+        raise EstimationError("it slid too briefly to measure the sliding force")
+    return _Breakaway(peak, value, sliding, max(int(np.searchsorted(t, t[peak] - RAMP_WINDOW)), start))
+
+
+#: Seconds of the rising force fitted by a line before the break-away.
+RAMP_WINDOW = 0.3
+
+
+def _ramp_top(t: Array, f: Array, begin: int, end: int, near: int) -> tuple[int, Measured]:
+    """Where a rising force stops rising, and its value there.
+
+    A change point: the force in ``[begin, end]`` is a line (the ramp, fitted over the last
+    ``RAMP_WINDOW`` s) up to sample ``k`` and about constant after it (the object, or the finger,
+    slides); ``k``, searched within 0.1 s of sample ``near`` (where the motion started, by the position),
+    minimises the total squared residual. The line's value at ``k`` is the
+    break-away force: the largest noisy sample would overshoot it by about two noise deviations,
+    and the fit also finds the top when the force hardly drops after it.
     """
-    first = int(np.searchsorted(t, t[end] - window))
-    ts, ys = t[first : end + 1], y[first : end + 1]
-    if len(ts) < 3:
-        return Measured(float(y[end]), 0.0, 1)
-    design = np.stack([ts - t[end], np.ones_like(ts)], axis=-1)
-    (_, value), residuals, _, _ = np.linalg.lstsq(design, ys, rcond=None)
-    sigma2 = float(residuals[0]) / max(len(ts) - 2, 1) if len(residuals) else 0.0
-    return Measured(float(value), float(np.sqrt(sigma2 * np.linalg.inv(design.T @ design)[1, 1])), len(ts))
+    ts, fs = t[begin : end + 1], f[begin : end + 1]
+    n = len(ts)
+    if n < 4:
+        return end, Measured(float(f[end]), 0.0, 1)
+    c = ts - ts[0]  # centred times keep the sums well conditioned
+    zero = np.zeros(1)
+    S1, St, Sf = (np.concatenate([zero, np.cumsum(v)]) for v in (np.ones(n), c, fs))
+    Stt, Stf, Sff = (np.concatenate([zero, np.cumsum(v)]) for v in (c * c, c * fs, fs * fs))
+    k = np.arange(2, n - 1)  # the line ends at k (>= 3 samples), the level has >= 1 sample
+    lo = np.maximum(np.searchsorted(c, c[k] - RAMP_WINDOW), 0)
+    hi = k + 1
+
+    def window(S: Array) -> Array:
+        return S[hi] - S[lo]
+
+    m, st, sf, stt, stf, sff = (window(S) for S in (S1, St, Sf, Stt, Stf, Sff))
+    det = m * stt - st**2
+    slope = np.where(det > 0, (m * stf - st * sf) / np.where(det > 0, det, 1.0), 0.0)
+    intercept = (sf - slope * st) / m
+    line_sse = sff - intercept * sf - slope * stf
+    level_n = n - hi
+    level_sum, level_sq = Sf[n] - Sf[hi], Sff[n] - Sff[hi]
+    level_sse = level_sq - level_sum**2 / level_n
+    # Samples before the line's window (the ramp's start) are not part of either model; score
+    # each candidate per sample it explains, so that shorter lines are not favoured.
+    total = (line_sse + level_sse) / (m + level_n)
+    # Near where the motion started only: a noise spike far along the level, or early on the
+    # ramp, cannot pass for the top.
+    lag = c[k] - (t[near] - ts[0])
+    close = np.abs(lag) <= 0.1
+    best = int(np.argmin(np.where(close, total, np.inf))) if close.any() else int(np.argmin(total))
+    kb, mb = int(k[best]), int(m[best])
+    # The force gave somewhere between samples k and k + 1: take the middle (unbiased on average;
+    # the sample at k alone reads half a sampling step of the ramp low).
+    at = 0.5 * (c[kb] + c[kb + 1])
+    top = float(intercept[best] + slope[best] * at)
+    dof = max(mb - 2, 1)
+    sigma2 = max(float(line_sse[best]), 0.0) / dof
+    # Standard error of a fitted line's value at the window's end.
+    mean_c = float(st[best] / mb)
+    spread = float(stt[best] - mb * mean_c**2)
+    var = sigma2 * (1.0 / mb + (at - mean_c) ** 2 / spread) if spread > 0 else sigma2
+    return begin + kb, Measured(top, float(np.sqrt(var)), mb)
 
 
-def _ramp_slope(t: Array, y: Array, end: int, window: float) -> float:
-    """The slope of the line :func:`_ramp_end` fits."""
-    first = int(np.searchsorted(t, t[end] - window))
-    if end - first < 2:
-        return 0.0
-    return float(np.polyfit(t[first : end + 1], y[first : end + 1], 1)[0])
+def _hinge(t: Array, x: Array, begin: int, end: int) -> int:
+    """Where a position at rest starts to move: the knee of ``x = c + v max(0, t - t_k)`` fitted
+    to samples ``begin..end`` (least squares over every candidate knee)."""
+    ts, xs = t[begin : end + 1], x[begin : end + 1]
+    n = len(ts)
+    if n < 4:
+        return begin
+    knees = ts[:-2]
+    ramp = np.maximum(ts[None, :] - knees[:, None], 0.0)  # (candidates, samples)
+    s1, sx = float(n), float(xs.sum())
+    sr, srr, srx = ramp.sum(1), (ramp * ramp).sum(1), ramp @ xs
+    det = s1 * srr - sr**2
+    ok = det > 1e-18
+    v = np.where(ok, (s1 * srx - sr * sx) / np.where(ok, det, 1.0), 0.0)
+    c = (sx - v * sr) / s1
+    sse = float(xs @ xs) - c * sx - v * srx
+    return begin + int(np.argmin(np.where(ok, sse, np.inf)))
+
+
+def _mean(values: Array) -> Measured:
+    return Measured(float(values.mean()), float(values.std() / np.sqrt(len(values))), len(values))
 
 
 def breakaway_and_sliding(
@@ -99,53 +184,29 @@ def breakaway_and_sliding(
         If the force never rises above the noise, the object never moves, or it slides too briefly.
     """
     t, f, x = (np.asarray(a, dtype=float) for a in (t, force, advance))
-    touching = np.flatnonzero(f > 5.0 * noise)
-    if len(touching) == 0:
-        raise EstimationError(f"the force never rose above the noise ({5 * noise:.3g} N): no contact")
-    start = int(touching[0])
-    # The object moves once the fingertip advances steadily: 2 mm beyond where the force rose.
-    moved = np.flatnonzero(x[start:] > x[start] + 0.002)
-    if len(moved) == 0:
-        raise EstimationError("the object never moved: the push stayed below its static friction")
-    onset = start + int(moved[0])
-    # The force peaks where the object gives: the top of the ramp, found on a smoothed force and
-    # valued by a line fitted to the ramp (unbiased by the noise).
-    smooth = np.convolve(f, np.ones(5) / 5.0, mode="same")
-    peak = start + int(np.argmax(smooth[start : onset + 1]))
-    # Smoothing puts the top a little early: follow the ramp's line on to where the force drops.
-    ramp = _ramp_end(t, f, peak, window=0.5)
-    slope = _ramp_slope(t, f, peak, window=0.5)
-    while peak + 1 < len(f) and f[peak + 1] > ramp.value + slope * (t[peak + 1] - t[peak]) - 3.0 * noise:
-        peak += 1
-        ramp = Measured(ramp.value + slope * (t[peak] - t[peak - 1]), ramp.std, ramp.n)
-    breakaway = _ramp_end(t, f, peak, window=0.5)
-    sliding = (t > t[peak] + settle) & (f > 5.0 * noise)
-    if sliding.sum() < 10:
-        raise EstimationError("the object slid too briefly to measure its sliding force")
-    values = f[sliding]
-    return breakaway, Measured(float(values.mean()), float(values.std() / np.sqrt(len(values))), len(values))
+    found = _breakaway(t, f, x, noise, settle)
+    return found.value, _mean(f[found.sliding])
 
 
-def mass_from_acceleration(
-    t: ArrayLike, force: ArrayLike, position: ArrayLike, degree: int = 3
-) -> tuple[Measured, Measured]:
+def mass_from_acceleration(t: ArrayLike, force: ArrayLike, position: ArrayLike) -> tuple[Measured, Measured]:
     """Separate mass from friction by pushing with a changing speed: ``F = mu_k m g + m a``.
 
-    While the finger sticks to the sliding object, the object's acceleration is the fingertip's;
-    the position is fitted with a polynomial (smoothing its noise) and differentiated twice.
-    A straight-line fit of force against acceleration gives the mass (slope) and the sliding
-    friction force (intercept).
+    While the finger pushes the sliding object, the object moves with the fingertip, so
+    integrating Newton's law twice gives the fingertip's travel from the measured force:
+    ``x(t) = x0 + v0 t + G(t) / m - (mu_k g) t^2 / 2`` with ``G`` the double time integral of the
+    force. A linear least-squares fit of the measured positions gives ``1/m`` and ``mu_k g``.
+    Integrating smooths the force noise and no acceleration is differentiated out of noisy
+    positions, so a springy finger that makes the force oscillate does no harm (it helps).
 
     Parameters
     ----------
     t : array_like, shape (n,)
-        Sample times (s) of one accelerating push.
+        Sample times (s) of one push, the finger in contact throughout.
     force : array_like, shape (n,)
-        Measured force along the push (N).
+        Measured force along the push (N), each the mean over the interval since the sample
+        before (as the fingertip sensor reports it).
     position : array_like, shape (n,)
         Fingertip travel along the push (m).
-    degree : int
-        Degree of the polynomial fitted to the position.
 
     Returns
     -------
@@ -155,25 +216,39 @@ def mass_from_acceleration(
     Raises
     ------
     EstimationError
-        If the acceleration barely changes (the slope is undetermined).
+        If the force barely changes (mass and friction cannot be told apart), or the fit gives
+        no positive mass.
     """
     t, f, x = (np.asarray(a, dtype=float) for a in (t, force, position))
-    tc = t - t.mean()
-    coefficients = np.polynomial.polynomial.polyfit(tc, x, degree)
-    acceleration = np.polynomial.polynomial.polyval(tc, np.polynomial.polynomial.polyder(coefficients, 2))
-    spread = float(np.ptp(acceleration))
-    if spread < 1e-3:
-        raise EstimationError(f"the push hardly changed its acceleration ({spread:.2g} m/s^2): mass undetermined")
-    design = np.stack([acceleration, np.ones_like(acceleration)], axis=-1)
-    (mass, friction), residuals, _, _ = np.linalg.lstsq(design, f, rcond=None)
-    dof = max(len(f) - 2, 1)
-    sigma2 = float(residuals[0]) / dof if len(residuals) else 0.0
+    if len(t) < 10:
+        raise EstimationError("too few samples of the accelerating push")
+    tau = t - t[0]
+    dt = np.diff(tau)
+    # Each force sample is the mean over the interval before it (the sensor integrates): the
+    # impulse over an interval is exact, and so is the travel it adds if the force is even.
+    impulse = np.concatenate([[0.0], np.cumsum(f[1:] * dt)])
+    G = np.concatenate([[0.0], np.cumsum(impulse[:-1] * dt + 0.5 * f[1:] * dt**2)])
+    base = np.stack([np.ones_like(tau), tau, -0.5 * tau**2], axis=-1)
+    # With a constant force G is a multiple of t^2: the push must change its acceleration.
+    along = base @ np.linalg.lstsq(base, G, rcond=None)[0]
+    if float(np.linalg.norm(G - along)) < 1e-3 * float(np.linalg.norm(G)):
+        raise EstimationError("the push hardly changed its acceleration: mass and friction cannot be told apart")
+    design = np.column_stack([base, G])
+    solution, residuals, _, _ = np.linalg.lstsq(design, x, rcond=None)
+    sigma2 = float(residuals[0]) / max(len(x) - 4, 1) if len(residuals) else 0.0
     covariance = sigma2 * np.linalg.inv(design.T @ design)
-    n = len(f)
-    return (
-        Measured(float(mass), float(np.sqrt(covariance[0, 0])), n),
-        Measured(float(friction), float(np.sqrt(covariance[1, 1])), n),
-    )
+    mu_g, inverse_mass = float(solution[2]), float(solution[3])
+    if inverse_mass <= 0.0:
+        raise EstimationError("the accelerating push gave no positive mass (the finger lost the object?)")
+    mass = 1.0 / inverse_mass
+    friction = mu_g * mass
+    # First-order error propagation through m = 1/w and F = c/w.
+    var_w, var_c, cov_cw = covariance[3, 3], covariance[2, 2], covariance[2, 3]
+    std_mass = float(np.sqrt(var_w)) * mass**2
+    grad = np.array([mass, -mu_g * mass**2])  # dF/dc, dF/dw
+    std_friction = float(np.sqrt(max(grad @ np.array([[var_c, cov_cw], [cov_cw, var_w]]) @ grad, 0.0)))
+    n = len(x)
+    return Measured(mass, std_mass, n), Measured(friction, std_friction, n)
 
 
 def coefficient(force: float | Measured, mass: float | Measured) -> Measured:
@@ -186,45 +261,49 @@ def coefficient(force: float | Measured, mass: float | Measured) -> Measured:
 
 
 def finger_friction(
-    normal: ArrayLike, tangential: ArrayLike, slipping: ArrayLike, window: int = 30
+    t: ArrayLike, normal: ArrayLike, tangential: ArrayLike, advance: ArrayLike, noise: float, settle: float = 0.2
 ) -> tuple[Measured, Measured]:
     """Finger-object friction from sliding the finger along a pressed face (paper Fig. 5).
 
+    The finger presses the resting object's face and is moved along it: the force along the face
+    rises while the finger sticks, up to ``mu_s`` times the pressing force where it slips, then
+    stays near ``mu_k`` times it while the finger slides. The same break-away analysis as the
+    table's (:func:`breakaway_and_sliding`) runs on the force along the face.
+
     Parameters
     ----------
+    t : array_like, shape (n,)
+        Sample times (s).
     normal : array_like, shape (n,)
         Force pressing into the face (N), > 0.
     tangential : array_like, shape (n,)
-        Force along the face (N).
-    slipping : array_like of bool, shape (n,)
-        Whether the finger slid along the face at each sample (from its motion relative to the
-        object, which stays put).
-    window : int
-        Samples of the rising force ratio fitted to find its value at the first slip.
+        Force along the face, in the direction the finger is moved (N).
+    advance : array_like, shape (n,)
+        Fingertip travel along the face relative to the object (m): nil while it sticks.
+    noise : float
+        Force noise standard deviation (N).
+    settle : float
+        Seconds after the first slip before the sliding ratio is averaged.
 
     Returns
     -------
     static, kinetic : Measured
-        ``mu_s`` from the force ratio at the first slip (the top of its ramp, fitted); ``mu_k``
-        the mean ratio while slipping.
+        ``mu_s``: the force along the face at the slip over the pressing force there (both
+        fitted over the ramp); ``mu_k``: the mean force along the face while sliding over the
+        mean pressing force (a ratio of means, unbiased by the noise, unlike a mean of ratios).
 
     Raises
     ------
     EstimationError
-        If the finger never slipped, or slipped from the first sample (no static phase seen).
+        If the force along the face never rises above the noise, or the finger never slips.
     """
-    n, tan, slip = (
-        np.asarray(normal, dtype=float),
-        np.abs(np.asarray(tangential, dtype=float)),
-        np.asarray(slipping, bool),
-    )
-    if not slip.any():
-        raise EstimationError("the finger never slipped along the face")
-    first = int(np.argmax(slip))
-    if first == 0:
-        raise EstimationError("the finger slipped from the start: no static phase to measure")
-    ratio = tan / np.maximum(n, 1e-12)
-    samples = np.arange(len(ratio), dtype=float)
-    static = _ramp_end(samples, ratio, first - 1, window=window)
-    sliding = ratio[slip]
-    return static, Measured(float(sliding.mean()), float(sliding.std() / np.sqrt(len(sliding))), int(slip.sum()))
+    t, n, f, x = (np.asarray(a, dtype=float) for a in (t, normal, tangential, advance))
+    found = _breakaway(t, f, x, noise, settle)
+    first = max(int(np.searchsorted(t, t[found.peak] - 0.5)), found.begin)
+    pressing = _mean(n[first : found.peak + 1])
+    static = found.value.value / pressing.value
+    static_std = static * float(np.hypot(found.value.std / found.value.value, pressing.std / pressing.value))
+    slide_t, slide_n = _mean(f[found.sliding]), _mean(n[found.sliding])
+    kinetic = slide_t.value / slide_n.value
+    kinetic_std = kinetic * float(np.hypot(slide_t.std / slide_t.value, slide_n.std / slide_n.value))
+    return Measured(static, static_std, found.value.n), Measured(kinetic, kinetic_std, slide_t.n)

@@ -1,0 +1,631 @@
+"""The exploration program: the robot measures weight, table friction and finger friction by acting
+on the object (paper Sec. V, Fig. 5, Table I; NOTES §4).
+
+One repetition, all on one face of the object, chosen each time so as to push the object back
+towards where it was first seen (re-centring):
+
+1. go around the object to a point in front of the face, and touch the face at the point where the
+   line through the object's centre meets it (force above the noise);
+2. **table friction**: load the face slowly until the object breaks away (``mu_s m g``, the force
+   spike of Sec. V), then slide it steadily (``mu_k m g``);
+3. **mass**: speed the push up and down again; the force that accelerates the sliding object
+   separates its mass from the friction (``F = mu_k m g + m a``);
+4. **finger friction** (Fig. 5): press the face with a force that eq. 8, with the break-away force
+   just measured, says is well inside the static limit surface, and move the finger along the face:
+   ``mu_s`` where it slips, ``mu_k`` while it slides. The camera checks that the object stayed put;
+5. back off.
+
+It is a :class:`~pushcli.robot.base.RobotStack`: it sees the fingertip sensor, the arm's joints and
+camera poses, and knows the object's footprint (from vision, as the paper assumes) and its own arm,
+finger and force limit. The program is a generator that yields one fingertip velocity per fingertip
+sample; each action is a generator of its own, so the code reads as the robot's script.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Generator
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from pushcli.errors import EstimationError
+from pushcli.model.arm import ArmGeometry, fingertip, reachable
+from pushcli.model.limit_surface import GRAVITY, mean_distance, start_stop_ratio
+from pushcli.model.se2 import rotate, transform_points, wrap_angle
+from pushcli.model.shapes import Shape
+from pushcli.robot.explore.estimators import (
+    Measured,
+    breakaway_and_sliding,
+    finger_friction,
+    mass_from_acceleration,
+)
+from pushcli.streams import NS, FingerCommand, Fingertip, JointState, Pose2D
+
+Array = NDArray[np.float64]
+Velocity = tuple[float, float]
+Action = Generator[Velocity, None, None]
+
+PARAMETERS = ("mass", "table_static", "table_kinetic", "finger_static", "finger_kinetic")
+
+# The program's settings. Speeds in m/s, forces relative to the measured noise or limits.
+NOISE_TIME = 0.5  # s at rest at the start: the force sensor's noise level is measured
+LOOK_FRAMES = 8  # camera poses averaged to locate the resting object
+CLEARANCE = 0.02  # m between the finger and the object when moving around it
+CORNER_MARGIN = 0.01  # m between a touched point and the face's corners (NOTES §2)
+TRAVEL_SPEED = 0.5  # going around the object
+APPROACH_SPEED = 0.08  # towards the face, until it is near
+TOUCH_SPEED = 0.01  # the last millimetres, until the force rises
+TOUCH_GAP = 0.003  # m: where the slow touch starts, by the camera
+CONTACT_SIGMAS = 5.0  # contact: a force above this many noise deviations
+PROBE_SPEED = (0.003, 0.003)  # m/s and m/s^2: the first, pacing push starts slow and speeds up
+LOAD_FAST_TIME = 0.3  # s: a load rises this fast to most of the expected break-away force ...
+LOAD_SLOW_TIME = 0.35  # s: ... and its last part, at least this long, slowly:
+LOAD_OVERSHOOT = 0.003  # the force overshoots the break-away by k v^2 / (2 a F) (a ~ 0.3 m/s^2)
+SLIDES = 0.0007  # m of smoothed travel: the object slides
+SLIDE_SPEED = 0.015  # steady sliding (fast enough that the table's kinetic friction reads exactly)
+SLIDE_DISTANCE = 0.008  # m of steady sliding
+ACCELERATION = (1.5, 0.1)  # m/s^2 and s: the speed-up of the mass push
+DECELERATION = 0.6  # m/s^2: slower than friction brakes the object, so the finger stays on it
+FORCE_SAFETY = 0.95  # of the finger's force limit: a heavier push is refused
+PRESS_RATIO = 0.6  # eq. 8 value the finger press may reach with the worst finger friction
+FINGER_MU_LIMIT = 1.2  # the largest finger friction the press is made safe for, before any is measured
+FINGER_MU_MARGIN = 1.5  # once measured: the press is made safe for this many times the largest seen
+PRESS_TIME = 0.08  # s: time constant of the pressing-force control
+SLIP_RATE = 1.5  # 1/s: while the finger sticks, the force along the face rises by this x the press
+SLIDE_ALONG_SPEED = 0.008  # along the face once the finger slips
+SLIP_TRAVEL = 0.004  # m the finger slides along the face
+MOVED_LIMIT = 0.005  # m: the object moved during the finger slide if the camera saw more
+
+
+@dataclass(frozen=True)
+class Face:
+    """A face to push: where the line through the object's centre meets it, in the table frame."""
+
+    index: int
+    point: Array  # on the face (m)
+    inward: Array  # unit normal into the object
+    along: Array  # unit tangent
+    depth: float  # distance from the object's centre to the face (m)
+    point_O: Array  # the same point in the object frame
+    inward_O: Array
+    along_O: Array
+
+
+def faces_to_push(shape: Shape, pose: Array, margin: float) -> list[Face]:
+    """Faces the object can be pushed on through its centre, with the touched point away from corners."""
+    faces = shape.faces
+    found = []
+    for i in range(len(faces.length)):
+        normal, start = faces.normal[i], faces.start[i]
+        edge = (faces.end[i] - start) / faces.length[i]
+        depth = float(start @ normal)
+        foot = depth * normal  # where the line from the centre along the normal meets the face
+        along = float((foot - start) @ edge)
+        if margin <= along <= faces.length[i] - margin:
+            theta = float(pose[2])
+            found.append(
+                Face(
+                    i,
+                    transform_points(pose, foot),
+                    rotate(theta, -normal),
+                    rotate(theta, edge),
+                    depth,
+                    foot,
+                    -normal,
+                    edge,
+                )
+            )
+    return found
+
+
+@dataclass
+class Repetition:
+    """What one repetition measured (``None`` where it did not get that far)."""
+
+    index: int
+    face: int = -1
+    breakaway: Measured | None = None  # N
+    sliding: Measured | None = None  # N
+    mass: Measured | None = None  # kg
+    press: float = math.nan  # N, the finger's pressing force
+    finger_static: Measured | None = None
+    finger_kinetic: Measured | None = None
+    moved: float = math.nan  # m the camera saw the object move during the finger slide
+    samples: dict[str, Array] = field(default_factory=dict)  # what the estimators were given
+
+    def values(self) -> dict[str, float]:
+        """The five parameters, where this repetition measured all it needs for them."""
+        out: dict[str, float] = {}
+        if self.mass is not None:
+            out["mass"] = self.mass.value
+            weight = self.mass.value * GRAVITY
+            if self.breakaway is not None:
+                out["table_static"] = self.breakaway.value / weight
+            if self.sliding is not None:
+                out["table_kinetic"] = self.sliding.value / weight
+        if self.finger_static is not None and self.finger_kinetic is not None:
+            out["finger_static"] = self.finger_static.value
+            out["finger_kinetic"] = self.finger_kinetic.value
+        return out
+
+
+@dataclass(frozen=True)
+class Failure:
+    """An action that could not give its measurement, and why."""
+
+    action: str
+    repetition: int  # 1-based; 0 before the first
+    reason: str
+
+    def __str__(self) -> str:
+        where = f" (repetition {self.repetition})" if self.repetition else ""
+        return f"{self.action}{where}: {self.reason}"
+
+
+class _Failed(Exception):
+    def __init__(self, action: str, reason: str) -> None:
+        super().__init__(reason)
+        self.action = action
+
+
+@dataclass
+class ExploreRecord:
+    """Everything the program measured, repetition by repetition."""
+
+    noise: float = math.nan  # N, the force sensor's noise as measured at rest
+    repetitions: list[Repetition] = field(default_factory=list)
+    failure: Failure | None = None
+
+
+class Explorer:
+    """Explore an object with a planar arm and one fingertip (see the module docstring).
+
+    Parameters
+    ----------
+    shape : Shape
+        The object's footprint (frame O: origin at its centre).
+    arm : ArmGeometry
+        The robot's own kinematics.
+    radius, stiffness, force_limit : float
+        The fingertip's radius (m), its Cartesian impedance stiffness (N/m) and the largest force
+        it may apply (N).
+    period : float
+        Time between fingertip samples, and so between commands (s).
+    repetitions : int
+        How many times the whole sequence runs.
+    """
+
+    def __init__(
+        self,
+        shape: Shape,
+        arm: ArmGeometry,
+        radius: float,
+        stiffness: float,
+        force_limit: float,
+        period: float,
+        repetitions: int = 10,
+    ) -> None:
+        self._shape, self._arm = shape, arm
+        self._radius, self._stiffness, self._force_limit = radius, stiffness, force_limit
+        self._period = period
+        self._repetitions = repetitions
+        self.record = ExploreRecord()
+        self.events: list[tuple[int, str]] = []
+        self.now = 0.0  # s, time of the latest fingertip sample
+        self._t = 0  # ns
+        self._tip: Array | None = None  # the arm's tip (the finger's commanded point)
+        self._finger = np.zeros(2)  # measured fingertip centre
+        self._force = np.zeros(2)  # measured force on what the finger touches
+        self._poses: list[tuple[float, float, float, float]] = []  # capture time s, x, y, theta
+        self._program = self._run()
+        self._done = False
+        self._last_push: Array | None = None
+        self._home: Array | None = None
+
+    # RobotStack -------------------------------------------------------------------------------
+
+    @property
+    def done(self) -> bool:
+        """The program has finished, or stopped at a failed action."""
+        return self._done
+
+    def on_fingertip(self, msg: Fingertip) -> None:
+        """The fingertip's measured position and force."""
+        self.now = msg.t / NS
+        self._finger = np.array([msg.x, msg.y])
+        self._force = np.array([msg.fx, msg.fy])
+
+    def on_camera(self, msg: Pose2D) -> None:
+        """A camera pose of the object."""
+        self._poses.append((msg.t / NS, msg.x, msg.y, msg.theta))
+
+    def on_joints(self, msg: JointState) -> None:
+        """Where the arm's tip is."""
+        self._tip = fingertip(self._arm, msg.q)
+
+    def command(self, t: int) -> FingerCommand:
+        """The next fingertip velocity of the program."""
+        self._t = t
+        if self._done or self._tip is None:
+            return FingerCommand(t, 0.0, 0.0)
+        try:
+            vx, vy = next(self._program)
+        except StopIteration:
+            self._done = True
+            self._say("exploration finished")
+            return FingerCommand(t, 0.0, 0.0)
+        except _Failed as failed:
+            self.record.failure = Failure(failed.action, len(self.record.repetitions), str(failed))
+            self._done = True
+            self._say(f"exploration failed: {self.record.failure}")
+            return FingerCommand(t, 0.0, 0.0)
+        return FingerCommand(t, float(vx), float(vy))
+
+    def pop_events(self) -> list[tuple[int, str]]:
+        """Events since the last call: (time ns, text)."""
+        events, self.events = self.events, []
+        return events
+
+    # The program ------------------------------------------------------------------------------
+
+    def _say(self, text: str) -> None:
+        self.events.append((self._t, text))
+
+    def _run(self) -> Action:
+        start = self.now
+        yield from self._measure_noise()
+        pose = yield from self._look(start)
+        self._home = pose.copy()
+        for index in range(1, self._repetitions + 1):
+            repetition = Repetition(index)
+            self.record.repetitions.append(repetition)
+            pose = yield from self._repetition(repetition, pose)
+
+    def _repetition(self, rep: Repetition, pose: Array) -> Generator[Velocity, None, Array]:
+        n = self._repetitions
+        face = self._choose_face(pose)
+        rep.face = face.index
+        self._say(f"repetition {rep.index}/{n}: face {face.index} (push along {_direction(face.inward)})")
+        yield from self._go_around(pose, face)
+        self._say("at the face")
+        yield from self._touch(face)
+        yield from self._push(face, rep)
+        after = yield from self._press_and_slide(face, rep)
+        yield from self._back_off(face)
+        return after
+
+    # Actions ----------------------------------------------------------------------------------
+
+    def _hold(self, seconds: float) -> Action:
+        for _ in range(max(1, round(seconds / self._period))):
+            yield (0.0, 0.0)
+
+    def _measure_noise(self) -> Action:
+        """Stay still, not touching anything: the spread of the measured force is its noise."""
+        samples = []
+        for _ in range(max(10, round(NOISE_TIME / self._period))):
+            samples.append(self._force.copy())
+            yield (0.0, 0.0)
+        noise = float(np.asarray(samples).std(axis=0, ddof=1).mean())
+        self.record.noise = max(noise, 1e-4)
+        self._say(f"force noise {self.record.noise:.3g} N (std, at rest)")
+
+    def _look(self, since: float) -> Generator[Velocity, None, Array]:
+        """Wait for camera poses of the resting object (captured since ``since``) and average them."""
+        waited = 0.0
+        while sum(p[0] >= since for p in self._poses) < LOOK_FRAMES:
+            if waited > 5.0:
+                raise _Failed("look", "no camera poses of the object arrive")
+            waited += self._period
+            yield (0.0, 0.0)
+        return self._mean_pose(since, math.inf)
+
+    def _mean_pose(self, start: float, end: float) -> Array:
+        rows = np.array([p[1:] for p in self._poses if start <= p[0] <= end])
+        theta = float(np.angle(np.exp(1j * rows[:, 2]).mean()))
+        return np.array([rows[:, 0].mean(), rows[:, 1].mean(), theta])
+
+    def _choose_face(self, pose: Array) -> Face:
+        """The face whose push brings the object back towards where it was first seen."""
+        candidates = faces_to_push(self._shape, pose, CORNER_MARGIN + self._radius)
+        if not candidates:
+            raise _Failed("choose a face", "no face can be pushed through the object's centre away from corners")
+        # Push along the object's short side: its long faces stand the finger's press best.
+        thin = min(f.depth for f in candidates)
+        candidates = [f for f in candidates if f.depth <= 1.25 * thin]
+        reach = reachable(self._arm, np.array([self._front(f) for f in candidates]))
+        candidates = [f for f, ok in zip(candidates, reach, strict=True) if ok]
+        if not candidates:
+            x, y = pose[:2]
+            raise _Failed("reach", f"the arm cannot reach a face of the object at ({x:.3f}, {y:.3f}) m")
+        assert self._home is not None
+        back = self._home[:2] - pose[:2]
+        if float(np.hypot(*back)) > 0.005:
+            want = back / float(np.hypot(*back))
+            return max(candidates, key=lambda f: float(f.inward @ want))
+        if self._last_push is not None:
+            last = self._last_push
+            return max(candidates, key=lambda f: float(-(f.inward @ last)))
+        return min(candidates, key=lambda f: float(np.hypot(*(self._front(f) - self._finger))))
+
+    def _front(self, face: Face) -> Array:
+        """Where the finger waits in front of a face."""
+        return face.point - face.inward * (self._radius + CLEARANCE)
+
+    def _move(self, target: Array, speed: float) -> Action:
+        """Move the arm's tip straight to a point (the finger follows on its spring)."""
+        while True:
+            assert self._tip is not None
+            d = target - self._tip
+            distance = float(np.hypot(*d))
+            if distance < 5e-4:
+                return
+            v = d / distance * min(speed, distance / (2.0 * self._period))
+            yield (float(v[0]), float(v[1]))
+
+    def _go_around(self, pose: Array, face: Face) -> Action:
+        """Go to the front of the face, around the object if it is in the way, staying in reach."""
+        centre, goal = pose[:2], self._front(face)
+        safe = self._shape.radius + self._radius + CLEARANCE
+        start = self._finger.copy()
+        if _segment_distance(centre, start, goal) >= self._shape.radius + self._radius + 0.5 * CLEARANCE:
+            yield from self._move(goal, TRAVEL_SPEED)
+            return
+        a0 = math.atan2(*(start - centre)[::-1])
+        a1 = math.atan2(*(goal - centre)[::-1])
+        turn = float(wrap_angle(a1 - a0))
+        routes = []
+        for sweep in (turn, turn - math.copysign(2.0 * math.pi, turn)):
+            steps = max(1, math.ceil(abs(sweep) / math.radians(30.0)))
+            outer = safe / math.cos(0.5 * abs(sweep) / steps)  # chords stay outside the safe circle
+            angles = a0 + sweep * np.arange(steps + 1) / steps
+            points = centre + outer * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+            routes.append(np.vstack([points, goal]))
+        for route in routes:
+            if reachable(self._arm, route).all():
+                for point in route:
+                    yield from self._move(point, TRAVEL_SPEED)
+                return
+        raise _Failed("reach", "the arm cannot go around the object to the face it must push")
+
+    def _touch(self, face: Face) -> Action:
+        """Approach the face along its normal until the force rises above the noise."""
+        threshold = CONTACT_SIGMAS * self.record.noise
+        surface = float(face.point @ face.inward)  # the face, by the camera, along the push
+        start = float(self._finger @ face.inward)
+        while float(np.hypot(*self._force)) <= threshold:
+            gap = surface - float(self._finger @ face.inward) - self._radius
+            if float(self._finger @ face.inward) - start > CLEARANCE + 0.02:
+                raise _Failed(
+                    "touch",
+                    f"no contact: the force never rose above the noise ({threshold:.2g} N) within "
+                    f"{1000 * 0.02:.0f} mm past where the camera sees the face",
+                )
+            speed = APPROACH_SPEED if gap > TOUCH_GAP else TOUCH_SPEED
+            v = face.inward * speed
+            yield (float(v[0]), float(v[1]))
+        self._say(f"touch: contact, force {float(np.hypot(*self._force)):.3f} N")
+
+    def _too_heavy(self, force: float) -> _Failed:
+        return _Failed(
+            "table friction",
+            f"the object did not move at {force:.1f} N ({100 * FORCE_SAFETY:.0f} % of the finger's "
+            f"{self._force_limit:g} N force limit): too heavy for this arm",
+        )
+
+    def _probe(self, face: Face) -> Generator[Velocity, None, float]:
+        """Push until the object gives, to learn roughly how hard: the pace of the measured loads.
+
+        Only the first repetition needs it; the object rests again, touched, when it returns.
+        """
+        d = face.inward
+        advances: list[float] = []
+        peak = 0.0
+        refuse = FORCE_SAFETY * self._force_limit
+        speed, rise = PROBE_SPEED
+        while _travel(advances) <= 0.001:
+            along = float(self._force @ d)
+            advances.append(float(self._finger @ d))
+            peak = max(peak, along)
+            if along > refuse:
+                raise self._too_heavy(along)
+            speed += rise * self._period
+            yield _scaled(d, speed)
+        yield from self._hold(0.25)
+        self._say(f"probe: the object gave at about {peak:.2f} N")
+        return peak
+
+    def _push(self, face: Face, rep: Repetition) -> Action:
+        """Load the face until the object breaks away, slide it, then speed up and slow down.
+
+        The load rises fast to most of the break-away force seen before, then slowly: a fast
+        load overshoots, the force still rising while the object gets going, by about
+        ``k v^2 / (2 a F)`` at finger speed ``v``, stiffness ``k``, break-away force ``F`` and the
+        object's first acceleration ``a``; the slow speed keeps that near ``LOAD_OVERSHOOT``.
+        """
+        d = face.inward
+        previous = [r.breakaway.value for r in self.record.repetitions if r.breakaway is not None]
+        expected = previous[-1] if previous else (yield from self._probe(face))
+        k = self._stiffness
+        fast = float(np.clip(expected / (k * LOAD_FAST_TIME), 0.001, 0.05))
+        slow = float(np.clip(math.sqrt(2.0 * LOAD_OVERSHOOT * 0.3 * expected / k), 0.0005, fast))
+        slow_from = expected - max(0.2 * expected, LOAD_SLOW_TIME * k * slow)
+        contact = float(self._finger @ d)
+        rows: list[tuple[float, float, float]] = []
+
+        def sample() -> tuple[float, float]:
+            along, advance = float(self._force @ d), float(self._finger @ d) - contact
+            rows.append((self.now, along, advance))
+            return along, advance
+
+        refuse = FORCE_SAFETY * self._force_limit
+        load_speed = fast
+        while True:  # load
+            along, _ = sample()
+            if _travel([r[2] for r in rows]) > SLIDES:
+                break
+            if along > refuse:
+                raise self._too_heavy(along)
+            if along > slow_from:
+                load_speed = slow
+            yield _scaled(d, load_speed)
+        speed = load_speed
+        while True:  # slide steadily
+            _, advance = sample()
+            if advance > 0.001 + SLIDE_DISTANCE:
+                break
+            speed = min(SLIDE_SPEED, speed + 0.1 * self._period)  # 0.1 m/s^2: no jolt
+            yield _scaled(d, speed)
+        steady = len(rows)
+        t, force, advance_ = (np.asarray(c) for c in zip(*rows, strict=True))
+        try:
+            rep.breakaway, rep.sliding = breakaway_and_sliding(t, force, advance_, self.record.noise)
+        except EstimationError as exc:
+            raise _Failed("table friction", str(exc)) from None
+        self._say(f"table friction: break-away {rep.breakaway.value:.3f} N, sliding {rep.sliding.value:.3f} N")
+        up, duration = ACCELERATION
+        for _ in range(round(duration / self._period)):  # speed up ...
+            sample()
+            speed += up * self._period
+            yield _scaled(d, speed)
+        while speed > 0.0:  # ... and slow down to a stop
+            sample()
+            speed = max(0.0, speed - DECELERATION * self._period)
+            yield _scaled(d, speed)
+        t, force, advance_ = (np.asarray(c) for c in zip(*rows, strict=True))
+        # From the steady slide (past its speed-up) to where the finger stops pushing.
+        first = int(np.searchsorted(t, t[steady - 1] - 0.5 * SLIDE_DISTANCE / SLIDE_SPEED))
+        lost = np.flatnonzero(force[steady:] < CONTACT_SIGMAS * self.record.noise)
+        last = steady + int(lost[0]) if len(lost) else len(t)
+        rep.samples["mass"] = np.stack([t[first:last], force[first:last], advance_[first:last]])
+        rep.samples["push"] = np.stack([t, force, advance_])
+        try:
+            rep.mass, _ = mass_from_acceleration(t[first:last], force[first:last], advance_[first:last])
+        except EstimationError as exc:
+            raise _Failed("mass", str(exc)) from None
+        self._say(f"mass: {rep.mass.value:.4f} kg")
+        self._last_push = d.copy()
+        yield from self._hold(0.1)
+
+    def _finger_mu_bound(self) -> float:
+        """The finger friction the press is made safe for: the estimates so far, with a margin."""
+        seen = [r.finger_static.value for r in self.record.repetitions if r.finger_static is not None]
+        return min(FINGER_MU_LIMIT, FINGER_MU_MARGIN * max(seen)) if seen else FINGER_MU_LIMIT
+
+    def _press_force(self, face: Face, breakaway: float, mu: float) -> float:
+        """The pressing force whose worst case keeps eq. 8 at ``PRESS_RATIO`` (the object stays put).
+
+        Eq. 8 with the static limit surface of the break-away force just measured: ``f_max`` is
+        that force, ``m_max = f_max rho`` (eq. 2a). Worst case: the finger friction at ``mu``
+        either way along the face, the contact slid by ``SLIP_TRAVEL``.
+        """
+        f_max = breakaway
+        m_max = f_max * mean_distance(self._shape)
+        worst = 0.0
+        for sign in (-1.0, 1.0):
+            for shift in (-SLIP_TRAVEL, SLIP_TRAVEL):
+                force = face.inward_O + sign * mu * face.along_O  # per newton of press
+                point = face.point_O + shift * face.along_O
+                worst = max(worst, float(start_stop_ratio(force, point, f_max, m_max)))
+        return math.sqrt(PRESS_RATIO / worst)
+
+    def _press_and_slide(self, face: Face, rep: Repetition) -> Generator[Velocity, None, Array]:
+        """Press the face and move the finger along it until it slips and slides (Fig. 5)."""
+        assert rep.breakaway is not None
+        mu_bound = self._finger_mu_bound()
+        press = self._press_force(face, rep.breakaway.value, mu_bound)
+        rep.press = press
+        d = face.inward
+        s = face.along if rep.index % 2 else -face.along  # alternate, so the finger stays central
+        gain = 1.0 / (self._stiffness * PRESS_TIME)
+        threshold = CONTACT_SIGMAS * self.record.noise
+        if press * mu_bound < 2.0 * threshold:
+            raise _Failed(
+                "finger friction",
+                f"the safe press ({press:.3f} N) is too weak against the force noise ({self.record.noise:.3g} N)",
+            )
+
+        def pressing() -> float:
+            normal = float(self._force @ d)
+            return float(np.clip(gain * (press - normal), -0.01, 0.01))
+
+        begin = self.now
+        settled = 0
+        while settled < 10:  # press
+            settled = settled + 1 if abs(float(self._force @ d) - press) < 0.1 * press else 0
+            if self.now - begin > 2.0:
+                raise _Failed("finger friction", f"the press did not settle at {press:.3f} N")
+            yield _scaled(d, pressing())
+        origin = float(self._finger @ s)
+        rows: list[tuple[float, float, float, float]] = []
+        along_speed = SLIP_RATE * press / self._stiffness
+        while True:  # move along the face: stick, then slip and slide
+            normal, tangential = float(self._force @ d), float(self._force @ s)
+            advance = float(self._finger @ s) - origin
+            rows.append((self.now, normal, tangential, advance))
+            if advance > 0.002 + SLIP_TRAVEL:
+                break
+            if _travel([r[3] for r in rows]) > 0.001:  # it slips
+                along_speed = SLIDE_ALONG_SPEED
+            elif tangential > mu_bound * max(normal, 1e-9) and tangential > threshold:
+                raise _Failed(
+                    "finger friction",
+                    f"the finger did not slip at a friction ratio of {mu_bound:.3g}, the most the "
+                    "press was made safe for",
+                )
+            if self.now - begin > 8.0:
+                raise _Failed("finger friction", "the finger did not slide along the face in time")
+            v = d * pressing() + s * along_speed
+            yield (float(v[0]), float(v[1]))
+        end = self.now
+        t, normal_, tangential_, advance_ = (np.asarray(c) for c in zip(*rows, strict=True))
+        rep.samples["finger"] = np.stack([t, normal_, tangential_, advance_])
+        try:
+            rep.finger_static, rep.finger_kinetic = finger_friction(
+                t, normal_, tangential_, advance_, self.record.noise
+            )
+        except EstimationError as exc:
+            raise _Failed("finger friction", f"the finger's force along the face: {exc}") from None
+        # The object must not have moved: compare the camera's first and last poses of the action.
+        seen = [p for p in self._poses if begin <= p[0] <= end]
+        if len(seen) >= 8:
+            first, last = np.mean([p[1:3] for p in seen[:4]], axis=0), np.mean([p[1:3] for p in seen[-4:]], axis=0)
+            rep.moved = float(np.hypot(*(last - first)))
+            if rep.moved > MOVED_LIMIT:
+                raise _Failed(
+                    "finger friction", f"the object moved {1000 * rep.moved:.1f} mm while the finger slid along it"
+                )
+        self._say(
+            f"finger friction: press {press:.3f} N, static {rep.finger_static.value:.3f}, "
+            f"kinetic {rep.finger_kinetic.value:.3f}, object moved {1000 * rep.moved:.1f} mm (camera)"
+        )
+        return self._mean_pose(begin, end) if seen else self._mean_pose(begin, math.inf)
+
+    def _back_off(self, face: Face) -> Action:
+        """Leave the face along its normal."""
+        yield from self._move(self._tip - face.inward * CLEARANCE if self._tip is not None else self._finger, 0.2)
+
+
+def _travel(positions: list[float], window: int = 5) -> float:
+    """How far a noisy position has moved: the mean of its last samples less that of its first."""
+    if len(positions) < 2 * window:
+        return 0.0
+    return (sum(positions[-window:]) - sum(positions[:window])) / window
+
+
+def _scaled(direction: Array, speed: float) -> Velocity:
+    return float(direction[0] * speed), float(direction[1] * speed)
+
+
+def _direction(v: Array) -> str:
+    return f"({v[0]:+.2f}, {v[1]:+.2f})"
+
+
+def _segment_distance(point: Array, a: Array, b: Array) -> float:
+    """Distance from a point to the segment a-b."""
+    ab = b - a
+    length2 = float(ab @ ab)
+    u = 0.0 if length2 == 0.0 else float(np.clip((point - a) @ ab / length2, 0.0, 1.0))
+    return float(np.hypot(*(a + u * ab - point)))
