@@ -322,6 +322,85 @@ def simulate(
             print(json.dumps(summary, indent=2))
 
 
+PARAMETER_LABELS = {
+    "mass": ("mass", "kg"),
+    "table_static": ("table mu static", ""),
+    "table_kinetic": ("table mu kinetic", ""),
+    "finger_static": ("finger mu static", ""),
+    "finger_kinetic": ("finger mu kinetic", ""),
+}
+
+
+@app.command(rich_help_panel=PANEL_RUN)
+def explore(
+    trial_file: Annotated[Path, typer.Argument(metavar="TRIAL.yaml", help="Trial config (task: explore).")],
+    estimates_out: Annotated[
+        Path | None,
+        typer.Option(
+            "--estimates-out",
+            metavar="FILE",
+            help="Estimates YAML for a trial's belief: (default: next to the log, <log>.estimates.yaml).",
+        ),
+    ] = None,
+    seed: SeedOption = None,
+    set_: SetOption = None,
+    out: OutOption = None,
+    json_out: JsonOption = False,
+) -> None:
+    """Let the robot measure the object's weight, table and finger friction by acting on it (Sec. V).
+
+    Each repetition touches a face, pushes through the centre (break-away and sliding force),
+    speeds the push up and down (mass), and slides the finger along the pressed face (finger
+    friction). Exit 1, with the action and the reason, when an action cannot give its value.
+    """
+    import signal
+
+    signal.signal(signal.SIGTERM, _on_sigterm)
+    with _errors():
+        from rich.console import Console
+        from rich.table import Table
+
+        from pushcli.config import load_trial
+        from pushcli.runner.explore import explore as run_explore
+        from pushcli.runner.simulate import default_log_path
+
+        trial = load_trial(trial_file, _overrides(set_))
+        path = out or default_log_path(trial)
+        summary = run_explore(trial, path, trial.seed if seed is None else seed, estimates_out)
+        sim, wall = summary["sim_time_s"], summary["wall_time_s"]
+        _say(f"log      {summary['log']}")
+        _say(f"ran      {sim:.2f} s simulated in {wall:.2f} s; {summary['repetitions']} repetitions")
+        table = Table(title=f"{trial.object.name}: estimates (mean +- std over repetitions) and the simulator's truth")
+        for column in ("parameter", "estimate", "n", "truth", "error"):
+            table.add_column(column, justify="left" if column == "parameter" else "right")
+        for name, (label, unit) in PARAMETER_LABELS.items():
+            truth = summary["truth"][name]
+            found = summary["estimates"].get(name)
+            if found is None:
+                table.add_row(label, "[red]not measured[/red]", "0", f"{truth:.4g} {unit}".strip(), "")
+                continue
+            error = 100.0 * (found["value"] / truth - 1.0) if truth else math.nan
+            table.add_row(
+                label,
+                f"{found['value']:.4g} +- {found['std']:.2g} {unit}".strip(),
+                str(found["n"]),
+                f"{truth:.4g} {unit}".strip(),
+                f"{error:+.1f} %",
+            )
+        Console(stderr=True).print(table)
+        moved = summary.get("object_moved_max_m")
+        if moved is not None:
+            _say(f"object   moved at most {1000 * moved:.1f} mm during the finger slides (camera; its noise included)")
+        if "estimates_file" in summary:
+            _say(f"wrote    {summary['estimates_file']} (a trial's belief: may point here)")
+        if json_out:
+            print(json.dumps(summary, indent=2))
+        failure = summary.get("failure")
+        if failure is not None:
+            where = f" (repetition {failure['repetition']})" if failure["repetition"] else ""
+            _fail(f"exploration failed: {failure['action']}{where}: {failure['reason']}; no estimates file written", 1)
+
+
 @app.command(rich_help_panel=PANEL_LOGS)
 def info(
     log: Annotated[Path, typer.Argument(metavar="LOG", help="A pushcli log (.mcap, or an unfinished .mcap.part).")],

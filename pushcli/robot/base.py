@@ -32,3 +32,7 @@ class RobotStack(Protocol):
     def done(self) -> bool:
         """The stack has finished its task."""
         ...
+
+    def pop_events(self) -> list[tuple[int, str]]:
+        """What the stack has to report since the last call, as (time ns, text), for ``/events``."""
+        ...

@@ -36,6 +36,10 @@ class ScriptedPath:
         """Every waypoint has been reached."""
         return self._index >= len(self._waypoints)
 
+    def pop_events(self) -> list[tuple[int, str]]:
+        """A scripted path has nothing to report."""
+        return []
+
     def on_fingertip(self, msg: Fingertip) -> None:
         """Not needed: the path follows the arm's kinematics."""
 

@@ -155,6 +155,8 @@ class TrialLoop:
             self.robot.on_joints(joints)
             self.robot.on_fingertip(tip)
             command = self.robot.command(t)
+            for when, text in self.robot.pop_events():
+                self.event(when, text)
             world.arm.command((command.vx, command.vy), self._period)
             if world.arm.saturated != self._saturated:
                 self._saturated = world.arm.saturated

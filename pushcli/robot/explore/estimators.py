@@ -96,7 +96,7 @@ def _ramp_top(t: Array, f: Array, begin: int, end: int, near: int) -> tuple[int,
     hi = k + 1
 
     def window(S: Array) -> Array:
-        return S[hi] - S[lo]
+        return np.asarray(S[hi] - S[lo], dtype=float)
 
     m, st, sf, stt, stf, sff = (window(S) for S in (S1, St, Sf, Stt, Stf, Sff))
     det = m * stt - st**2

@@ -164,7 +164,7 @@ class Failure:
         return f"{self.action}{where}: {self.reason}"
 
 
-class _Failed(Exception):
+class _ActionError(Exception):
     def __init__(self, action: str, reason: str) -> None:
         super().__init__(reason)
         self.action = action
@@ -256,7 +256,7 @@ class Explorer:
             self._done = True
             self._say("exploration finished")
             return FingerCommand(t, 0.0, 0.0)
-        except _Failed as failed:
+        except _ActionError as failed:
             self.record.failure = Failure(failed.action, len(self.record.repetitions), str(failed))
             self._done = True
             self._say(f"exploration failed: {self.record.failure}")
@@ -317,7 +317,7 @@ class Explorer:
         waited = 0.0
         while sum(p[0] >= since for p in self._poses) < LOOK_FRAMES:
             if waited > 5.0:
-                raise _Failed("look", "no camera poses of the object arrive")
+                raise _ActionError("look", "no camera poses of the object arrive")
             waited += self._period
             yield (0.0, 0.0)
         return self._mean_pose(since, math.inf)
@@ -331,7 +331,7 @@ class Explorer:
         """The face whose push brings the object back towards where it was first seen."""
         candidates = faces_to_push(self._shape, pose, CORNER_MARGIN + self._radius)
         if not candidates:
-            raise _Failed("choose a face", "no face can be pushed through the object's centre away from corners")
+            raise _ActionError("choose a face", "no face can be pushed through the object's centre away from corners")
         # Push along the object's short side: its long faces stand the finger's press best.
         thin = min(f.depth for f in candidates)
         candidates = [f for f in candidates if f.depth <= 1.25 * thin]
@@ -339,7 +339,7 @@ class Explorer:
         candidates = [f for f, ok in zip(candidates, reach, strict=True) if ok]
         if not candidates:
             x, y = pose[:2]
-            raise _Failed("reach", f"the arm cannot reach a face of the object at ({x:.3f}, {y:.3f}) m")
+            raise _ActionError("reach", f"the arm cannot reach a face of the object at ({x:.3f}, {y:.3f}) m")
         assert self._home is not None
         back = self._home[:2] - pose[:2]
         if float(np.hypot(*back)) > 0.005:
@@ -388,7 +388,7 @@ class Explorer:
                 for point in route:
                     yield from self._move(point, TRAVEL_SPEED)
                 return
-        raise _Failed("reach", "the arm cannot go around the object to the face it must push")
+        raise _ActionError("reach", "the arm cannot go around the object to the face it must push")
 
     def _touch(self, face: Face) -> Action:
         """Approach the face along its normal until the force rises above the noise."""
@@ -398,7 +398,7 @@ class Explorer:
         while float(np.hypot(*self._force)) <= threshold:
             gap = surface - float(self._finger @ face.inward) - self._radius
             if float(self._finger @ face.inward) - start > CLEARANCE + 0.02:
-                raise _Failed(
+                raise _ActionError(
                     "touch",
                     f"no contact: the force never rose above the noise ({threshold:.2g} N) within "
                     f"{1000 * 0.02:.0f} mm past where the camera sees the face",
@@ -408,8 +408,8 @@ class Explorer:
             yield (float(v[0]), float(v[1]))
         self._say(f"touch: contact, force {float(np.hypot(*self._force)):.3f} N")
 
-    def _too_heavy(self, force: float) -> _Failed:
-        return _Failed(
+    def _too_heavy(self, force: float) -> _ActionError:
+        return _ActionError(
             "table friction",
             f"the object did not move at {force:.1f} N ({100 * FORCE_SAFETY:.0f} % of the finger's "
             f"{self._force_limit:g} N force limit): too heavy for this arm",
@@ -483,7 +483,7 @@ class Explorer:
         try:
             rep.breakaway, rep.sliding = breakaway_and_sliding(t, force, advance_, self.record.noise)
         except EstimationError as exc:
-            raise _Failed("table friction", str(exc)) from None
+            raise _ActionError("table friction", str(exc)) from None
         self._say(f"table friction: break-away {rep.breakaway.value:.3f} N, sliding {rep.sliding.value:.3f} N")
         up, duration = ACCELERATION
         for _ in range(round(duration / self._period)):  # speed up ...
@@ -504,7 +504,7 @@ class Explorer:
         try:
             rep.mass, _ = mass_from_acceleration(t[first:last], force[first:last], advance_[first:last])
         except EstimationError as exc:
-            raise _Failed("mass", str(exc)) from None
+            raise _ActionError("mass", str(exc)) from None
         self._say(f"mass: {rep.mass.value:.4f} kg")
         self._last_push = d.copy()
         yield from self._hold(0.1)
@@ -542,7 +542,7 @@ class Explorer:
         gain = 1.0 / (self._stiffness * PRESS_TIME)
         threshold = CONTACT_SIGMAS * self.record.noise
         if press * mu_bound < 2.0 * threshold:
-            raise _Failed(
+            raise _ActionError(
                 "finger friction",
                 f"the safe press ({press:.3f} N) is too weak against the force noise ({self.record.noise:.3g} N)",
             )
@@ -556,7 +556,7 @@ class Explorer:
         while settled < 10:  # press
             settled = settled + 1 if abs(float(self._force @ d) - press) < 0.1 * press else 0
             if self.now - begin > 2.0:
-                raise _Failed("finger friction", f"the press did not settle at {press:.3f} N")
+                raise _ActionError("finger friction", f"the press did not settle at {press:.3f} N")
             yield _scaled(d, pressing())
         origin = float(self._finger @ s)
         rows: list[tuple[float, float, float, float]] = []
@@ -570,13 +570,13 @@ class Explorer:
             if _travel([r[3] for r in rows]) > 0.001:  # it slips
                 along_speed = SLIDE_ALONG_SPEED
             elif tangential > mu_bound * max(normal, 1e-9) and tangential > threshold:
-                raise _Failed(
+                raise _ActionError(
                     "finger friction",
                     f"the finger did not slip at a friction ratio of {mu_bound:.3g}, the most the "
                     "press was made safe for",
                 )
             if self.now - begin > 8.0:
-                raise _Failed("finger friction", "the finger did not slide along the face in time")
+                raise _ActionError("finger friction", "the finger did not slide along the face in time")
             v = d * pressing() + s * along_speed
             yield (float(v[0]), float(v[1]))
         end = self.now
@@ -587,14 +587,14 @@ class Explorer:
                 t, normal_, tangential_, advance_, self.record.noise
             )
         except EstimationError as exc:
-            raise _Failed("finger friction", f"the finger's force along the face: {exc}") from None
+            raise _ActionError("finger friction", f"the finger's force along the face: {exc}") from None
         # The object must not have moved: compare the camera's first and last poses of the action.
         seen = [p for p in self._poses if begin <= p[0] <= end]
         if len(seen) >= 8:
             first, last = np.mean([p[1:3] for p in seen[:4]], axis=0), np.mean([p[1:3] for p in seen[-4:]], axis=0)
             rep.moved = float(np.hypot(*(last - first)))
             if rep.moved > MOVED_LIMIT:
-                raise _Failed(
+                raise _ActionError(
                     "finger friction", f"the object moved {1000 * rep.moved:.1f} mm while the finger slid along it"
                 )
         self._say(

@@ -1,0 +1,9 @@
+# Explore the coffee box (paper Table I): weight, table and finger friction.
+name: explore-coffee
+task: explore
+object: ../objects/coffee.yaml
+robot: ../robots/rosie.yaml
+start: [0.60, 0.0, 0.0]
+seed: 0
+time_limit: 120.0                      # s
+repetitions: 10                        # as in the paper

@@ -1,0 +1,121 @@
+"""``pushcli explore``: the exploration program in the simulator, its estimates, and their file."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from pushcli.config import estimates_text
+from pushcli.config.types import Estimate, TrialSpec
+from pushcli.log import scene
+from pushcli.log.writer import LogWriter
+from pushcli.robot.explore.estimators import combine
+from pushcli.robot.explore.explorer import PARAMETERS, Explorer, ExploreRecord
+from pushcli.runner.trial import TrialLoop
+from pushcli.streams import NS
+
+
+def explorer_for(trial: TrialSpec) -> Explorer:
+    """The exploration program for a trial's object and robot (what the robot knows, no truth)."""
+    robot = trial.robot
+    return Explorer(
+        trial.object.shape,
+        robot.arm.geometry,
+        robot.finger.radius,
+        robot.finger.stiffness,
+        robot.finger.force_limit,
+        1.0 / robot.sensors.fingertip.rate,
+        trial.repetitions,
+    )
+
+
+def estimates_of(record: ExploreRecord) -> dict[str, Estimate]:
+    """Each parameter over the repetitions that measured it: mean, sample std, count."""
+    values: dict[str, list[float]] = {name: [] for name in PARAMETERS}
+    for repetition in record.repetitions:
+        for name, value in repetition.values().items():
+            values[name].append(value)
+    out = {}
+    for name in PARAMETERS:
+        if values[name]:
+            found = combine(values[name])
+            out[name] = Estimate(found.value, found.std, found.n)
+    return out
+
+
+def truth_of(trial: TrialSpec) -> dict[str, float]:
+    """The simulated object's true parameters (for evaluation only: the robot never sees them)."""
+    obj = trial.object
+    return {
+        "mass": obj.mass,
+        "table_static": obj.table.static,
+        "table_kinetic": obj.table.kinetic,
+        "finger_static": obj.finger.static,
+        "finger_kinetic": obj.finger.kinetic,
+    }
+
+
+def default_estimates_path(log: Path) -> Path:
+    """``<log without .mcap>.estimates.yaml``, next to the log."""
+    name = log.name[: -len(".mcap")] if log.name.endswith(".mcap") else log.name
+    return log.with_name(f"{name}.estimates.yaml")
+
+
+def explore(trial: TrialSpec, out: Path, seed: int, estimates_out: Path | None = None) -> dict[str, Any]:
+    """Run exploration on the trial's object, write the log and (if every action worked) the estimates.
+
+    Returns
+    -------
+    dict
+        The summary of DESIGN §6 (also written to ``/summary``): ``estimates`` (only the
+        parameters that were measured), ``truth``, ``success`` (every action gave its
+        measurement), and on failure ``failure`` (which action, which repetition, why).
+
+    Raises
+    ------
+    SimulationError
+        When the simulation diverges; the log is finished first.
+    """
+    robot = explorer_for(trial)
+    summary: dict[str, Any] = {"command": "explore", "trial": trial.name, "seed": seed, "log": str(out)}
+    with LogWriter(out, "explore", seed, trial.resolved_yaml) as log:
+        loop = TrialLoop(trial, robot, log, seed)
+        loop.event(0, f"exploration: {trial.repetitions} repetitions of touch, push, speed-up, finger slide")
+        try:
+            stats = loop.run()
+        except BaseException as exc:  # any way the run ends early (error, Ctrl-C, SIGTERM): record it
+            t = loop.clock.ns(loop.stats.steps)
+            loop.event(t, f"run stopped: {exc or type(exc).__name__}", scene.ERROR)
+            summary.update(sim_time_s=t / NS, wall_time_s=loop.stats.wall_time, success=None, error=str(exc))
+            log.write("/summary", t, summary)
+            raise
+        t = loop.clock.ns(stats.steps)
+        record = robot.record
+        found = estimates_of(record)
+        failure = record.failure
+        if failure is None and not robot.done:
+            failure_text = f"the time limit ({trial.time_limit:g} s) ended exploration"
+            summary["failure"] = {"action": "time", "repetition": len(record.repetitions), "reason": failure_text}
+        elif failure is not None:
+            summary["failure"] = {"action": failure.action, "repetition": failure.repetition, "reason": failure.reason}
+        success = "failure" not in summary and len(found) == len(PARAMETERS)
+        moved = [r.moved for r in record.repetitions if r.moved == r.moved]
+        summary.update(
+            sim_time_s=t / NS,
+            wall_time_s=stats.wall_time,
+            success=success,
+            estimates={name: {"value": e.value, "std": e.std, "n": e.n} for name, e in found.items()},
+            truth=truth_of(trial),
+            repetitions=len(record.repetitions),
+            force_noise_n=record.noise,
+            object_moved_max_m=max(moved) if moved else None,
+            stop_reason=stats.stop_reason,
+        )
+        if success:
+            path = estimates_out or default_estimates_path(out)
+            path.parent.mkdir(parents=True, exist_ok=True)
+            source: dict[str, str | int | float] = {"trial": trial.name, "log": str(out), "seed": seed}
+            path.write_text(estimates_text(trial.object, found, source))
+            summary["estimates_file"] = str(path)
+        log.write("/summary", t, summary)
+    return summary
