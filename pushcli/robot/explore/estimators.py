@@ -61,8 +61,13 @@ def _breakaway(t: Array, f: Array, x: Array, noise: float, settle: float) -> _Br
     if len(moved) == 0:
         raise EstimationError("it never moved: the push stayed below its static friction")
     onset = start + int(moved[0])
-    gave = _hinge(t, x, start, onset)
-    peak, value = _ramp_top(t, f, start, onset, gave)
+    # Where it started to move: the knee of the advance, fitted up to its first millimetre (a
+    # pusher that speeds up once it sees motion makes a second knee, later).
+    smooth = np.convolve(x, np.ones(5) / 5.0, mode="same")
+    rest = float(np.median(x[start : start + 5]))
+    early = np.flatnonzero(smooth[start : onset + 1] > rest + 0.0008)
+    gave, motion = _hinge(t, x, start, start + int(early[0]) if len(early) else onset)
+    peak, value = _ramp_top(t, f, start, onset, gave, motion, noise)
     sliding = (t > t[peak] + settle) & (f > 5.0 * noise)
     if sliding.sum() < 10:
         raise EstimationError("it slid too briefly to measure the sliding force")
@@ -73,15 +78,18 @@ def _breakaway(t: Array, f: Array, x: Array, noise: float, settle: float) -> _Br
 RAMP_WINDOW = 0.3
 
 
-def _ramp_top(t: Array, f: Array, begin: int, end: int, near: int) -> tuple[int, Measured]:
+def _ramp_top(t: Array, f: Array, begin: int, end: int, near: int, motion: Array, noise: float) -> tuple[int, Measured]:
     """Where a rising force stops rising, and its value there.
 
     A change point: the force in ``[begin, end]`` is a line (the ramp, fitted over the last
     ``RAMP_WINDOW`` s) up to sample ``k`` and about constant after it (the object, or the finger,
-    slides); ``k``, searched within 0.1 s of sample ``near`` (where the motion started, by the position),
-    minimises the total squared residual. The line's value at ``k`` is the
-    break-away force: the largest noisy sample would overshoot it by about two noise deviations,
-    and the fit also finds the top when the force hardly drops after it.
+    slides), while the position rests until ``k`` and then moves. ``k``, searched within 0.15 s
+    of sample ``near`` (the position's own knee), minimises both misfits together, each in units
+    of its noise (``motion``: the position's, per sample; ``noise``: the force's deviation). The
+    position places the change when the force hardly drops at it (static and kinetic friction
+    alike); the force when the position creeps. Static friction is never below kinetic: a
+    candidate whose top lies below the level after it is no break-away. The line's value at ``k`` is the break-away
+    force: the largest noisy sample would overshoot it by about two noise deviations.
     """
     ts, fs = t[begin : end + 1], f[begin : end + 1]
     n = len(ts)
@@ -108,12 +116,18 @@ def _ramp_top(t: Array, f: Array, begin: int, end: int, near: int) -> tuple[int,
     level_sse = level_sq - level_sum**2 / level_n
     # Samples before the line's window (the ramp's start) are not part of either model; score
     # each candidate per sample it explains, so that shorter lines are not favoured.
-    total = (line_sse + level_sse) / (m + level_n)
+    force_cost = (line_sse + level_sse) / (m + level_n) * n / max(noise, 1e-12) ** 2
+    total = force_cost + motion[begin + k]
     # Near where the motion started only: a noise spike far along the level, or early on the
     # ramp, cannot pass for the top.
     lag = c[k] - (t[near] - ts[0])
-    close = np.abs(lag) <= 0.1
-    best = int(np.argmin(np.where(close, total, np.inf))) if close.any() else int(np.argmin(total))
+    # Static friction holds at least as much as kinetic: the top is not below the level after it.
+    top_k = intercept + slope * c[np.minimum(k + 1, n - 1)]
+    level_mean = level_sum / level_n
+    level_error = np.sqrt(np.maximum(level_sse, 0.0) / np.maximum(level_n - 1, 1) / level_n)
+    physical = top_k >= level_mean - 2.0 * level_error
+    close = (np.abs(lag) <= 0.15) & np.isfinite(total) & physical
+    best = int(np.argmin(np.where(close, total, np.inf))) if close.any() else int(np.argmin(force_cost))
     kb, mb = int(k[best]), int(m[best])
     # The force gave somewhere between samples k and k + 1: take the middle (unbiased on average;
     # the sample at k alone reads half a sampling step of the ramp low).
@@ -128,13 +142,19 @@ def _ramp_top(t: Array, f: Array, begin: int, end: int, near: int) -> tuple[int,
     return begin + kb, Measured(top, float(np.sqrt(var)), mb)
 
 
-def _hinge(t: Array, x: Array, begin: int, end: int) -> int:
+def _hinge(t: Array, x: Array, begin: int, end: int) -> tuple[int, Array]:
     """Where a position at rest starts to move: the knee of ``x = c + v max(0, t - t_k)`` fitted
-    to samples ``begin..end`` (least squares over every candidate knee)."""
+    to samples ``begin..end`` (least squares over every candidate knee).
+
+    Returns the best knee's sample and, for every sample of ``t``, how much worse a knee there
+    fits, in units of the position noise variance (``inf`` outside the candidates).
+    """
+    cost = np.full(len(t), np.inf)
     ts, xs = t[begin : end + 1], x[begin : end + 1]
     n = len(ts)
     if n < 4:
-        return begin
+        cost[begin] = 0.0
+        return begin, cost
     knees = ts[:-2]
     ramp = np.maximum(ts[None, :] - knees[:, None], 0.0)  # (candidates, samples)
     s1, sx = float(n), float(xs.sum())
@@ -143,8 +163,11 @@ def _hinge(t: Array, x: Array, begin: int, end: int) -> int:
     ok = det > 1e-18
     v = np.where(ok, (s1 * srx - sr * sx) / np.where(ok, det, 1.0), 0.0)
     c = (sx - v * sr) / s1
-    sse = float(xs @ xs) - c * sx - v * srx
-    return begin + int(np.argmin(np.where(ok, sse, np.inf)))
+    sse = np.where(ok, float(xs @ xs) - c * sx - v * srx, np.inf)
+    best = int(np.argmin(sse))
+    sigma2 = max(float(sse[best]) / max(n - 3, 1), 1e-18)
+    cost[begin : begin + len(knees)] = (sse - sse[best]) / sigma2
+    return begin + best, cost
 
 
 def _mean(values: Array) -> Measured:

@@ -65,15 +65,18 @@ LOAD_SLOW_TIME = 0.35  # s: ... and its last part, at least this long, slowly:
 LOAD_OVERSHOOT = 0.003  # the force overshoots the break-away by k v^2 / (2 a F) (a ~ 0.3 m/s^2)
 SLIDES = 0.0007  # m of smoothed travel: the object slides
 SLIDE_SPEED = 0.015  # steady sliding (fast enough that the table's kinetic friction reads exactly)
-SLIDE_DISTANCE = 0.008  # m of steady sliding
+SLIDE_DISTANCE = 0.008  # m of steady sliding, and at least ...
+SLIDE_TIME = 0.6  # s (a heavy object leaps ahead as the finger's spring unloads at break-away)
 ACCELERATION = (1.5, 0.1)  # m/s^2 and s: the speed-up of the mass push
+ACCELERATION_FORCE = 0.8  # of the finger's force limit: the speed-up stops short of it
 DECELERATION = 0.6  # m/s^2: slower than friction brakes the object, so the finger stays on it
 FORCE_SAFETY = 0.95  # of the finger's force limit: a heavier push is refused
 PRESS_RATIO = 0.6  # eq. 8 value the finger press may reach with the worst finger friction
 FINGER_MU_LIMIT = 1.2  # the largest finger friction the press is made safe for, before any is measured
-FINGER_MU_MARGIN = 1.5  # once measured: the press is made safe for this many times the largest seen
+FINGER_MU_MARGIN = 2.0  # once measured: the press is made safe for this many times the largest seen
 PRESS_TIME = 0.08  # s: time constant of the pressing-force control
-SLIP_RATE = 1.5  # 1/s: while the finger sticks, the force along the face rises by this x the press
+SLIP_RATE = 1.5  # 1/s: while the finger sticks, the force along the face rises by this x the press ...
+SLIP_RAMP_TIME = 0.5  # s: ... or, once a finger friction is known, it takes this long to reach it
 SLIDE_ALONG_SPEED = 0.008  # along the face once the finger slips
 SLIP_TRAVEL = 0.004  # m the finger slides along the face
 MOVED_LIMIT = 0.005  # m: the object moved during the finger slide if the camera saw more
@@ -472,9 +475,10 @@ class Explorer:
                 load_speed = slow
             yield _scaled(d, load_speed)
         speed = load_speed
+        gave = self.now
         while True:  # slide steadily
             _, advance = sample()
-            if advance > 0.001 + SLIDE_DISTANCE:
+            if advance > 0.001 + SLIDE_DISTANCE and self.now - gave > SLIDE_TIME:
                 break
             speed = min(SLIDE_SPEED, speed + 0.1 * self._period)  # 0.1 m/s^2: no jolt
             yield _scaled(d, speed)
@@ -486,19 +490,32 @@ class Explorer:
             raise _ActionError("table friction", str(exc)) from None
         self._say(f"table friction: break-away {rep.breakaway.value:.3f} N, sliding {rep.sliding.value:.3f} N")
         up, duration = ACCELERATION
-        for _ in range(round(duration / self._period)):  # speed up ...
-            sample()
+        steps = round(duration / self._period)
+        for step in range(steps):  # speed up ...
+            along, _ = sample()
+            if along > ACCELERATION_FORCE * self._force_limit:  # stay clear of the force limit
+                if step < steps // 2:
+                    raise _ActionError(
+                        "mass",
+                        f"sliding it takes {rep.sliding.value:.1f} N, too close to the finger's "
+                        f"{self._force_limit:g} N force limit to also accelerate it",
+                    )
+                break
             speed += up * self._period
             yield _scaled(d, speed)
+        sliding = 0  # rows while the object surely still slides (F = mu_k m g + m a holds)
         while speed > 0.0:  # ... and slow down to a stop
             sample()
+            if speed >= SLIDE_SPEED:
+                sliding = len(rows)
             speed = max(0.0, speed - DECELERATION * self._period)
             yield _scaled(d, speed)
         t, force, advance_ = (np.asarray(c) for c in zip(*rows, strict=True))
-        # From the steady slide (past its speed-up) to where the finger stops pushing.
+        # From the steady slide (past its speed-up) until the push is back to the sliding speed,
+        # or the finger lost the object.
         first = int(np.searchsorted(t, t[steady - 1] - 0.5 * SLIDE_DISTANCE / SLIDE_SPEED))
-        lost = np.flatnonzero(force[steady:] < CONTACT_SIGMAS * self.record.noise)
-        last = steady + int(lost[0]) if len(lost) else len(t)
+        lost = np.flatnonzero(force[steady:sliding] < CONTACT_SIGMAS * self.record.noise)
+        last = steady + int(lost[0]) if len(lost) else sliding
         rep.samples["mass"] = np.stack([t[first:last], force[first:last], advance_[first:last]])
         rep.samples["push"] = np.stack([t, force, advance_])
         try:
@@ -560,7 +577,9 @@ class Explorer:
             yield _scaled(d, pressing())
         origin = float(self._finger @ s)
         rows: list[tuple[float, float, float, float]] = []
-        along_speed = SLIP_RATE * press / self._stiffness
+        seen = [r.finger_static.value for r in self.record.repetitions if r.finger_static is not None]
+        rate = min(SLIP_RATE, max(seen) / SLIP_RAMP_TIME) if seen else SLIP_RATE
+        along_speed = rate * press / self._stiffness
         while True:  # move along the face: stick, then slip and slide
             normal, tangential = float(self._force @ d), float(self._force @ s)
             advance = float(self._finger @ s) - origin
