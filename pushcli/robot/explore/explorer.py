@@ -577,8 +577,8 @@ class Explorer:
             yield _scaled(d, pressing())
         origin = float(self._finger @ s)
         rows: list[tuple[float, float, float, float]] = []
-        seen = [r.finger_static.value for r in self.record.repetitions if r.finger_static is not None]
-        rate = min(SLIP_RATE, max(seen) / SLIP_RAMP_TIME) if seen else SLIP_RATE
+        statics = [r.finger_static.value for r in self.record.repetitions if r.finger_static is not None]
+        rate = min(SLIP_RATE, max(statics) / SLIP_RAMP_TIME) if statics else SLIP_RATE
         along_speed = rate * press / self._stiffness
         while True:  # move along the face: stick, then slip and slide
             normal, tangential = float(self._force @ d), float(self._force @ s)
