@@ -21,10 +21,16 @@ MASS, MU_S, MU_K = 0.4, 0.298, 0.269  # ice tea: scale weight, paper Table I
 
 
 def ramp_push(rng: np.random.Generator, ramp: float = 0.8, speed: float = 0.005) -> tuple[np.ndarray, ...]:
-    """Force rising at `ramp` N/s until mu_s m g, then mu_k m g while the finger advances at `speed`."""
-    t = np.arange(0.0, 5.0, 1 / RATE)
+    """Force rising at `ramp` N/s until mu_s m g, then mu_k m g while the finger advances at `speed`.
+
+    Each force sample is the mean over the interval before it, as the fingertip sensor reports it.
+    """
+    fine = 10  # sub-steps per sample
+    t_fine = np.arange(1, int(5.0 * RATE) * fine + 1) / (RATE * fine)
     contact, peak = 0.5, 0.5 + MU_S * MASS * GRAVITY / ramp
-    force = np.where(t < contact, 0.0, np.where(t < peak, ramp * (t - contact), MU_K * MASS * GRAVITY))
+    force = np.where(t_fine < contact, 0.0, np.where(t_fine < peak, ramp * (t_fine - contact), MU_K * MASS * GRAVITY))
+    t = t_fine.reshape(-1, fine)[:, -1]
+    force = force.reshape(-1, fine).mean(axis=1)
     advance = np.where(t < peak, 0.0, speed * (t - peak))
     return t, force + rng.normal(0, NOISE, t.shape), advance + rng.normal(0, 2e-4, t.shape)
 
@@ -77,12 +83,16 @@ def test_mass_from_a_springy_push_is_unbiased() -> None:
 
 
 def finger_slide(rng: np.random.Generator, mu_s: float, mu_k: float, press: float) -> tuple[np.ndarray, ...]:
-    """A pressed finger moved along a face: the force along it ramps to mu_s press, then mu_k press."""
-    t = np.arange(0.0, 3.0, 1 / RATE)
-    ramp = 400.0 * 0.002  # finger stiffness 400 N/m, moved at 2 mm/s
-    slip = 0.3 + mu_s * press / ramp
-    tangential = np.where(t < 0.3, 0.0, np.where(t < slip, ramp * (t - 0.3), mu_k * press))
-    advance = np.where(t < slip, 0.0, 0.005 * (t - slip))
+    """A pressed finger moved along a face, as the robot records it from the start of the move:
+    the force along the face ramps up to mu_s press, then stays at mu_k press while the finger
+    slides. Each force sample is the mean over the interval before it (the fingertip sensor's)."""
+    fine = 10  # sub-steps per sample
+    t_fine = np.arange(1, int(2.5 * RATE) * fine + 1) / (RATE * fine)
+    ramp = 400.0 * 0.001  # finger stiffness 400 N/m, moved at 1 mm/s
+    slip = mu_s * press / ramp
+    tangential = np.where(t_fine < slip, ramp * t_fine, mu_k * press).reshape(-1, fine).mean(axis=1)
+    t = t_fine.reshape(-1, fine)[:, -1]
+    advance = np.where(t < slip, 0.0, 0.004 * (t - slip))  # it slides at 4 mm/s
     noisy = (rng.normal(0, NOISE, t.shape) for _ in range(3))
     return t, press + next(noisy), tangential + next(noisy), advance + 2e-4 * next(noisy) / NOISE
 

@@ -28,19 +28,25 @@ class Measured:
     n: int
 
 
-def combine(repetitions: Sequence[float]) -> Measured:
-    """Mean, sample standard deviation and count of repeated estimates.
+def combine(repetitions: Sequence[float], trim: float = 0.1) -> Measured:
+    """A robust mean, the sample standard deviation and the count of repeated estimates.
+
+    The mean leaves out the ``trim`` share of the values at each end (one of ten at each end by
+    default: a repetition whose slip or break-away was misplaced cannot drag the result); with
+    fewer than five values it is the plain mean. The standard deviation is of all values.
 
     Raises
     ------
     EstimationError
         With no repetitions.
     """
-    values = np.asarray(repetitions, dtype=float)
+    values = np.sort(np.asarray(repetitions, dtype=float))
     if len(values) == 0:
         raise EstimationError("no repetition gave a value")
     std = float(values.std(ddof=1)) if len(values) > 1 else 0.0
-    return Measured(float(values.mean()), std, len(values))
+    cut = int(trim * len(values)) if len(values) >= 5 else 0
+    kept = values[cut : len(values) - cut]
+    return Measured(float(kept.mean()), std, len(values))
 
 
 @dataclass(frozen=True)
@@ -51,7 +57,9 @@ class _Breakaway:
     begin: int  # first sample of the ramp fitted
 
 
-def _breakaway(t: Array, f: Array, x: Array, noise: float, settle: float) -> _Breakaway:
+def _breakaway(
+    t: Array, f: Array, x: Array, noise: float, settle: float, window: float, whole: bool = False
+) -> _Breakaway:
     touching = np.flatnonzero(f > 5.0 * noise)
     if len(touching) == 0:
         raise EstimationError(f"the force never rose above the noise ({5 * noise:.3g} N): no contact")
@@ -61,28 +69,45 @@ def _breakaway(t: Array, f: Array, x: Array, noise: float, settle: float) -> _Br
     if len(moved) == 0:
         raise EstimationError("it never moved: the push stayed below its static friction")
     onset = start + int(moved[0])
-    # Where it started to move: the knee of the advance, fitted up to its first millimetre (a
-    # pusher that speeds up once it sees motion makes a second knee, later).
+    # Where it started to move: the knee of the advance, fitted up to its first 0.8 mm (a pusher
+    # that speeds up once it sees motion makes a second knee there, which this mostly leaves out).
     smooth = np.convolve(x, np.ones(5) / 5.0, mode="same")
     rest = float(np.median(x[start : start + 5]))
-    early = np.flatnonzero(smooth[start : onset + 1] > rest + 0.0008)
+    early = np.flatnonzero(smooth[start : onset + 1] > rest + KNEE_TRAVEL)
     gave, motion = _hinge(t, x, start, start + int(early[0]) if len(early) else onset)
-    peak, value = _ramp_top(t, f, start, onset, gave, motion, noise)
+    # The ramp's line starts where the force left the noise, or (``whole``: the force rises from
+    # its baseline) where it last sat at that baseline: a line started where the noisy force
+    # first passed a threshold starts on a sample picked for being high, and tilts.
+    begin = start
+    if whole:
+        calm = np.flatnonzero(np.convolve(f, np.ones(5) / 5.0, mode="same")[:start] <= noise)
+        begin = int(calm[-1]) + 1 if len(calm) else 0
+    peak, value = _ramp_top(t, f, begin, onset, gave, motion, noise, window, late=not whole)
     sliding = (t > t[peak] + settle) & (f > 5.0 * noise)
     if sliding.sum() < 10:
         raise EstimationError("it slid too briefly to measure the sliding force")
-    return _Breakaway(peak, value, sliding, max(int(np.searchsorted(t, t[peak] - RAMP_WINDOW)), start))
+    return _Breakaway(peak, value, sliding, max(int(np.searchsorted(t, t[peak] - window)), start))
 
 
-#: Seconds of the rising force fitted by a line before the break-away.
-RAMP_WINDOW = 0.3
+#: Travel (m) up to which the advance is fitted for the knee where the motion starts.
+KNEE_TRAVEL = 0.0008
+
+#: Seconds left out between the ramp's line and the place where the force gives.
+RAMP_GAP = 0.05
+
+#: Seconds of the rising force fitted by a line before the break-away: the last, slow part of
+#: the table push's load; the whole rise of the finger's (it is even from the start).
+TABLE_RAMP = 0.3
+FINGER_RAMP = 1.2
 
 
-def _ramp_top(t: Array, f: Array, begin: int, end: int, near: int, motion: Array, noise: float) -> tuple[int, Measured]:
+def _ramp_top(
+    t: Array, f: Array, begin: int, end: int, near: int, motion: Array, noise: float, window: float, late: bool
+) -> tuple[int, Measured]:
     """Where a rising force stops rising, and its value there.
 
     A change point: the force in ``[begin, end]`` is a line (the ramp, fitted over the last
-    ``RAMP_WINDOW`` s) up to sample ``k`` and about constant after it (the object, or the finger,
+    ``window`` s) up to sample ``k`` and about constant after it (the object, or the finger,
     slides), while the position rests until ``k`` and then moves. ``k``, searched within 0.15 s
     of sample ``near`` (the position's own knee), minimises both misfits together, each in units
     of its noise (``motion``: the position's, per sample; ``noise``: the force's deviation). The
@@ -100,13 +125,13 @@ def _ramp_top(t: Array, f: Array, begin: int, end: int, near: int, motion: Array
     S1, St, Sf = (np.concatenate([zero, np.cumsum(v)]) for v in (np.ones(n), c, fs))
     Stt, Stf, Sff = (np.concatenate([zero, np.cumsum(v)]) for v in (c * c, c * fs, fs * fs))
     k = np.arange(2, n - 1)  # the line ends at k (>= 3 samples), the level has >= 1 sample
-    lo = np.maximum(np.searchsorted(c, c[k] - RAMP_WINDOW), 0)
+    lo = np.maximum(np.searchsorted(c, c[k] - window), 0)
     hi = k + 1
 
-    def window(S: Array) -> Array:
+    def over(S: Array) -> Array:  # a cumulative sum's total over each candidate's line window
         return np.asarray(S[hi] - S[lo], dtype=float)
 
-    m, st, sf, stt, stf, sff = (window(S) for S in (S1, St, Sf, Stt, Stf, Sff))
+    m, st, sf, stt, stf, sff = (over(S) for S in (S1, St, Sf, Stt, Stf, Sff))
     det = m * stt - st**2
     slope = np.where(det > 0, (m * stf - st * sf) / np.where(det > 0, det, 1.0), 0.0)
     intercept = (sf - slope * st) / m
@@ -128,18 +153,55 @@ def _ramp_top(t: Array, f: Array, begin: int, end: int, near: int, motion: Array
     physical = top_k >= level_mean - 2.0 * level_error
     close = (np.abs(lag) <= 0.15) & np.isfinite(total) & physical
     best = int(np.argmin(np.where(close, total, np.inf))) if close.any() else int(np.argmin(force_cost))
+    # The force gave somewhere in the interval after sample k, in the middle on average. Each
+    # sample is the mean force over the interval before it, so the ramp's line, drawn through
+    # the samples at their times, runs half an interval late: the middle of the next interval is
+    # where the line reads the force at the give, which is sample k + 1's time. A pushed object
+    # (``late``) gets going only gradually, its force still rising a little after it gave: the
+    # change is seen about an interval late, and sample k's time is the one.
+    mid = c[k] if late else c[np.minimum(k + 1, n - 1)]
+    # The value there comes from the ramp's line fitted a little before the place, then carried
+    # on to it: a place a little early or late then reads the top low or high by the same amount
+    # (the line through the place itself would bend down to the level if late, and so read low
+    # either way). Where the place is ambiguous (the force hardly drops, the finger creeps) the
+    # value is averaged over the places, each weighted by its likelihood exp(-misfit / 2).
+    gap = max(1, round(RAMP_GAP / max(float(np.median(np.diff(ts))), 1e-9)))
+    hi_gap = np.maximum(k + 1 - gap, lo)
+    mg = S1[hi_gap] - S1[lo]
+    stg, sfg, sttg, stfg = (S[hi_gap] - S[lo] for S in (St, Sf, Stt, Stf))
+    detg = mg * sttg - stg**2
+    fits = close & (mg >= 3) & (detg > 0)
+    if not fits.any():
+        fits = close
+        mg, stg, sfg, sttg, stfg, detg = m, st, sf, stt, stf, det
+    slope_g = np.where(detg > 0, (mg * stfg - stg * sfg) / np.where(detg > 0, detg, 1.0), 0.0)
+    intercept_g = (sfg - slope_g * stg) / np.maximum(mg, 1)
+    tops = intercept_g + slope_g * mid
+    # The samples left out must still lie on the carried-on line if the force rose until k: a
+    # place too late has them down at the level already, which costs.
+    n_gap = S1[k + 1] - S1[hi_gap]
+    sf_gap, st_gap = Sf[k + 1] - Sf[hi_gap], St[k + 1] - St[hi_gap]
+    sff_gap, stf_gap, stt_gap = Sff[k + 1] - Sff[hi_gap], Stf[k + 1] - Stf[hi_gap], Stt[k + 1] - Stt[hi_gap]
+    a, b = intercept_g, slope_g
+    gap_sse = sff_gap - 2 * a * sf_gap - 2 * b * stf_gap + a * a * n_gap + 2 * a * b * st_gap + b * b * stt_gap
+    total = total + np.maximum(gap_sse, 0.0) / max(noise, 1e-12) ** 2
+    best = int(np.argmin(np.where(fits, total, np.inf))) if fits.any() else best
     kb, mb = int(k[best]), int(m[best])
-    # The force gave somewhere between samples k and k + 1: take the middle (unbiased on average;
-    # the sample at k alone reads half a sampling step of the ramp low).
-    at = 0.5 * (c[kb] + c[kb + 1])
-    top = float(intercept[best] + slope[best] * at)
+    if fits.any():
+        with np.errstate(invalid="ignore", over="ignore"):
+            weight = np.where(fits, np.exp(-0.5 * np.where(fits, total - total[best], 0.0)), 0.0)
+        top = float(weight @ np.where(fits, tops, 0.0) / weight.sum())
+        spread_of_place = float(weight @ np.where(fits, (tops - top) ** 2, 0.0) / weight.sum())
+    else:
+        top, spread_of_place = float(intercept[best] + slope[best] * mid[best]), 0.0
+    at = float(mid[best])
     dof = max(mb - 2, 1)
     sigma2 = max(float(line_sse[best]), 0.0) / dof
-    # Standard error of a fitted line's value at the window's end.
+    # Standard error of a fitted line's value at the window's end, and of the place.
     mean_c = float(st[best] / mb)
     spread = float(stt[best] - mb * mean_c**2)
     var = sigma2 * (1.0 / mb + (at - mean_c) ** 2 / spread) if spread > 0 else sigma2
-    return begin + kb, Measured(top, float(np.sqrt(var)), mb)
+    return begin + kb, Measured(top, float(np.sqrt(var + spread_of_place)), mb)
 
 
 def _hinge(t: Array, x: Array, begin: int, end: int) -> tuple[int, Array]:
@@ -207,7 +269,7 @@ def breakaway_and_sliding(
         If the force never rises above the noise, the object never moves, or it slides too briefly.
     """
     t, f, x = (np.asarray(a, dtype=float) for a in (t, force, advance))
-    found = _breakaway(t, f, x, noise, settle)
+    found = _breakaway(t, f, x, noise, settle, TABLE_RAMP)
     return found.value, _mean(f[found.sliding])
 
 
@@ -321,8 +383,8 @@ def finger_friction(
         If the force along the face never rises above the noise, or the finger never slips.
     """
     t, n, f, x = (np.asarray(a, dtype=float) for a in (t, normal, tangential, advance))
-    found = _breakaway(t, f, x, noise, settle)
-    first = max(int(np.searchsorted(t, t[found.peak] - 0.5)), found.begin)
+    found = _breakaway(t, f, x, noise, settle, FINGER_RAMP, whole=True)
+    first = found.begin
     pressing = _mean(n[first : found.peak + 1])
     static = found.value.value / pressing.value
     static_std = static * float(np.hypot(found.value.std / found.value.value, pressing.std / pressing.value))

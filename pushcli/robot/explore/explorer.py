@@ -54,32 +54,38 @@ NOISE_TIME = 0.5  # s at rest at the start: the force sensor's noise level is me
 LOOK_FRAMES = 8  # camera poses averaged to locate the resting object
 CLEARANCE = 0.02  # m between the finger and the object when moving around it
 CORNER_MARGIN = 0.01  # m between a touched point and the face's corners (NOTES §2)
-TRAVEL_SPEED = 0.5  # going around the object
-APPROACH_SPEED = 0.08  # towards the face, until it is near
+TRAVEL_SPEED = 0.7  # going around the object
+APPROACH_SPEED = 0.12  # towards the face, until it is near
 TOUCH_SPEED = 0.01  # the last millimetres, until the force rises
-TOUCH_GAP = 0.003  # m: where the slow touch starts, by the camera
+TOUCH_GAP = 0.002  # m: where the slow touch starts, by the camera
 CONTACT_SIGMAS = 5.0  # contact: a force above this many noise deviations
 PROBE_SPEED = (0.003, 0.003)  # m/s and m/s^2: the first, pacing push starts slow and speeds up
-LOAD_FAST_TIME = 0.3  # s: a load rises this fast to most of the expected break-away force ...
+LOAD_FAST_TIME = 0.2  # s: a load rises this fast to most of the expected break-away force ...
 LOAD_SLOW_TIME = 0.35  # s: ... and its last part, at least this long, slowly:
+LOAD_SLOW_SHARE = 0.3  # (and at least this share of the expected force)
 LOAD_OVERSHOOT = 0.003  # the force overshoots the break-away by k v^2 / (2 a F) (a ~ 0.3 m/s^2)
 SLIDES = 0.0007  # m of smoothed travel: the object slides
 SLIDE_SPEED = 0.015  # steady sliding (fast enough that the table's kinetic friction reads exactly)
 SLIDE_DISTANCE = 0.008  # m of steady sliding, and at least ...
-SLIDE_TIME = 0.6  # s (a heavy object leaps ahead as the finger's spring unloads at break-away)
+SLIDE_TIME = 0.5  # s (a heavy object leaps ahead as the finger's spring unloads at break-away)
 ACCELERATION = (1.5, 0.1)  # m/s^2 and s: the speed-up of the mass push
 ACCELERATION_FORCE = 0.8  # of the finger's force limit: the speed-up stops short of it
 DECELERATION = 0.6  # m/s^2: slower than friction brakes the object, so the finger stays on it
+# Once the mass and the sliding friction are known, the speed-up is sized to the object:
+SPEED_UP_FORCE = 0.5  # N of force to accelerate the object (m a), for a signal well above the noise
+SPEED_UP_LIMITS = (1.5, 4.0)  # m/s^2
+SLOW_DOWN_SHARE = 0.5  # of the friction's own deceleration (mu_k g), so the finger stays on it
 FORCE_SAFETY = 0.95  # of the finger's force limit: a heavier push is refused
 PRESS_RATIO = 0.6  # eq. 8 value the finger press may reach with the worst finger friction
 FINGER_MU_LIMIT = 1.2  # the largest finger friction the press is made safe for, before any is measured
 FINGER_MU_MARGIN = 2.0  # once measured: the press is made safe for this many times the largest seen
 PRESS_TIME = 0.08  # s: time constant of the pressing-force control
 SLIP_RATE = 1.5  # 1/s: while the finger sticks, the force along the face rises by this x the press ...
-SLIP_RAMP_TIME = 0.5  # s: ... or, once a finger friction is known, it takes this long to reach it
+SLIP_RAMP_TIME = 1.1  # s: ... or, once a finger friction is known, it takes this long to reach it
 SLIDE_ALONG_SPEED = 0.008  # along the face once the finger slips
-SLIP_TRAVEL = 0.004  # m the finger slides along the face
-MOVED_LIMIT = 0.005  # m: the object moved during the finger slide if the camera saw more
+SLIP_TRAVEL = 0.0025  # m the finger slides along the face
+MOVED_SIGMAS = 4.5  # the object moved during the finger slide if the camera saw this much more than its noise
+MOVED_FLOOR = 0.002  # m: ... and at least this
 
 
 @dataclass(frozen=True)
@@ -130,6 +136,7 @@ class Repetition:
     index: int
     face: int = -1
     breakaway: Measured | None = None  # N
+    holds: float = math.nan  # N: the force the object was seen to hold at rest (eq. 8's f_max)
     sliding: Measured | None = None  # N
     mass: Measured | None = None  # kg
     press: float = math.nan  # N, the finger's pressing force
@@ -436,7 +443,13 @@ class Explorer:
                 raise self._too_heavy(along)
             speed += rise * self._period
             yield _scaled(d, speed)
-        yield from self._hold(0.25)
+        # Let go, let the object settle, and touch it again: the load must start from rest.
+        assert self._tip is not None
+        yield from self._move(self._tip - d * 0.003, 0.02)
+        yield from self._hold(0.3)
+        threshold = CONTACT_SIGMAS * self.record.noise
+        while float(np.hypot(*self._force)) <= threshold:
+            yield _scaled(d, TOUCH_SPEED)
         self._say(f"probe: the object gave at about {peak:.2f} N")
         return peak
 
@@ -450,11 +463,11 @@ class Explorer:
         """
         d = face.inward
         previous = [r.breakaway.value for r in self.record.repetitions if r.breakaway is not None]
-        expected = previous[-1] if previous else (yield from self._probe(face))
+        expected = float(np.median(previous)) if previous else (yield from self._probe(face))
         k = self._stiffness
         fast = float(np.clip(expected / (k * LOAD_FAST_TIME), 0.001, 0.05))
         slow = float(np.clip(math.sqrt(2.0 * LOAD_OVERSHOOT * 0.3 * expected / k), 0.0005, fast))
-        slow_from = expected - max(0.2 * expected, LOAD_SLOW_TIME * k * slow)
+        slow_from = expected - max(LOAD_SLOW_SHARE * expected, LOAD_SLOW_TIME * k * slow)
         contact = float(self._finger @ d)
         rows: list[tuple[float, float, float]] = []
 
@@ -485,11 +498,20 @@ class Explorer:
         steady = len(rows)
         t, force, advance_ = (np.asarray(c) for c in zip(*rows, strict=True))
         try:
-            rep.breakaway, rep.sliding = breakaway_and_sliding(t, force, advance_, self.record.noise)
+            breakaway, rep.sliding = breakaway_and_sliding(t, force, advance_, self.record.noise)
         except EstimationError as exc:
             raise _ActionError("table friction", str(exc)) from None
-        self._say(f"table friction: break-away {rep.breakaway.value:.3f} N, sliding {rep.sliding.value:.3f} N")
-        up, duration = ACCELERATION
+        rep.holds = breakaway.value
+        if load_speed == fast and slow < fast:
+            # It gave before the slow part: the fast load overshoots, so this one is not used.
+            self._say(
+                f"table friction: the object gave early, during the fast part of the load (at about "
+                f"{breakaway.value:.3f} N); its break-away force is not used; sliding {rep.sliding.value:.3f} N"
+            )
+        else:
+            rep.breakaway = breakaway
+            self._say(f"table friction: break-away {breakaway.value:.3f} N, sliding {rep.sliding.value:.3f} N")
+        up, down, duration = self._speed_up_profile()
         steps = round(duration / self._period)
         for step in range(steps):  # speed up ...
             along, _ = sample()
@@ -508,7 +530,7 @@ class Explorer:
             sample()
             if speed >= SLIDE_SPEED:
                 sliding = len(rows)
-            speed = max(0.0, speed - DECELERATION * self._period)
+            speed = max(0.0, speed - down * self._period)
             yield _scaled(d, speed)
         t, force, advance_ = (np.asarray(c) for c in zip(*rows, strict=True))
         # From the steady slide (past its speed-up) until the push is back to the sliding speed,
@@ -525,6 +547,23 @@ class Explorer:
         self._say(f"mass: {rep.mass.value:.4f} kg")
         self._last_push = d.copy()
         yield from self._hold(0.1)
+
+    def _speed_up_profile(self) -> tuple[float, float, float]:
+        """Acceleration, deceleration (m/s^2) and duration (s) of the mass push.
+
+        The first time, the defaults; then sized by the mass and the sliding friction measured so
+        far: an acceleration that needs ``SPEED_UP_FORCE``, a deceleration friction alone exceeds.
+        """
+        up, duration = ACCELERATION
+        masses = [r.mass.value for r in self.record.repetitions if r.mass is not None]
+        slides = [r.sliding.value for r in self.record.repetitions if r.sliding is not None and r.mass is not None]
+        if not masses or not slides:
+            return up, DECELERATION, duration
+        mass = float(np.median(masses))
+        friction_deceleration = float(np.median(slides)) / mass  # mu_k g
+        up = float(np.clip(SPEED_UP_FORCE / mass, *SPEED_UP_LIMITS))
+        down = float(np.clip(SLOW_DOWN_SHARE * friction_deceleration, DECELERATION, SPEED_UP_LIMITS[1]))
+        return up, down, duration
 
     def _finger_mu_bound(self) -> float:
         """The finger friction the press is made safe for: the estimates so far, with a margin."""
@@ -550,9 +589,8 @@ class Explorer:
 
     def _press_and_slide(self, face: Face, rep: Repetition) -> Generator[Velocity, None, Array]:
         """Press the face and move the finger along it until it slips and slides (Fig. 5)."""
-        assert rep.breakaway is not None
         mu_bound = self._finger_mu_bound()
-        press = self._press_force(face, rep.breakaway.value, mu_bound)
+        press = self._press_force(face, rep.holds, mu_bound)
         rep.press = press
         d = face.inward
         s = face.along if rep.index % 2 else -face.along  # alternate, so the finger stays central
@@ -576,19 +614,21 @@ class Explorer:
                 raise _ActionError("finger friction", f"the press did not settle at {press:.3f} N")
             yield _scaled(d, pressing())
         origin = float(self._finger @ s)
-        rows: list[tuple[float, float, float, float]] = []
+        raw: list[tuple[float, float, float, float, float]] = []  # t, force x y, finger x y
+        advances: list[float] = []
         statics = [r.finger_static.value for r in self.record.repetitions if r.finger_static is not None]
         rate = min(SLIP_RATE, max(statics) / SLIP_RAMP_TIME) if statics else SLIP_RATE
         along_speed = rate * press / self._stiffness
         while True:  # move along the face: stick, then slip and slide
-            normal, tangential = float(self._force @ d), float(self._force @ s)
-            advance = float(self._finger @ s) - origin
-            rows.append((self.now, normal, tangential, advance))
-            if advance > 0.002 + SLIP_TRAVEL:
+            tangential = float(self._force @ s)
+            advances.append(float(self._finger @ s) - origin)
+            (fx, fy), (px, py) = self._force.tolist(), self._finger.tolist()
+            raw.append((self.now, fx, fy, px, py))
+            if advances[-1] > 0.002 + SLIP_TRAVEL:
                 break
-            if _travel([r[3] for r in rows]) > 0.001:  # it slips
+            if _travel(advances) > 0.0005:  # it slips
                 along_speed = SLIDE_ALONG_SPEED
-            elif tangential > mu_bound * max(normal, 1e-9) and tangential > threshold:
+            elif len(raw) >= 5 and _ratio(raw[-5:], d, s) > mu_bound and tangential > threshold:
                 raise _ActionError(
                     "finger friction",
                     f"the finger did not slip at a friction ratio of {mu_bound:.3g}, the most the "
@@ -599,7 +639,16 @@ class Explorer:
             v = d * pressing() + s * along_speed
             yield (float(v[0]), float(v[1]))
         end = self.now
-        t, normal_, tangential_, advance_ = (np.asarray(c) for c in zip(*rows, strict=True))
+        # The face's direction as the camera saw it while the finger pressed (the push before may
+        # have turned the object a little): a degree off reads a friction ratio near 1 two percent off.
+        seen = [p for p in self._poses if begin <= p[0] <= end]
+        theta = float(self._mean_pose(begin, end)[2]) if len(seen) >= 4 else None
+        if theta is not None:
+            d = rotate(theta, face.inward_O)
+            s = rotate(theta, face.along_O if rep.index % 2 else -face.along_O)
+        rows = np.asarray(raw)
+        t, force, finger = rows[:, 0], rows[:, 1:3], rows[:, 3:5]
+        normal_, tangential_, advance_ = force @ d, force @ s, (finger - finger[0]) @ s
         rep.samples["finger"] = np.stack([t, normal_, tangential_, advance_])
         try:
             rep.finger_static, rep.finger_kinetic = finger_friction(
@@ -608,13 +657,13 @@ class Explorer:
         except EstimationError as exc:
             raise _ActionError("finger friction", f"the finger's force along the face: {exc}") from None
         # The object must not have moved: compare the camera's first and last poses of the action.
-        seen = [p for p in self._poses if begin <= p[0] <= end]
-        if len(seen) >= 8:
-            first, last = np.mean([p[1:3] for p in seen[:4]], axis=0), np.mean([p[1:3] for p in seen[-4:]], axis=0)
-            rep.moved = float(np.hypot(*(last - first)))
-            if rep.moved > MOVED_LIMIT:
+        if len(seen) >= 6:
+            rep.moved, limit = _moved(np.array([p[1:3] for p in seen]))
+            if rep.moved > limit:
                 raise _ActionError(
-                    "finger friction", f"the object moved {1000 * rep.moved:.1f} mm while the finger slid along it"
+                    "finger friction",
+                    f"the object moved {1000 * rep.moved:.1f} mm while the finger slid along it "
+                    f"(more than the camera's noise explains: {1000 * limit:.1f} mm)",
                 )
         self._say(
             f"finger friction: press {press:.3f} N, static {rep.finger_static.value:.3f}, "
@@ -625,6 +674,25 @@ class Explorer:
     def _back_off(self, face: Face) -> Action:
         """Leave the face along its normal."""
         yield from self._move(self._tip - face.inward * CLEARANCE if self._tip is not None else self._finger, 0.2)
+
+
+def _moved(positions: Array) -> tuple[float, float]:
+    """How far the camera saw a resting object move (its first third of poses to its last), and
+    how far the camera's own noise could make it seem to (``MOVED_SIGMAS`` deviations of that
+    difference, the noise taken from the scatter of the poses about their thirds' means)."""
+    third = max(len(positions) // 3, 2)
+    first, last = positions[:third], positions[-third:]
+    moved = float(np.hypot(*(last.mean(axis=0) - first.mean(axis=0))))
+    scatter = np.concatenate([first - first.mean(axis=0), last - last.mean(axis=0)])
+    sigma = float(np.sqrt((scatter**2).sum() / max(2 * (len(scatter) - 2), 1)))  # per axis
+    limit = MOVED_SIGMAS * sigma * math.sqrt(2.0 * (1.0 / len(first) + 1.0 / len(last)))
+    return moved, max(MOVED_FLOOR, limit)
+
+
+def _ratio(raw: list[tuple[float, float, float, float, float]], normal: Array, along: Array) -> float:
+    """The force along the face over the force into it, over a few samples (t, fx, fy, x, y)."""
+    force = np.array([r[1:3] for r in raw]).sum(axis=0)
+    return float(force @ along) / max(float(force @ normal), 1e-12)
 
 
 def _travel(positions: list[float], window: int = 5) -> float:
