@@ -7,10 +7,10 @@ RUNTIME := $(VENV)/.installed
 DEV     := $(VENV)/.installed-dev
 
 .DEFAULT_GOAL := help
-.PHONY: help demo test test-all lint format bench clean
+.PHONY: help demo test test-all lint format bench bench-explore explore clean
 
 help:  ## List the targets
-	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-10s %s\n", $$1, $$2}'
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-14s %s\n", $$1, $$2}'
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -52,6 +52,19 @@ format: $(DEV)  ## Apply ruff's fixes and formatting
 
 bench: $(DEV)  ## Print start-up time and model throughput figures
 	$(BIN)/python bench/run.py
+
+explore: $(RUNTIME)  ## Explore the three paper objects; logs and estimate files in logs/explore/
+	@mkdir -p logs/explore
+	@for name in icetea coffee cereal; do \
+	  $(BIN)/pushcli explore configs/trials/explore-$$name.yaml -o logs/explore/$$name.mcap \
+	    --estimates-out logs/explore/$$name.estimates.yaml || exit $$?; \
+	done
+	@echo
+	@echo "estimates: logs/explore/{icetea,coffee,cereal}.estimates.yaml (a trial's belief: may point"
+	@echo "at one); logs: logs/explore/*.mcap (pushcli plot logs/explore/icetea.mcap draws one)."
+
+bench-explore: $(RUNTIME)  ## Exploration accuracy on 13 objects x 5 seeds, and error vs force noise
+	$(BIN)/python bench/explore.py --seeds 5 --noise
 
 clean:  ## Remove the virtualenv, caches and run outputs
 	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache .hypothesis build dist *.egg-info

@@ -110,6 +110,11 @@ def test_coefficient_and_combination() -> None:
     assert mu.value == pytest.approx(MU_K, rel=1e-12)
     together = combine([1.0, 2.0, 3.0])
     assert (together.value, together.std, together.n) == (2.0, 1.0, 3)
+    # Ten repetitions: the highest and the lowest are left out of the mean, not of the spread.
+    ten = [1.0] * 8 + [0.0, 11.0]
+    robust = combine(ten)
+    assert robust.value == 1.0 and robust.n == 10
+    assert robust.std == pytest.approx(np.std(ten, ddof=1))
 
 
 @pytest.mark.parametrize(

@@ -80,6 +80,23 @@ def test_too_heavy_an_object_fails_cleanly_without_numbers(tmp_path: Path) -> No
     assert "estimates_file" not in summary and not list(tmp_path.glob("*.yaml"))
 
 
+def test_a_light_slippery_object_gets_no_finger_friction(tmp_path: Path) -> None:
+    """0.1 kg at table friction 0.15 holds 0.15 N: no safe press stands out of 0.02 N of noise.
+
+    (With seed 0 the mass push, whose braking force is then a few noise deviations, fails first.)
+    """
+    bench = Path(__file__).resolve().parents[2] / "bench" / "objects" / "light-slippery.yaml"
+    for seed, action, words in (
+        (0, "mass", "no positive mass"),
+        (1, "finger friction", "too weak against the force noise"),
+    ):
+        summary = explore(trial_with(f"object={bench}"), tmp_path / f"light-{seed}.mcap", seed=seed)
+        assert summary["success"] is False
+        assert summary["failure"]["action"] == action and words in summary["failure"]["reason"]
+        assert "finger_static" not in summary["estimates"] and "finger_kinetic" not in summary["estimates"]
+        assert "estimates_file" not in summary
+
+
 def test_an_object_pushed_out_of_reach_fails_cleanly(tmp_path: Path) -> None:
     summary = explore(trial_with("start=[0.95, 0.0, 0.0]"), tmp_path / "far.mcap", seed=0)
     assert summary["success"] is False

@@ -160,3 +160,35 @@ def test_quick_static_answer_agrees_with_the_exact_limit(com_offset: tuple[float
         assert held == exact, W
         quick += np.hypot(W[0], W[1]) / force + abs(W[2]) / moment < 1.0
     assert quick > 50  # the quick answer was tried
+
+
+def test_sensed_force_is_the_mean_over_the_sampling_interval() -> None:
+    """The fingertip sensor reads the contact impulse over its interval, not one step's force.
+
+    While the finger accelerates the sliding box with 120 Hz velocity commands, every command
+    kicks the finger's damper: the per-step force is a sawtooth, and a reading at one step sees one
+    phase of it. The interval's mean is what moves the box: m dv = (mean force - mu_k m g) dt.
+    """
+    world = World(ICETEA)
+    approach(world, behind(ICETEA, 0.0, gap=0.001))
+    drive(world, np.array([0.01, 0.0]), 1.5)  # break away and slide
+    world.sensed_force()  # start a fresh interval
+    horizon = 5 * world.dt
+    readings, steps, speeds = [], [], []
+    for k in range(24):
+        world.arm.command(np.array([0.01 + 0.0125 * k, 0.0]), horizon)  # 1.5 m/s^2 for 0.2 s
+        before = world.object.velocity.x
+        per_step = []
+        for _ in range(5):
+            world.step()
+            per_step.append(world.contact.force[0])
+        readings.append(world.sensed_force()[0])
+        steps.append(per_step)
+        speeds.append(world.object.velocity.x - before)
+    steps_ = np.array(steps)
+    assert np.array(readings) == pytest.approx(steps_.mean(axis=1), rel=1e-9)
+    assert np.ptp(steps_[-1]) > 0.05  # the sawtooth within an interval is real
+    # Newton over each interval, with the sensed mean force (the box slides throughout).
+    dt = 5 * world.dt
+    predicted = (np.array(readings) - MU_K * MASS * GRAVITY) * dt / MASS
+    assert np.array(speeds)[4:] == pytest.approx(predicted[4:], rel=1e-3, abs=1e-6)

@@ -60,10 +60,16 @@ class _Breakaway:
 def _breakaway(
     t: Array, f: Array, x: Array, noise: float, settle: float, window: float, whole: bool = False
 ) -> _Breakaway:
-    touching = np.flatnonzero(f > 5.0 * noise)
-    if len(touching) == 0:
-        raise EstimationError(f"the force never rose above the noise ({5 * noise:.3g} N): no contact")
-    start = int(touching[0])
+    smooth_f = np.convolve(f, np.ones(5) / 5.0, mode="same")
+    if whole:  # the record starts with the ramp, in contact: only a rise must be seen
+        if len(f) < 10 or float(smooth_f.max()) <= 5.0 * noise / np.sqrt(5.0):
+            raise EstimationError(f"the force never rose above the noise ({noise:.3g} N std)")
+        start = 0
+    else:
+        touching = np.flatnonzero(f > 5.0 * noise)
+        if len(touching) == 0:
+            raise EstimationError(f"the force never rose above the noise ({5 * noise:.3g} N): no contact")
+        start = int(touching[0])
     # The object moves once the fingertip advances steadily: 2 mm beyond where the force rose.
     moved = np.flatnonzero(x[start:] > x[start] + 0.002)
     if len(moved) == 0:
@@ -75,15 +81,11 @@ def _breakaway(
     rest = float(np.median(x[start : start + 5]))
     early = np.flatnonzero(smooth[start : onset + 1] > rest + KNEE_TRAVEL)
     gave, motion = _hinge(t, x, start, start + int(early[0]) if len(early) else onset)
-    # The ramp's line starts where the force left the noise, or (``whole``: the force rises from
-    # its baseline) where it last sat at that baseline: a line started where the noisy force
-    # first passed a threshold starts on a sample picked for being high, and tilts.
-    begin = start
-    if whole:
-        calm = np.flatnonzero(np.convolve(f, np.ones(5) / 5.0, mode="same")[:start] <= noise)
-        begin = int(calm[-1]) + 1 if len(calm) else 0
-    peak, value = _ramp_top(t, f, begin, onset, gave, motion, noise, window, late=not whole)
-    sliding = (t > t[peak] + settle) & (f > 5.0 * noise)
+    # The ramp's line starts where the force passed the contact threshold (a pushed object) or at
+    # the record's start (``whole``: the ramp begins with the record, so no threshold, which
+    # would pick a first sample for being high and tilt the line).
+    peak, value = _ramp_top(t, f, start, onset, gave, motion, noise, window, late=not whole)
+    sliding = (t > t[peak] + settle) & (True if whole else f > 5.0 * noise)
     if sliding.sum() < 10:
         raise EstimationError("it slid too briefly to measure the sliding force")
     return _Breakaway(peak, value, sliding, max(int(np.searchsorted(t, t[peak] - window)), start))

@@ -79,6 +79,7 @@ FORCE_SAFETY = 0.95  # of the finger's force limit: a heavier push is refused
 PRESS_RATIO = 0.6  # eq. 8 value the finger press may reach with the worst finger friction
 FINGER_MU_LIMIT = 1.2  # the largest finger friction the press is made safe for, before any is measured
 FINGER_MU_MARGIN = 2.0  # once measured: the press is made safe for this many times the largest seen
+PRESS_SIGMAS = 4.0  # the safe press must be at least this many force noise deviations
 PRESS_TIME = 0.08  # s: time constant of the pressing-force control
 SLIP_RATE = 1.5  # 1/s: while the finger sticks, the force along the face rises by this x the press ...
 SLIP_RAMP_TIME = 1.1  # s: ... or, once a finger friction is known, it takes this long to reach it
@@ -596,7 +597,7 @@ class Explorer:
         s = face.along if rep.index % 2 else -face.along  # alternate, so the finger stays central
         gain = 1.0 / (self._stiffness * PRESS_TIME)
         threshold = CONTACT_SIGMAS * self.record.noise
-        if press * mu_bound < 2.0 * threshold:
+        if press < PRESS_SIGMAS * self.record.noise:
             raise _ActionError(
                 "finger friction",
                 f"the safe press ({press:.3f} N) is too weak against the force noise ({self.record.noise:.3g} N)",
@@ -607,9 +608,11 @@ class Explorer:
             return float(np.clip(gain * (press - normal), -0.01, 0.01))
 
         begin = self.now
-        settled = 0
-        while settled < 10:  # press
-            settled = settled + 1 if abs(float(self._force @ d) - press) < 0.1 * press else 0
+        normals: list[float] = []
+        # Settled: the last ten readings average within 10 % of the press (or their noise).
+        band = max(0.1 * press, 3.0 * self.record.noise / math.sqrt(10.0))
+        while len(normals) < 10 or abs(sum(normals[-10:]) / 10.0 - press) > band:  # press
+            normals.append(float(self._force @ d))
             if self.now - begin > 2.0:
                 raise _ActionError("finger friction", f"the press did not settle at {press:.3f} N")
             yield _scaled(d, pressing())
