@@ -69,12 +69,14 @@ SLIDE_SPEED = 0.015  # steady sliding (fast enough that the table's kinetic fric
 SLIDE_DISTANCE = 0.008  # m of steady sliding, and at least ...
 SLIDE_TIME = 0.5  # s (a heavy object leaps ahead as the finger's spring unloads at break-away)
 ACCELERATION = (1.5, 0.1)  # m/s^2 and s: the speed-up of the mass push
-ACCELERATION_FORCE = 0.8  # of the finger's force limit: the speed-up stops short of it
+MASS_PRECISION = 0.05  # a repetition's mass fit must be at least this precise (relative standard error)
+ACCELERATION_FORCE = 0.9  # of the finger's force limit: the speed-up stops short of it
 DECELERATION = 0.6  # m/s^2: slower than friction brakes the object, so the finger stays on it
 # Once the mass and the sliding friction are known, the speed-up is sized to the object:
 SPEED_UP_FORCE = 0.5  # N of force to accelerate the object (m a), for a signal well above the noise
 SPEED_UP_LIMITS = (1.5, 4.0)  # m/s^2
 SLOW_DOWN_SHARE = 0.5  # of the friction's own deceleration (mu_k g), so the finger stays on it
+REFUSE_SAMPLES = 12  # ... for this many samples in a row (0.1 s) with the object not moving
 FORCE_SAFETY = 0.95  # of the finger's force limit: a heavier push is refused
 PRESS_RATIO = 0.6  # eq. 8 value the finger press may reach with the worst finger friction
 FINGER_MU_LIMIT = 1.2  # the largest finger friction the press is made safe for, before any is measured
@@ -84,6 +86,7 @@ PRESS_TIME = 0.08  # s: time constant of the pressing-force control
 SLIP_RATE = 1.5  # 1/s: while the finger sticks, the force along the face rises by this x the press ...
 SLIP_RAMP_TIME = 1.1  # s: ... or, once a finger friction is known, it takes this long to reach it
 SLIDE_ALONG_SPEED = 0.008  # along the face once the finger slips
+SLIP_TIME = 0.4  # s of sliding at least, once the slip is seen
 SLIP_TRAVEL = 0.0025  # m the finger slides along the face
 MOVED_SIGMAS = 4.5  # the object moved during the finger slide if the camera saw this much more than its noise
 MOVED_FLOOR = 0.002  # m: ... and at least this
@@ -436,11 +439,13 @@ class Explorer:
         peak = 0.0
         refuse = FORCE_SAFETY * self._force_limit
         speed, rise = PROBE_SPEED
+        over = 0  # samples in a row above the force the arm may use
         while _travel(advances) <= 0.001:
             along = float(self._force @ d)
             advances.append(float(self._finger @ d))
             peak = max(peak, along)
-            if along > refuse:
+            over = over + 1 if along > refuse else 0
+            if over >= REFUSE_SAMPLES:
                 raise self._too_heavy(along)
             speed += rise * self._period
             yield _scaled(d, speed)
@@ -478,12 +483,14 @@ class Explorer:
             return along, advance
 
         refuse = FORCE_SAFETY * self._force_limit
+        over = 0
         load_speed = fast
         while True:  # load
             along, _ = sample()
             if _travel([r[2] for r in rows]) > SLIDES:
                 break
-            if along > refuse:
+            over = over + 1 if along > refuse else 0
+            if over >= REFUSE_SAMPLES:  # (a break-away can spike the force for a moment)
                 raise self._too_heavy(along)
             if along > slow_from:
                 load_speed = slow
@@ -517,7 +524,7 @@ class Explorer:
         for step in range(steps):  # speed up ...
             along, _ = sample()
             if along > ACCELERATION_FORCE * self._force_limit:  # stay clear of the force limit
-                if step < steps // 2:
+                if step < 3:  # too little speed-up to tell the mass
                     raise _ActionError(
                         "mass",
                         f"sliding it takes {rep.sliding.value:.1f} N, too close to the finger's "
@@ -545,6 +552,12 @@ class Explorer:
             rep.mass, _ = mass_from_acceleration(t[first:last], force[first:last], advance_[first:last])
         except EstimationError as exc:
             raise _ActionError("mass", str(exc)) from None
+        if rep.mass.std > MASS_PRECISION * rep.mass.value:
+            found, rep.mass = rep.mass, None
+            raise _ActionError(
+                "mass",
+                f"the speed-up was too small to tell the mass ({found.value:.3g} +- {found.std:.2g} kg from the fit)",
+            )
         self._say(f"mass: {rep.mass.value:.4f} kg")
         self._last_push = d.copy()
         yield from self._hold(0.1)
@@ -622,15 +635,17 @@ class Explorer:
         statics = [r.finger_static.value for r in self.record.repetitions if r.finger_static is not None]
         rate = min(SLIP_RATE, max(statics) / SLIP_RAMP_TIME) if statics else SLIP_RATE
         along_speed = rate * press / self._stiffness
+        slipped: float | None = None  # when the slip was seen
         while True:  # move along the face: stick, then slip and slide
             tangential = float(self._force @ s)
             advances.append(float(self._finger @ s) - origin)
             (fx, fy), (px, py) = self._force.tolist(), self._finger.tolist()
             raw.append((self.now, fx, fy, px, py))
-            if advances[-1] > 0.002 + SLIP_TRAVEL:
+            if advances[-1] > 0.002 + SLIP_TRAVEL and slipped is not None and self.now - slipped > SLIP_TIME:
                 break
             if _travel(advances) > 0.0005:  # it slips
                 along_speed = SLIDE_ALONG_SPEED
+                slipped = self.now if slipped is None else slipped
             elif len(raw) >= 5 and _ratio(raw[-5:], d, s) > mu_bound and tangential > threshold:
                 raise _ActionError(
                     "finger friction",
