@@ -6,13 +6,15 @@ towards where it was first seen (re-centring):
 
 1. go around the object to a point in front of the face, and touch the face at the point where the
    line through the object's centre meets it (force above the noise);
-2. **table friction**: load the face slowly until the object breaks away (``mu_s m g``, the force
-   spike of Sec. V), then slide it steadily (``mu_k m g``);
+2. **table friction**: load the face (fast to most of the break-away force seen before, a first
+   pacing push finds it, then slowly) until the object breaks away (``mu_s m g``, the force spike
+   of Sec. V), then slide it steadily (``mu_k m g``);
 3. **mass**: speed the push up and down again; the force that accelerates the sliding object
    separates its mass from the friction (``F = mu_k m g + m a``);
 4. **finger friction** (Fig. 5): press the face with a force that eq. 8, with the break-away force
-   just measured, says is well inside the static limit surface, and move the finger along the face:
-   ``mu_s`` where it slips, ``mu_k`` while it slides. The camera checks that the object stayed put;
+   just measured and the finger friction seen so far, keeps well inside the static limit surface,
+   and move the finger along the face: ``mu_s`` where it slips, ``mu_k`` while it slides. The
+   camera checks that the object stayed put;
 5. back off.
 
 It is a :class:`~pushcli.robot.base.RobotStack`: it sees the fingertip sensor, the arm's joints and
@@ -76,8 +78,8 @@ DECELERATION = 0.6  # m/s^2: slower than friction brakes the object, so the fing
 SPEED_UP_FORCE = 0.5  # N of force to accelerate the object (m a), for a signal well above the noise
 SPEED_UP_LIMITS = (1.5, 4.0)  # m/s^2
 SLOW_DOWN_SHARE = 0.5  # of the friction's own deceleration (mu_k g), so the finger stays on it
-REFUSE_SAMPLES = 12  # ... for this many samples in a row (0.1 s) with the object not moving
-FORCE_SAFETY = 0.95  # of the finger's force limit: a heavier push is refused
+FORCE_SAFETY = 0.95  # of the finger's force limit: a push that needs more is refused, when it lasts
+REFUSE_SAMPLES = 12  # ... this many samples in a row (0.1 s) with the object not moving
 PRESS_RATIO = 0.6  # eq. 8 value the finger press may reach with the worst finger friction
 FINGER_MU_LIMIT = 1.2  # the largest finger friction the press is made safe for, before any is measured
 FINGER_MU_MARGIN = 2.0  # once measured: the press is made safe for this many times the largest seen
