@@ -322,6 +322,53 @@ def simulate(
             print(json.dumps(summary, indent=2))
 
 
+@app.command(rich_help_panel=PANEL_RUN)
+def predict(
+    trial_file: Annotated[Path, typer.Argument(metavar="TRIAL.yaml", help="Trial config with a finger_path.")],
+    seed: SeedOption = None,
+    set_: SetOption = None,
+    out: OutOption = None,
+    json_out: JsonOption = False,
+) -> None:
+    """Run a trial's scripted [b]finger_path[/b] with the predictor online; score it against the truth.
+
+    The predictor (the trial's [b]predictor.type[/b]; [b]paper[/b]: Sec. VI, believe each camera pose
+    on arrival and integrate the fingertip's motion through the model in between) writes
+    /predict/object; its errors are printed beside the raw camera's.
+    """
+    import signal
+
+    signal.signal(signal.SIGTERM, _on_sigterm)
+    with _errors():
+        from pushcli.config import load_trial
+        from pushcli.runner.predict import predict as run_predict
+        from pushcli.runner.simulate import default_log_path
+
+        trial = load_trial(trial_file, _overrides(set_))
+        path = out or default_log_path(trial)
+        summary = run_predict(trial, path, trial.seed if seed is None else seed)
+        m = summary["metrics"]
+        sim, wall = summary["sim_time_s"], summary["wall_time_s"]
+        _say(f"log        {summary['log']}")
+        _say(f"ran        {sim:.2f} s simulated in {wall:.2f} s; predictor {summary['predictor']}")
+
+        def mm(key: str) -> str:
+            value = m.get(key)
+            return "-" if value is None else f"{1000 * value:.2f} mm"
+
+        def deg(key: str) -> str:
+            value = m.get(key)
+            return "-" if value is None else f"{math.degrees(value):.2f} deg"
+
+        rmse, worst, final = mm("position_rmse_m"), mm("position_max_m"), mm("final_position_error_m")
+        _say(f"prediction position RMSE {rmse}, max {worst}, final {final}")
+        rmse, worst, final = deg("angle_rmse_rad"), deg("angle_max_rad"), deg("final_angle_error_rad")
+        _say(f"           angle RMSE {rmse}, max {worst}, final {final}")
+        _say(f"camera     position RMSE {mm('camera_position_rmse_m')}, angle RMSE {deg('camera_angle_rmse_rad')}")
+        if json_out:
+            print(json.dumps(summary, indent=2))
+
+
 PARAMETER_LABELS = {
     "mass": ("mass", "kg"),
     "table_static": ("table mu static", ""),

@@ -40,3 +40,72 @@ def simulate_metrics(truth_object: ArrayLike, fingertip_force: ArrayLike) -> dic
         rotation = float(last[2] - first[2])
     peak = float(np.max(np.hypot(forces[:, 0], forces[:, 1]))) if len(forces) else 0.0
     return {"object_travel_m": travel, "object_rotation_rad": rotation, "max_finger_force_n": peak}
+
+
+def _truth_at(truth: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """The true pose at times ``t`` (linear between truth samples, angle unwrapped)."""
+    theta = np.unwrap(truth[:, 3])
+    return np.stack(
+        [np.interp(t, truth[:, 0], truth[:, i]) for i in (1, 2)] + [np.interp(t, truth[:, 0], theta)], axis=-1
+    )
+
+
+def _errors(truth: np.ndarray, poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Position (m) and wrapped angle (rad) errors of timed poses (t, x, y, theta) against truth."""
+    true = _truth_at(truth, poses[:, 0])
+    position = np.hypot(poses[:, 1] - true[:, 0], poses[:, 2] - true[:, 1])
+    angle = np.abs((poses[:, 3] - true[:, 2] + np.pi) % (2.0 * np.pi) - np.pi)
+    return position, angle
+
+
+def predict_metrics(truth_object: ArrayLike, prediction: ArrayLike, camera: ArrayLike) -> dict[str, Any]:
+    """The metrics of ``pushcli predict`` and ``replay`` (DESIGN §6).
+
+    Parameters
+    ----------
+    truth_object : array_like, shape (n, 4)
+        ``/truth/object`` as (t s, x, y, theta), time order.
+    prediction : array_like, shape (p, 4)
+        ``/predict/object`` as (t s, x, y, theta).
+    camera : array_like, shape (c, 4)
+        ``/sensors/camera`` as (capture time s, x, y, theta).
+
+    Returns
+    -------
+    dict
+        RMSE, largest and final position (m) and angle (rad) error of the prediction against the
+        truth at its own times, and the RMSE of the raw camera poses against the truth at their
+        capture times (None where a stream is empty).
+    """
+    truth = np.asarray(truth_object, dtype=float).reshape(-1, 4)
+    pred = np.asarray(prediction, dtype=float).reshape(-1, 4)
+    cam = np.asarray(camera, dtype=float).reshape(-1, 4)
+    out: dict[str, Any] = dict.fromkeys(
+        (
+            "position_rmse_m",
+            "angle_rmse_rad",
+            "position_max_m",
+            "angle_max_rad",
+            "final_position_error_m",
+            "final_angle_error_rad",
+            "camera_position_rmse_m",
+            "camera_angle_rmse_rad",
+        ),
+    )
+    if len(truth) and len(pred):
+        position, angle = _errors(truth, pred)
+        out.update(
+            position_rmse_m=float(np.sqrt(np.mean(position**2))),
+            angle_rmse_rad=float(np.sqrt(np.mean(angle**2))),
+            position_max_m=float(position.max()),
+            angle_max_rad=float(angle.max()),
+            final_position_error_m=float(position[-1]),
+            final_angle_error_rad=float(angle[-1]),
+        )
+    if len(truth) and len(cam):
+        position, angle = _errors(truth, cam)
+        out.update(
+            camera_position_rmse_m=float(np.sqrt(np.mean(position**2))),
+            camera_angle_rmse_rad=float(np.sqrt(np.mean(angle**2))),
+        )
+    return out

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from pushcli.analysis.metrics import simulate_metrics
+from pushcli.analysis.metrics import predict_metrics, simulate_metrics
 from pushcli.config import load_trial_text, make_override
 from pushcli.errors import InputError
 from pushcli.log.reader import LogData, read_log
@@ -34,12 +34,24 @@ def analyze_log(log: Path) -> Analysis:
     """
     data = read_log(log)
     command = data.metadata.get("command", "")
-    if command != "simulate":
-        raise InputError(f"{log}: analysis of '{command}' runs is not available yet (simulate runs only)")
-    metrics = simulate_metrics(
-        data.column("/truth/object", "x", "y", "theta"), data.column("/sensors/fingertip", "fx", "fy")
-    )
+    if command == "simulate":
+        metrics = simulate_metrics(
+            data.column("/truth/object", "x", "y", "theta"), data.column("/sensors/fingertip", "fx", "fy")
+        )
+    elif command == "predict":
+        metrics = predict_metrics(
+            _timed(data, "/truth/object"), _timed(data, "/predict/object"), _timed(data, "/sensors/camera")
+        )
+    else:
+        raise InputError(f"{log}: analysis of '{command}' runs is not available yet (simulate and predict runs only)")
     return Analysis(data, command, metrics)
+
+
+def _timed(data: LogData, topic: str) -> np.ndarray:
+    """A pose topic as rows (t s, x, y, theta), as the run itself kept them."""
+    rows = data.column(topic, "t", "x", "y", "theta")
+    rows[:, 0] = np.array([m["t"] for m in data.messages.get(topic, [])]) / 1e9 if len(rows) else rows[:, 0]
+    return rows
 
 
 def _slips(data: LogData) -> tuple[tuple[float, float], ...]:

@@ -45,7 +45,9 @@ class RunStats:
     # What the log records, kept for the metrics (pushcli.analysis computes them the same way
     # from the log): /truth/object poses and /sensors/fingertip forces.
     truth_object: list[tuple[float, float, float]] = field(default_factory=list)
+    truth_time: list[int] = field(default_factory=list)  # ns, one per truth_object sample
     fingertip_force: list[tuple[float, float]] = field(default_factory=list)
+    camera: list[tuple[float, float, float, float]] = field(default_factory=list)  # capture s, x, y, theta
 
 
 def sensor_generators(seed: int) -> tuple[np.random.Generator, np.random.Generator]:
@@ -170,6 +172,7 @@ class TrialLoop:
             self.camera.capture(t, world.object_pose)
         for seen in self.camera.deliveries(t):
             log.write_pose("/sensors/camera", seen.t, seen.x, seen.y, seen.theta)
+            self.stats.camera.append((seen.t / NS, seen.x, seen.y, seen.theta))
             self.robot.on_camera(seen)
         if self._scene_due.due(step):
             self._record_scene(t)
@@ -186,6 +189,7 @@ class TrialLoop:
         self._check(t, (x, y, theta), (fx, fy))
         self.log.write_pose("/truth/object", t, x, y, theta)
         self.stats.truth_object.append((x, y, theta))
+        self.stats.truth_time.append(t)
         self.log.write_pose("/truth/finger", t, fx, fy, 0.0)
         contact = world.contact
         if contact.touching != self._touching:

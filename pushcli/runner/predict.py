@@ -1,0 +1,129 @@
+"""``pushcli predict``: a trial's scripted finger path with a predictor running online, scored."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pushcli.analysis.metrics import predict_metrics
+from pushcli.config.types import TrialSpec
+from pushcli.errors import InputError
+from pushcli.log import scene
+from pushcli.log.writer import LogWriter
+from pushcli.robot.predict.paper import PaperPredictor
+from pushcli.robot.script import ScriptedPath
+from pushcli.runner.trial import TrialLoop
+from pushcli.streams import NS, FingerCommand, Fingertip, JointState, Pose2D
+
+
+class Predicting:
+    """A robot stack that follows a scripted path and runs a predictor on the same messages.
+
+    The predictor's pose goes to ``/predict/object`` at every fingertip sample (once a camera pose
+    has arrived); changes of what it believes the finger does go to ``/events``.
+    """
+
+    def __init__(self, path: ScriptedPath, predictor: PaperPredictor, log: LogWriter) -> None:
+        self._path, self.predictor, self._log = path, predictor, log
+        self.predictions: list[tuple[float, float, float, float]] = []  # t s, x, y, theta
+        self.beliefs: list[tuple[float, bool, bool]] = []  # t s, the finger pushes, it slips
+        self._events: list[tuple[int, str]] = []
+        self._state = (False, False)
+
+    @property
+    def done(self) -> bool:
+        """The scripted path is done."""
+        return self._path.done
+
+    def on_joints(self, msg: JointState) -> None:
+        """To the path (its own kinematics)."""
+        self._path.on_joints(msg)
+
+    def on_camera(self, msg: Pose2D) -> None:
+        """To the predictor."""
+        self.predictor.on_camera(msg)
+
+    def on_fingertip(self, msg: Fingertip) -> None:
+        """To the predictor; record its pose."""
+        self.predictor.on_fingertip(msg)
+        estimate = self.predictor.estimate
+        if estimate is not None:
+            self._log.write_pose("/predict/object", msg.t, *estimate)
+            self.predictions.append((msg.t / NS, *estimate))
+        state = (self.predictor.pushing, self.predictor.slipping)
+        self.beliefs.append((msg.t / NS, *state))
+        if state != self._state:
+            pushing, slipping = state
+            text = "pushes" if pushing else "does not push"
+            if pushing:
+                text += ", slipping" if slipping else ", sticking"
+            self._events.append((msg.t, f"prediction: the finger {text}"))
+            self._state = state
+
+    def command(self, t: int) -> FingerCommand:
+        """The scripted path's command."""
+        return self._path.command(t)
+
+    def pop_events(self) -> list[tuple[int, str]]:
+        """The predictor's belief changes since the last call."""
+        events, self._events = self._events, []
+        return events
+
+
+def predict(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
+    """Run the trial's ``finger_path`` with its predictor online; write the log; score the prediction.
+
+    Returns
+    -------
+    dict
+        The summary of DESIGN §6 (also written to ``/summary``), with ``metrics`` of the prediction
+        and of the raw camera against the truth.
+
+    Raises
+    ------
+    InputError
+        When the trial has no ``finger_path``, or asks for a predictor that is not available.
+    SimulationError
+        When the simulation diverges; the log is finished first.
+    """
+    if not trial.finger_path:
+        raise InputError(f"{trial.name}: predict needs a finger_path (a list of {{to: [x, y], speed}})")
+    kind = trial.predictor.type
+    if kind != "paper":
+        raise InputError(f"{trial.name}: predictor.type {kind!r} is not available yet (available: paper)")
+    arm = trial.robot.arm.geometry
+    waypoints = [(w.to[0], w.to[1], w.speed) for w in trial.finger_path]
+    path = ScriptedPath(waypoints, arm, 1.0 / trial.robot.sensors.fingertip.rate)
+    predictor = PaperPredictor(trial.belief.model(trial.object), trial.robot.finger.radius)
+    summary: dict[str, Any] = {
+        "command": "predict",
+        "trial": trial.name,
+        "seed": seed,
+        "log": str(out),
+        "predictor": kind,
+    }
+    with LogWriter(out, "predict", seed, trial.resolved_yaml) as log:
+        robot = Predicting(path, predictor, log)
+        loop = TrialLoop(trial, robot, log, seed)
+        loop.event(0, f"prediction: the {kind} predictor, belief {trial.belief.kind}")
+        try:
+            stats = loop.run()
+        except BaseException as exc:  # any way the run ends early (error, Ctrl-C, SIGTERM): record it
+            t = loop.clock.ns(loop.stats.steps)
+            loop.event(t, f"run stopped: {exc or type(exc).__name__}", scene.ERROR)
+            summary.update(sim_time_s=t / NS, wall_time_s=loop.stats.wall_time, success=None, error=str(exc))
+            log.write("/summary", t, summary)
+            raise
+        t = loop.clock.ns(stats.steps)
+        truth = np.column_stack([np.asarray(stats.truth_time) / NS, np.asarray(stats.truth_object).reshape(-1, 3)])
+        summary.update(
+            sim_time_s=t / NS,
+            wall_time_s=stats.wall_time,
+            success=None,
+            metrics=predict_metrics(truth, robot.predictions, stats.camera),
+            stop_reason=stats.stop_reason,
+        )
+        log.write("/summary", t, summary)
+    return summary

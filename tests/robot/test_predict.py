@@ -1,0 +1,143 @@
+"""The paper's predictor (Sec. VI) in the simulator: believes the camera, integrates the model between.
+
+Numbers: a perfect camera at the fingertip rate leaves only one sample's model error; with the camera
+gone after the first (perfect) pose, the drift over a scripted push is the model's error (the
+ellipsoid against the simulator's grid of support points): small through the centre, larger off it.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from pushcli.analysis.metrics import predict_metrics
+from pushcli.cli import app
+from pushcli.config import load_trial, parse_override
+from pushcli.config.types import TrialSpec
+from pushcli.log.reader import read_log
+from pushcli.log.writer import LogWriter
+from pushcli.robot.predict.paper import PaperPredictor
+from pushcli.robot.script import ScriptedPath
+from pushcli.runner.predict import Predicting, predict
+from pushcli.runner.trial import TrialLoop
+from pushcli.streams import NS, Pose2D
+
+CONFIGS = Path(__file__).resolve().parents[2] / "configs"
+TRIAL = CONFIGS / "trials" / "predict-icetea.yaml"
+PERFECT_CAMERA = ("robot.sensors.camera.position_noise=0.0", "robot.sensors.camera.angle_noise=0.0")
+# Through the centre: behind the -x face of a box at (0.55, 0), then 8 cm along +x.
+CENTRE = ("start=[0.55, 0.0, 0.0]", "finger_path=[{to: [0.48, 0.0], speed: 0.05}, {to: [0.58, 0.0], speed: 0.02}]")
+
+
+def trial_with(*overrides: str) -> TrialSpec:
+    return load_trial(TRIAL, [parse_override(o) for o in overrides])
+
+
+class FirstPoseOnly(Predicting):
+    """The predictor gets the camera's first pose and no other."""
+
+    seen = False
+
+    def on_camera(self, msg: Pose2D) -> None:
+        if not self.seen:
+            self.seen = True
+            super().on_camera(msg)
+
+
+def run(trial: TrialSpec, tmp_path: Path, stack: type[Predicting] = Predicting) -> tuple[Predicting, dict]:  # type: ignore[type-arg]
+    path = ScriptedPath([(w.to[0], w.to[1], w.speed) for w in trial.finger_path], trial.robot.arm.geometry, 1 / 120)
+    with LogWriter(tmp_path / "run.mcap", "predict", 0, trial.resolved_yaml) as log:
+        robot = stack(path, PaperPredictor(trial.belief.model(trial.object), trial.robot.finger.radius), log)
+        loop = TrialLoop(trial, robot, log, 0)
+        stats = loop.run()
+    truth = np.column_stack([np.asarray(stats.truth_time) / NS, np.asarray(stats.truth_object)])
+    return robot, predict_metrics(truth, robot.predictions, stats.camera)
+
+
+def test_a_perfect_fast_camera_leaves_one_sample_of_model_error(tmp_path: Path) -> None:
+    trial = trial_with(*PERFECT_CAMERA, "robot.sensors.camera.rate=120", "robot.sensors.camera.latency=0.0")
+    _, m = run(trial, tmp_path)
+    # The fingertip's own noise (0.2 mm) bounds what one sample of integration adds.
+    assert m["position_rmse_m"] < 2e-4 and m["position_max_m"] < 1e-3
+    assert m["angle_rmse_rad"] < math.radians(0.1)
+
+
+def test_drift_without_the_camera_is_the_model_error(tmp_path: Path) -> None:
+    _, centre = run(trial_with(*PERFECT_CAMERA, *CENTRE), tmp_path, FirstPoseOnly)
+    _, off = run(trial_with(*PERFECT_CAMERA), tmp_path, FirstPoseOnly)
+    # Through the centre the model and the simulator agree: an 8 cm push drifts under 2 mm, 1 deg.
+    assert centre["final_position_error_m"] < 2e-3 and centre["final_angle_error_rad"] < math.radians(1.0)
+    # 1 cm off the centre line the box turns 69 deg over 11 cm. The model's ellipsoid turns it about
+    # a fifth slower than the simulator's support grid (whose motion matches an exact quasi-static
+    # solution, tests/sim/test_oracle.py): measured 54 deg, 15 deg and 9 mm off at the end. The
+    # bounds leave a third for noise; a predictor that stopped integrating would be 69 deg off.
+    assert off["final_position_error_m"] < 1.5e-2 and off["final_angle_error_rad"] < math.radians(20.0)
+    assert off["final_angle_error_rad"] > 5 * centre["final_angle_error_rad"]
+
+
+def test_slip_is_detected_when_the_finger_leaves_the_cone(tmp_path: Path) -> None:
+    # Push the -x face of the box at (0.55, 0) along (1, 1.5): 56 deg off the normal, outside the
+    # ice tea finger cone (atan 0.693 = 35 deg): the finger slides along the face.
+    trial = trial_with(
+        "start=[0.55, 0.0, 0.0]",
+        "finger_path=[{to: [0.48, -0.02], speed: 0.05}, {to: [0.52, 0.04], speed: 0.02}]",
+    )
+    robot, _ = run(trial, tmp_path)
+    # The simulator's slip state over time, from its events.
+    changes = [
+        (m["timestamp"]["sec"] + m["timestamp"]["nsec"] / 1e9, m["message"] == "finger slips")
+        for m in read_log(tmp_path / "run.mcap").messages["/events"]
+        if m["message"] in ("finger slips", "finger sticks", "contact lost")
+    ]
+    assert any(slips for _, slips in changes)
+
+    def truly_slipping(t: float) -> bool:
+        state = False
+        for when, slips in changes:
+            if when > t:
+                break
+            state = slips
+        return state
+
+    pushing = [(truly_slipping(t), slips) for t, pushes, slips in robot.beliefs if pushes]
+    truth, belief = np.array(pushing).T
+    # Measured: the simulator slips 83 % of the push (it sticks for 0.3 s early on), the predictor
+    # says so 74 % of the time and agrees with it 77 % of the time (velocity noise near the edge).
+    assert len(pushing) > 100 and truth.mean() > 0.7
+    assert (truth == belief).mean() > 0.7 and belief[truth].mean() > 0.75
+
+
+def test_predict_command_summary_and_exit_codes(tmp_path: Path) -> None:
+    runner = CliRunner()
+    ok = runner.invoke(app, ["predict", str(TRIAL), "-o", str(tmp_path / "p.mcap"), "--json"])
+    assert ok.exit_code == 0, ok.output
+    summary = json.loads(ok.stdout[ok.stdout.index("{") :])
+    assert summary["command"] == "predict" and summary["predictor"] == "paper"
+    assert set(summary["metrics"]) == {
+        "position_rmse_m", "angle_rmse_rad", "position_max_m", "angle_max_rad",
+        "final_position_error_m", "final_angle_error_rad", "camera_position_rmse_m", "camera_angle_rmse_rad",
+    }  # fmt: skip
+    # The paper's predictor believes the noisy camera: about as good as the camera, no better.
+    m = summary["metrics"]
+    assert m["position_rmse_m"] == pytest.approx(m["camera_position_rmse_m"], rel=0.3)
+    fused = runner.invoke(app, ["predict", str(TRIAL), "-o", str(tmp_path / "f.mcap"), "--set", "predictor.type=fused"])
+    assert fused.exit_code == 2 and "not available yet" in fused.output
+
+
+def test_predict_needs_a_finger_path(tmp_path: Path) -> None:
+    from pushcli.errors import InputError
+
+    with pytest.raises(InputError, match="finger_path"):
+        predict(load_trial(CONFIGS / "trials" / "explore-icetea.yaml"), tmp_path / "x.mcap", 0)
+
+
+def test_analyze_recomputes_the_online_prediction_metrics_exactly(tmp_path: Path) -> None:
+    from pushcli.runner.offline import analyze_log
+
+    summary = predict(trial_with(), tmp_path / "p.mcap", 0)
+    assert analyze_log(tmp_path / "p.mcap").metrics == summary["metrics"]
