@@ -408,10 +408,13 @@ def explore(
         from rich.table import Table
 
         from pushcli.config import load_trial
+        from pushcli.errors import InputError
         from pushcli.runner.explore import explore as run_explore
         from pushcli.runner.simulate import default_log_path
 
         trial = load_trial(trial_file, _overrides(set_))
+        if estimates_out is not None and estimates_out.is_dir():
+            raise InputError(f"--estimates-out {estimates_out}: is a folder; give a file name")
         path = out or default_log_path(trial)
         summary = run_explore(trial, path, trial.seed if seed is None else seed, estimates_out)
         sim, wall = summary["sim_time_s"], summary["wall_time_s"]

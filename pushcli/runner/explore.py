@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
 from pushcli.config import estimates_text
 from pushcli.config.types import Estimate, TrialSpec
+from pushcli.errors import LogWriteError
 from pushcli.log import scene
 from pushcli.log.writer import LogWriter
 from pushcli.robot.explore.estimators import combine
@@ -99,7 +101,7 @@ def explore(trial: TrialSpec, out: Path, seed: int, estimates_out: Path | None =
         elif failure is not None:
             summary["failure"] = {"action": failure.action, "repetition": failure.repetition, "reason": failure.reason}
         success = "failure" not in summary and len(found) == len(PARAMETERS)
-        moved = [r.moved for r in record.repetitions if r.moved == r.moved]
+        moved = [r.moved for r in record.repetitions if not math.isnan(r.moved)]
         summary.update(
             sim_time_s=t / NS,
             wall_time_s=stats.wall_time,
@@ -111,11 +113,15 @@ def explore(trial: TrialSpec, out: Path, seed: int, estimates_out: Path | None =
             object_moved_max_m=max(moved) if moved else None,
             stop_reason=stats.stop_reason,
         )
+        path = estimates_out or default_estimates_path(out)
         if success:
-            path = estimates_out or default_estimates_path(out)
-            path.parent.mkdir(parents=True, exist_ok=True)
-            source: dict[str, str | int | float] = {"trial": trial.name, "log": str(out), "seed": seed}
-            path.write_text(estimates_text(trial.object, found, source))
             summary["estimates_file"] = str(path)
         log.write("/summary", t, summary)
+    if success:  # once the log it names is finished
+        source: dict[str, str | int | float] = {"trial": trial.name, "log": str(out), "seed": seed}
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(estimates_text(trial.object, found, source))
+        except OSError as exc:
+            raise LogWriteError(f"cannot write the estimates file {path}: {exc.strerror or exc}") from None
     return summary

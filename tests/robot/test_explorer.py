@@ -81,15 +81,10 @@ def test_too_heavy_an_object_fails_cleanly_without_numbers(tmp_path: Path) -> No
 
 
 def test_a_light_slippery_object_gets_no_finger_friction(tmp_path: Path) -> None:
-    """0.1 kg at table friction 0.15 holds 0.15 N: no safe press stands out of 0.02 N of noise.
-
-    (With seed 0 the mass push, whose braking force is then a few noise deviations, fails first.)
-    """
+    """0.1 kg at table friction 0.15 holds 0.15 N: no safe press stands out of 0.02 N of noise."""
     bench = Path(__file__).resolve().parents[2] / "bench" / "objects" / "light-slippery.yaml"
-    for seed, action, words in (
-        (0, "mass", "no positive mass"),
-        (1, "finger friction", "too weak against the force noise"),
-    ):
+    action, words = "finger friction", "too weak against the force noise"
+    for seed in (0, 1):
         summary = explore(trial_with(f"object={bench}"), tmp_path / f"light-{seed}.mcap", seed=seed)
         assert summary["success"] is False
         assert summary["failure"]["action"] == action and words in summary["failure"]["reason"]
@@ -103,7 +98,7 @@ def test_an_object_pushed_out_of_reach_fails_cleanly(tmp_path: Path) -> None:
     assert summary["failure"]["action"] == "reach"
     # What the finished repetitions measured is reported; nothing for the failed one.
     done = summary["failure"]["repetition"] - 1
-    assert all(e["n"] <= done + 1 for e in summary["estimates"].values())
+    assert summary["estimates"] and all(e["n"] == done for e in summary["estimates"].values())
     assert "estimates_file" not in summary
 
 

@@ -31,9 +31,9 @@ class Measured:
 def combine(repetitions: Sequence[float], trim: float = 0.1) -> Measured:
     """A robust mean, the sample standard deviation and the count of repeated estimates.
 
-    The mean leaves out the ``trim`` share of the values at each end (one of ten at each end by
-    default: a repetition whose slip or break-away was misplaced cannot drag the result); with
-    fewer than five values it is the plain mean. The standard deviation is of all values.
+    The mean leaves out ``int(trim * n)`` values at each end (with the default, one at each end of
+    10-19 repetitions, none of fewer than ten: a repetition whose slip or break-away was
+    misplaced cannot drag the result). The standard deviation is of all values (0 for one).
 
     Raises
     ------
@@ -199,7 +199,8 @@ def _ramp_top(
     at = float(mid[best])
     dof = max(mb - 2, 1)
     sigma2 = max(float(line_sse[best]), 0.0) / dof
-    # Standard error of a fitted line's value at the window's end, and of the place.
+    # Standard error of the full line's value at the place (a rough stand-in for the carried-on
+    # line's), and the spread over the plausible places.
     mean_c = float(st[best] / mb)
     spread = float(stt[best] - mb * mean_c**2)
     var = sigma2 * (1.0 / mb + (at - mean_c) ** 2 / spread) if spread > 0 else sigma2
@@ -362,11 +363,11 @@ def finger_friction(
     t : array_like, shape (n,)
         Sample times (s).
     normal : array_like, shape (n,)
-        Force pressing into the face (N), > 0.
+        Force pressing into the face (N), > 0 (held about constant by the robot).
     tangential : array_like, shape (n,)
         Force along the face, in the direction the finger is moved (N).
     advance : array_like, shape (n,)
-        Fingertip travel along the face relative to the object (m): nil while it sticks.
+        Fingertip travel along the face (m; the object is at rest): nil while it sticks.
     noise : float
         Force noise standard deviation (N).
     settle : float
@@ -375,8 +376,8 @@ def finger_friction(
     Returns
     -------
     static, kinetic : Measured
-        ``mu_s``: the force along the face at the slip over the pressing force there (both
-        fitted over the ramp); ``mu_k``: the mean force along the face while sliding over the
+        ``mu_s``: the force along the face at the slip (the ramp's line) over the mean pressing
+        force during the ramp; ``mu_k``: the mean force along the face while sliding over the
         mean pressing force (a ratio of means, unbiased by the noise, unlike a mean of ratios).
 
     Raises

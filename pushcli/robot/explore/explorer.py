@@ -35,7 +35,7 @@ from numpy.typing import NDArray
 from pushcli.errors import EstimationError
 from pushcli.model.arm import ArmGeometry, fingertip, reachable
 from pushcli.model.limit_surface import GRAVITY, mean_distance, start_stop_ratio
-from pushcli.model.se2 import rotate, transform_points, wrap_angle
+from pushcli.model.se2 import invert, rotate, transform_points, wrap_angle
 from pushcli.model.shapes import Shape
 from pushcli.robot.explore.estimators import (
     Measured,
@@ -324,8 +324,15 @@ class Explorer:
         for _ in range(max(10, round(NOISE_TIME / self._period))):
             samples.append(self._force.copy())
             yield (0.0, 0.0)
-        noise = float(np.asarray(samples).std(axis=0, ddof=1).mean())
+        forces = np.asarray(samples)
+        noise = float(forces.std(axis=0, ddof=1).mean())
         self.record.noise = max(noise, 1e-4)
+        resting = float(np.hypot(*forces.mean(axis=0)))
+        if resting > max(0.05, 3.0 * self.record.noise):  # a free finger reads zero on average
+            raise _ActionError(
+                "start",
+                f"the finger already feels {resting:.2f} N before moving: it touches something (the object?)",
+            )
         self._say(f"force noise {self.record.noise:.3g} N (std, at rest)")
 
     def _look(self, since: float) -> Generator[Velocity, None, Array]:
@@ -333,13 +340,15 @@ class Explorer:
         waited = 0.0
         while sum(p[0] >= since for p in self._poses) < LOOK_FRAMES:
             if waited > 5.0:
-                raise _ActionError("look", "no camera poses of the object arrive")
+                raise _ActionError("look", f"fewer than {LOOK_FRAMES} camera poses of the object arrive in 5 s")
             waited += self._period
             yield (0.0, 0.0)
         return self._mean_pose(since, math.inf)
 
     def _mean_pose(self, start: float, end: float) -> Array:
-        rows = np.array([p[1:] for p in self._poses if start <= p[0] <= end])
+        rows = np.array([p[1:] for p in self._poses if start <= p[0] <= end]).reshape(-1, 3)
+        if len(rows) == 0:
+            raise _ActionError("look", f"no camera pose of the object captured after t = {start:.2f} s")
         theta = float(np.angle(np.exp(1j * rows[:, 2]).mean()))
         return np.array([rows[:, 0].mean(), rows[:, 1].mean(), theta])
 
@@ -370,14 +379,25 @@ class Explorer:
         """Where the finger waits in front of a face."""
         return face.point - face.inward * (self._radius + CLEARANCE)
 
+    def _deadline(self, action: str, seconds: float) -> float:
+        """When an action that should take at most ``seconds`` has failed (see :meth:`_late`)."""
+        return self.now + seconds
+
+    def _late(self, deadline: float, action: str, what: str) -> None:
+        if self.now > deadline:
+            raise _ActionError(action, f"{what} did not happen in time (the arm may be stuck at its limits)")
+
     def _move(self, target: Array, speed: float) -> Action:
         """Move the arm's tip straight to a point (the finger follows on its spring)."""
+        assert self._tip is not None
+        deadline = self._deadline("move", 2.0 + 3.0 * float(np.hypot(*(target - self._tip))) / speed)
         while True:
             assert self._tip is not None
             d = target - self._tip
             distance = float(np.hypot(*d))
             if distance < 5e-4:
                 return
+            self._late(deadline, "move", f"reaching ({target[0]:.3f}, {target[1]:.3f}) m")
             v = d / distance * min(speed, distance / (2.0 * self._period))
             yield (float(v[0]), float(v[1]))
 
@@ -386,7 +406,12 @@ class Explorer:
         centre, goal = pose[:2], self._front(face)
         safe = self._shape.radius + self._radius + CLEARANCE
         start = self._finger.copy()
-        if _segment_distance(centre, start, goal) >= self._shape.radius + self._radius + 0.5 * CLEARANCE:
+        # Straight there if the way keeps clear of the object (the finger's radius and half the
+        # clearance from every face, checked every 2 mm).
+        steps = max(2, math.ceil(float(np.hypot(*(goal - start))) / 0.002))
+        way = start + (goal - start) * np.linspace(0.0, 1.0, steps)[:, None]
+        clear = self._shape.closest_boundary_point(transform_points(invert(pose), way)).distance
+        if bool(np.all(clear > self._radius + 0.5 * CLEARANCE)):
             yield from self._move(goal, TRAVEL_SPEED)
             return
         a0 = math.atan2(*(start - centre)[::-1])
@@ -411,7 +436,9 @@ class Explorer:
         threshold = CONTACT_SIGMAS * self.record.noise
         surface = float(face.point @ face.inward)  # the face, by the camera, along the push
         start = float(self._finger @ face.inward)
+        deadline = self._deadline("touch", 3.0 + (CLEARANCE + 0.02) / TOUCH_SPEED)
         while float(np.hypot(*self._force)) <= threshold:
+            self._late(deadline, "touch", "contact with the face")
             gap = surface - float(self._finger @ face.inward) - self._radius
             if float(self._finger @ face.inward) - start > CLEARANCE + 0.02:
                 raise _ActionError(
@@ -434,7 +461,8 @@ class Explorer:
     def _probe(self, face: Face) -> Generator[Velocity, None, float]:
         """Push until the object gives, to learn roughly how hard: the pace of the measured loads.
 
-        Only the first repetition needs it; the object rests again, touched, when it returns.
+        Needed while no repetition has kept a break-away force; the object rests again, touched,
+        when it returns.
         """
         d = face.inward
         advances: list[float] = []
@@ -442,7 +470,9 @@ class Explorer:
         refuse = FORCE_SAFETY * self._force_limit
         speed, rise = PROBE_SPEED
         over = 0  # samples in a row above the force the arm may use
+        deadline = self._deadline("table friction", 15.0)
         while _travel(advances) <= 0.001:
+            self._late(deadline, "table friction", "the object's break-away")
             along = float(self._force @ d)
             advances.append(float(self._finger @ d))
             peak = max(peak, along)
@@ -451,12 +481,19 @@ class Explorer:
                 raise self._too_heavy(along)
             speed += rise * self._period
             yield _scaled(d, speed)
-        # Let go, let the object settle, and touch it again: the load must start from rest.
-        assert self._tip is not None
-        yield from self._move(self._tip - d * 0.003, 0.02)
-        yield from self._hold(0.3)
+        # Let go (back off until the finger feels nothing), let the object settle, and touch it
+        # again: the load must start from rest.
         threshold = CONTACT_SIGMAS * self.record.noise
+        deadline = self._deadline("table friction", 5.0)
+        while float(np.hypot(*self._force)) > threshold:
+            self._late(deadline, "table friction", "letting go after the first push")
+            yield _scaled(d, -0.03)
+        assert self._tip is not None
+        yield from self._move(self._tip - d * 0.002, 0.02)
+        yield from self._hold(0.3)
+        deadline = self._deadline("touch", 3.0)
         while float(np.hypot(*self._force)) <= threshold:
+            self._late(deadline, "touch", "contact with the face after the first push")
             yield _scaled(d, TOUCH_SPEED)
         self._say(f"probe: the object gave at about {peak:.2f} N")
         return peak
@@ -481,13 +518,16 @@ class Explorer:
 
         def sample() -> tuple[float, float]:
             along, advance = float(self._force @ d), float(self._finger @ d) - contact
-            rows.append((self.now, along, advance))
+            if not rows or rows[-1][0] != self.now:  # one row per sample, also across phases
+                rows.append((self.now, along, advance))
             return along, advance
 
         refuse = FORCE_SAFETY * self._force_limit
         over = 0
         load_speed = fast
+        deadline = self._deadline("table friction", 10.0 + LOAD_FAST_TIME)
         while True:  # load
+            self._late(deadline, "table friction", "the object's break-away")
             along, _ = sample()
             if _travel([r[2] for r in rows]) > SLIDES:
                 break
@@ -499,7 +539,9 @@ class Explorer:
             yield _scaled(d, load_speed)
         speed = load_speed
         gave = self.now
+        deadline = self._deadline("table friction", 5.0)
         while True:  # slide steadily
+            self._late(deadline, "table friction", "the steady slide")
             _, advance = sample()
             if advance > 0.001 + SLIDE_DISTANCE and self.now - gave > SLIDE_TIME:
                 break
@@ -513,6 +555,7 @@ class Explorer:
             raise _ActionError("table friction", str(exc)) from None
         rep.holds = breakaway.value
         if load_speed == fast and slow < fast:
+            rep.holds = min(breakaway.value, expected)  # the overshooting reading is not the limit
             # It gave before the slow part: the fast load overshoots, so this one is not used.
             self._say(
                 f"table friction: the object gave early, during the fast part of the load (at about "
@@ -546,6 +589,14 @@ class Explorer:
         # From the steady slide (past its speed-up) until the push is back to the sliding speed,
         # or the finger lost the object.
         first = int(np.searchsorted(t, t[steady - 1] - 0.5 * SLIDE_DISTANCE / SLIDE_SPEED))
+        # F = mu_k m g + m a holds only while the object slides: a heavy one may stick and slip
+        # in the steady part (the finger's spring throws it ahead, it stops, it is loaded again).
+        # Start after the last moment the finger (on the object) was seen nearly still.
+        smooth = np.convolve(advance_, np.ones(9) / 9.0, mode="same")
+        speed_now = np.gradient(smooth, t)
+        still = np.flatnonzero(speed_now[first : steady - 4] < 0.3 * SLIDE_SPEED)
+        if len(still):
+            first += int(still[-1]) + 1
         lost = np.flatnonzero(force[steady:sliding] < CONTACT_SIGMAS * self.record.noise)
         last = steady + int(lost[0]) if len(lost) else sliding
         rep.samples["mass"] = np.stack([t[first:last], force[first:last], advance_[first:last]])
@@ -591,13 +642,14 @@ class Explorer:
 
         Eq. 8 with the static limit surface of the break-away force just measured: ``f_max`` is
         that force, ``m_max = f_max rho`` (eq. 2a). Worst case: the finger friction at ``mu``
-        either way along the face, the contact slid by ``SLIP_TRAVEL``.
+        either way along the face, the contact slid as far as the slide may take it.
         """
         f_max = breakaway
         m_max = f_max * mean_distance(self._shape)
         worst = 0.0
         for sign in (-1.0, 1.0):
-            for shift in (-SLIP_TRAVEL, SLIP_TRAVEL):
+            travel = 0.002 + SLIP_TRAVEL + SLIP_TIME * SLIDE_ALONG_SPEED  # as far as the slide may go
+            for shift in (-travel, travel):
                 force = face.inward_O + sign * mu * face.along_O  # per newton of press
                 point = face.point_O + shift * face.along_O
                 worst = max(worst, float(start_stop_ratio(force, point, f_max, m_max)))
@@ -687,9 +739,14 @@ class Explorer:
                 )
         self._say(
             f"finger friction: press {press:.3f} N, static {rep.finger_static.value:.3f}, "
-            f"kinetic {rep.finger_kinetic.value:.3f}, object moved {1000 * rep.moved:.1f} mm (camera)"
+            f"kinetic {rep.finger_kinetic.value:.3f}, "
+            + (
+                f"object moved {1000 * rep.moved:.1f} mm (camera)"
+                if not math.isnan(rep.moved)
+                else "too few camera poses to check that the object stayed put"
+            )
         )
-        return self._mean_pose(begin, end) if seen else self._mean_pose(begin, math.inf)
+        return self._mean_pose(begin, end) if seen else self._mean_pose(begin - 1.0, math.inf)
 
     def _back_off(self, face: Face) -> Action:
         """Leave the face along its normal."""
@@ -728,11 +785,3 @@ def _scaled(direction: Array, speed: float) -> Velocity:
 
 def _direction(v: Array) -> str:
     return f"({v[0]:+.2f}, {v[1]:+.2f})"
-
-
-def _segment_distance(point: Array, a: Array, b: Array) -> float:
-    """Distance from a point to the segment a-b."""
-    ab = b - a
-    length2 = float(ab @ ab)
-    u = 0.0 if length2 == 0.0 else float(np.clip((point - a) @ ab / length2, 0.0, 1.0))
-    return float(np.hypot(*(a + u * ab - point)))
