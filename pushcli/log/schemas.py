@@ -51,6 +51,16 @@ PUSHCLI_SCHEMAS: dict[str, dict[str, Any]] = {
         },
         "required": ["t", "q", "qd"],
     },
+    "pushcli.PoseCovariance2D": {
+        "title": "pushcli.PoseCovariance2D",
+        "description": "Covariance of a planar pose estimate: x, y (m), theta (rad), row-major 3 x 3",
+        "type": "object",
+        "properties": {
+            "t": _T,
+            "covariance": {"type": "array", "items": _NUM, "minItems": 9, "maxItems": 9},
+        },
+        "required": ["t", "covariance"],
+    },
     "pushcli.FingerCommand": {
         "title": "pushcli.FingerCommand",
         "description": "Fingertip velocity command, table frame, and the controller's phase",
@@ -81,6 +91,7 @@ TOPICS: dict[str, str] = {
     "/sensors/camera": "pushcli.Pose2D",
     "/arm/joints": "pushcli.JointState",
     "/predict/object": "pushcli.Pose2D",
+    "/predict/covariance": "pushcli.PoseCovariance2D",
     "/control/command": "pushcli.FingerCommand",
     "/events": "foxglove.Log",
     "/tf": "foxglove.FrameTransforms",

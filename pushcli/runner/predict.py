@@ -12,6 +12,7 @@ from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.log import scene
 from pushcli.log.writer import LogWriter
+from pushcli.robot.predict.fused import FusedPredictor
 from pushcli.robot.predict.paper import PaperPredictor
 from pushcli.robot.script import ScriptedPath
 from pushcli.runner.trial import TrialLoop
@@ -25,7 +26,7 @@ class Predicting:
     has arrived); changes of what it believes the finger does go to ``/events``.
     """
 
-    def __init__(self, path: ScriptedPath, predictor: PaperPredictor, log: LogWriter) -> None:
+    def __init__(self, path: ScriptedPath, predictor: PaperPredictor | FusedPredictor, log: LogWriter) -> None:
         self._path, self.predictor, self._log = path, predictor, log
         self.predictions: list[tuple[float, float, float, float]] = []  # t s, x, y, theta
         self.beliefs: list[tuple[float, bool, bool]] = []  # t s, the finger pushes, it slips
@@ -52,6 +53,9 @@ class Predicting:
         if estimate is not None:
             self._log.write_pose("/predict/object", msg.t, *estimate)
             self.predictions.append((msg.t / NS, *estimate))
+            if isinstance(self.predictor, FusedPredictor):
+                covariance = [float(v) for v in self.predictor.pose_covariance.ravel()]
+                self._log.write("/predict/covariance", msg.t, {"t": msg.t, "covariance": covariance})
         state = (self.predictor.pushing, self.predictor.slipping)
         self.beliefs.append((msg.t / NS, *state))
         if state != self._state:
@@ -72,6 +76,15 @@ class Predicting:
         return events
 
 
+def predictor_for(trial: TrialSpec) -> PaperPredictor | FusedPredictor:
+    """The trial's predictor, with its belief about the object (and the camera's specification)."""
+    model, radius = trial.belief.model(trial.object), trial.robot.finger.radius
+    if trial.predictor.type == "fused":
+        camera = trial.robot.sensors.camera
+        return FusedPredictor(model, radius, (camera.position_noise, camera.angle_noise))
+    return PaperPredictor(model, radius)
+
+
 def predict(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
     """Run the trial's ``finger_path`` with its predictor online; write the log; score the prediction.
 
@@ -84,19 +97,17 @@ def predict(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
     Raises
     ------
     InputError
-        When the trial has no ``finger_path``, or asks for a predictor that is not available.
+        When the trial has no ``finger_path``.
     SimulationError
         When the simulation diverges; the log is finished first.
     """
     if not trial.finger_path:
         raise InputError(f"{trial.name}: predict needs a finger_path (a list of {{to: [x, y], speed}})")
     kind = trial.predictor.type
-    if kind != "paper":
-        raise InputError(f"{trial.name}: predictor.type {kind!r} is not available yet (available: paper)")
     arm = trial.robot.arm.geometry
     waypoints = [(w.to[0], w.to[1], w.speed) for w in trial.finger_path]
     path = ScriptedPath(waypoints, arm, 1.0 / trial.robot.sensors.fingertip.rate)
-    predictor = PaperPredictor(trial.belief.model(trial.object), trial.robot.finger.radius)
+    predictor = predictor_for(trial)
     summary: dict[str, Any] = {
         "command": "predict",
         "trial": trial.name,

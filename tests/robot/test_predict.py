@@ -125,8 +125,8 @@ def test_predict_command_summary_and_exit_codes(tmp_path: Path) -> None:
     # The paper's predictor believes the noisy camera: about as good as the camera, no better.
     m = summary["metrics"]
     assert m["position_rmse_m"] == pytest.approx(m["camera_position_rmse_m"], rel=0.3)
-    fused = runner.invoke(app, ["predict", str(TRIAL), "-o", str(tmp_path / "f.mcap"), "--set", "predictor.type=fused"])
-    assert fused.exit_code == 2 and "not available yet" in fused.output
+    bad = runner.invoke(app, ["predict", str(TRIAL), "-o", str(tmp_path / "f.mcap"), "--set", "predictor.type=magic"])
+    assert bad.exit_code == 2 and "predictor.type" in bad.output
 
 
 def test_predict_needs_a_finger_path(tmp_path: Path) -> None:
@@ -141,3 +141,77 @@ def test_analyze_recomputes_the_online_prediction_metrics_exactly(tmp_path: Path
 
     summary = predict(trial_with(), tmp_path / "p.mcap", 0)
     assert analyze_log(tmp_path / "p.mcap").metrics == summary["metrics"]
+
+
+# The fused filter ----------------------------------------------------------------------------------
+
+COFFEE_OFF = (
+    f"object={CONFIGS}/objects/coffee.yaml",
+    "start=[0.58, -0.05, 0.3]",
+    "finger_path=[{to: [0.50, -0.10], speed: 0.05}, {to: [0.64, -0.04], speed: 0.02}]",
+)
+
+
+@pytest.mark.parametrize("overrides", [(), COFFEE_OFF], ids=["icetea", "coffee-off"])
+def test_fused_halves_the_camera_error(tmp_path: Path, overrides: tuple[str, ...]) -> None:
+    """Prediction issue bar: position and angle RMSE each <= 0.5 x the raw camera's (default noise).
+
+    Measured 0.28 / 0.44 (ice tea, 1 cm off centre, turns 69 deg) and 0.27 / 0.48 (coffee, turns 74 deg).
+    """
+    m = predict(trial_with(*overrides, "predictor.type=fused"), tmp_path / "f.mcap", 0)["metrics"]
+    assert m["position_rmse_m"] <= 0.5 * m["camera_position_rmse_m"]
+    assert m["angle_rmse_rad"] <= 0.5 * m["camera_angle_rmse_rad"]
+
+
+def test_fused_with_a_1_hz_camera_stays_within_a_centimetre(tmp_path: Path) -> None:
+    m = predict(trial_with(*COFFEE_OFF, "predictor.type=fused", "robot.sensors.camera.rate=1"), tmp_path / "f.mcap", 0)
+    assert m["metrics"]["position_max_m"] < 0.01
+
+
+def _lag_along_motion(log: Path) -> float:
+    """Mean prediction error (m) along the object's direction of motion, while it moves (> 5 mm/s)."""
+    data = read_log(log)
+    truth = data.column("/truth/object", "t", "x", "y")
+    pred = data.column("/predict/object", "t", "x", "y")
+    t = truth[:, 0] / NS
+    v = np.gradient(truth[:, 1:3], t, axis=0)
+    speed = np.hypot(v[:, 0], v[:, 1])
+    moving = speed > 0.005
+    at = np.searchsorted(pred[:, 0], truth[moving, 0])
+    ok = at < len(pred)
+    error = pred[at[ok], 1:3] - truth[moving][ok, 1:3]
+    direction = v[moving][ok] / speed[moving][ok, None]
+    return float(np.mean(np.sum(error * direction, axis=1)))
+
+
+def test_a_late_camera_does_not_drag_the_fused_estimate_behind(tmp_path: Path) -> None:
+    """100 ms camera latency: believing a pose on arrival lags v L behind; the filter applies it at
+    its capture time and re-runs the model since, and is not biased along the motion."""
+    late = ("robot.sensors.camera.latency=0.1",)
+    predict(trial_with(*late, "predictor.type=paper"), tmp_path / "p.mcap", 0)
+    predict(trial_with(*late, "predictor.type=fused"), tmp_path / "f.mcap", 0)
+    paper, fused = _lag_along_motion(tmp_path / "p.mcap"), _lag_along_motion(tmp_path / "f.mcap")
+    assert paper < -1e-3  # about 15 mm/s x 0.1 s behind
+    assert abs(fused) < 0.3e-3
+
+
+def test_fused_rejects_a_camera_jump_and_logs_its_covariance(tmp_path: Path) -> None:
+    from pushcli.robot.predict.fused import RESET_AFTER, FusedPredictor
+    from pushcli.streams import Fingertip
+
+    trial = trial_with()
+    f = FusedPredictor(trial.object.nominal_model(), 0.008, (0.002, 0.01))
+    for k in range(12):  # a finger far from the object
+        f.on_fingertip(Fingertip(k * NS // 120, 0.3, -0.3, 0.0, 0.0))
+    f.on_camera(Pose2D(10 * NS // 120, 0.55, 0.05, 0.0))
+    assert f.estimate == pytest.approx((0.55, 0.05, 0.0))
+    f.on_camera(Pose2D(11 * NS // 120, 0.60, 0.05, 0.0))  # 5 cm away: an outlier
+    assert f.rejected == 1 and f.estimate == pytest.approx((0.55, 0.05, 0.0))
+    for _ in range(RESET_AFTER - 1):  # it keeps saying so: the object was moved; believe it
+        f.on_camera(Pose2D(11 * NS // 120, 0.60, 0.05, 0.0))
+    assert f.estimate == pytest.approx((0.60, 0.05, 0.0))
+    predict(trial_with("predictor.type=fused"), tmp_path / "f.mcap", 0)
+    covariances = read_log(tmp_path / "f.mcap").messages["/predict/covariance"]
+    assert len(covariances) > 100
+    last = np.array(covariances[-1]["covariance"]).reshape(3, 3)
+    assert np.allclose(last, last.T) and np.all(np.linalg.eigvalsh(last) > 0)

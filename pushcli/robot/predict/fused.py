@@ -1,0 +1,199 @@
+"""A fused predictor: the model's prediction and the camera, weighed by their uncertainties.
+
+An extended Kalman filter on the object's pose (x, y, theta in the table frame):
+
+* **predict**, at every fingertip sample: the paper's model step (:func:`~pushcli.robot.predict.paper.model_step`)
+  moves the pose; its covariance grows by a process noise in proportion to the motion (the model's
+  error: the ellipsoid turns an off-centre push's box some 20 % off the real rate) and not at all
+  while the finger does not push (the object rests);
+* **update**, for each camera pose, *at its capture time*: the filter goes back to its state then,
+  applies the pose and runs the model again over the fingertip samples since (a late camera then
+  does not drag the estimate behind the motion);
+* camera poses farther than the gate (a Mahalanobis distance, and 3 cm: NOTES §2) are rejected;
+  after ``RESET_AFTER`` rejections in a row the filter believes the camera again (the object was
+  moved by something the model does not see, a poke);
+* dropouts need nothing: the model carries on.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import replace
+
+import numpy as np
+from numpy.typing import NDArray
+
+from pushcli.model.params import ObjectModel
+from pushcli.model.se2 import wrap_angle
+from pushcli.robot.predict.paper import SMOOTHING, Tip, model_step
+from pushcli.streams import NS, Fingertip, Pose2D
+
+Array = NDArray[np.float64]
+
+#: Process noise: standard deviation per step, as shares of the step's own motion ...
+MODEL_ERROR_POSITION = 0.2  # of the step's translation
+MODEL_ERROR_ANGLE = 0.1  # of the step's rotation
+MODEL_ERROR_TURN_PER_METRE = 0.25  # rad of unmodelled turn per metre pushed
+#: ... and a small random walk while the finger pushes (m and rad per sqrt(s)).
+PUSH_WALK = (0.001, 0.005)
+#: The filter also learns how far the believed m_max / f_max is off (its log, the fourth state): the
+#: ellipsoid's turning rate is the model's largest error. Its prior spread and drift per sqrt(s).
+SCALE_PRIOR = 0.3
+SCALE_WALK = 0.1
+SCALE_STEP = 1e-3  # for the numerical derivative of the model step
+#: Gate on camera poses: squared Mahalanobis distance (chi-square, 3 dof, p = 0.999) and a jump.
+GATE = 16.27
+JUMP = 0.03  # m
+RESET_AFTER = 3
+#: Seconds of fingertip samples kept to re-integrate after a late camera pose.
+HISTORY = 2.0
+
+
+class FusedPredictor:
+    """The pose filter, fed the sensor stream message by message.
+
+    Parameters
+    ----------
+    model : ObjectModel
+        The believed object.
+    radius : float
+        Fingertip radius (m).
+    camera_noise : tuple of float
+        The camera's position (m) and angle (rad) noise, standard deviations (its specification).
+    """
+
+    def __init__(self, model: ObjectModel, radius: float, camera_noise: tuple[float, float]) -> None:
+        self._model, self._radius = model, radius
+        sp, sa = camera_noise
+        self._R = np.diag([max(sp, 1e-5) ** 2, max(sp, 1e-5) ** 2, max(sa, 1e-5) ** 2])
+        self.pose: Array | None = None  # x, y, theta, log of the m_max / f_max correction
+        self.cov = np.zeros((4, 4))
+        self.pushing = False
+        self.slipping = False
+        self.rejected = 0  # camera poses rejected so far
+        self._in_a_row = 0
+        # Per fingertip sample: (t, tip, pose after it, covariance after it, pushing, slipping).
+        self._history: deque[tuple[float, Tip, Array, Array, bool, bool]] = deque()
+        self._tips: deque[Tip] = deque(maxlen=SMOOTHING + 1)
+
+    # The filter's two steps -------------------------------------------------------------------
+
+    def _model_at(self, log_scale: float) -> ObjectModel:
+        return replace(self._model, m_max_scale=self._model.m_max_scale * float(np.exp(log_scale)))
+
+    def _predict(self, state: Array, cov: Array, tips: deque[Tip]) -> tuple[Array, Array, bool, bool]:
+        pose, log_scale = state[:3], float(state[3])
+        step = model_step(self._model_at(log_scale), self._radius, pose, tips)
+        if not step.pushing:
+            return np.append(step.pose, log_scale), cov, False, False
+        d = step.pose - pose
+        d[2] = float(wrap_angle(d[2]))
+        moved = float(np.hypot(d[0], d[1]))
+        F = np.eye(4)
+        F[0, 2], F[1, 2] = -d[1], d[0]  # the step's translation turns with the heading
+        # How the step would differ with a larger m_max / f_max: a numerical derivative.
+        other = model_step(self._model_at(log_scale + SCALE_STEP), self._radius, pose, tips).pose
+        change = other - step.pose
+        change[2] = float(wrap_angle(change[2]))
+        F[:3, 3] = change / SCALE_STEP
+        walk_p, walk_a = PUSH_WALK
+        q_p = (MODEL_ERROR_POSITION * moved) ** 2 + walk_p**2 * step.dt
+        q_a = (MODEL_ERROR_ANGLE * abs(d[2])) ** 2 + (MODEL_ERROR_TURN_PER_METRE * moved) ** 2 + walk_a**2 * step.dt
+        Q = np.diag([q_p, q_p, q_a, SCALE_WALK**2 * step.dt])
+        return np.append(step.pose, log_scale), F @ cov @ F.T + Q, True, step.slipping
+
+    def _update(self, state: Array, cov: Array, z: Array) -> tuple[Array, Array, bool]:
+        innovation = z - state[:3]
+        innovation[2] = float(wrap_angle(innovation[2]))
+        S = cov[:3, :3] + self._R
+        distance = float(innovation @ np.linalg.solve(S, innovation))
+        if distance > GATE or float(np.hypot(innovation[0], innovation[1])) > JUMP:
+            return state, cov, False
+        K = cov[:, :3] @ np.linalg.inv(S)  # (4, 3)
+        new = state + K @ innovation
+        new[2] = float(wrap_angle(new[2]))
+        H = np.eye(4)[:3]
+        I_KH = np.eye(4) - K @ H
+        return new, I_KH @ cov @ I_KH.T + K @ self._R @ K.T, True
+
+    # Messages -----------------------------------------------------------------------------------
+
+    def on_fingertip(self, msg: Fingertip) -> None:
+        """Predict over the interval since the last sample."""
+        tip: Tip = (msg.t / NS, msg.x, msg.y, msg.fx, msg.fy)
+        self._tips.append(tip)
+        if self.pose is not None and len(self._tips) >= 2:
+            self.pose, self.cov, self.pushing, self.slipping = self._predict(self.pose, self.cov, self._tips)
+        pose = self.pose.copy() if self.pose is not None else np.full(4, np.nan)
+        self._history.append((tip[0], tip, pose, self.cov.copy(), self.pushing, self.slipping))
+        while self._history and self._history[0][0] < tip[0] - HISTORY:
+            self._history.popleft()
+
+    def on_camera(self, msg: Pose2D) -> None:
+        """Apply a camera pose at its capture time, then re-run the model over the samples since."""
+        z = np.array([msg.x, msg.y, msg.theta])
+        t = msg.t / NS
+        history = list(self._history)
+        # The state at the capture: after the last fingertip sample not later than it.
+        before = [i for i, h in enumerate(history) if h[0] <= t]
+        if self.pose is None or not before or np.isnan(history[before[-1]][2]).any():
+            self._believe(z, t, history)
+            return
+        i = before[-1]
+        pose, cov = history[i][2], history[i][3]
+        pose, cov, accepted = self._update(pose, cov, z)
+        if not accepted:
+            self.rejected += 1
+            self._in_a_row += 1
+            if self._in_a_row >= RESET_AFTER:
+                self._believe(z, t, history)
+            return
+        self._in_a_row = 0
+        self._rerun(pose, cov, history, i)
+
+    def _believe(self, z: Array, t: float, history: list[tuple[float, Tip, Array, Array, bool, bool]]) -> None:
+        """Start again from the camera pose (the first one, or after the object was moved)."""
+        self._in_a_row = 0
+        before = [i for i, h in enumerate(history) if h[0] <= t]
+        scale = float(self.pose[3]) if self.pose is not None else 0.0
+        cov = np.zeros((4, 4))
+        cov[:3, :3] = self._R
+        cov[3, 3] = self.cov[3, 3] if self.pose is not None else SCALE_PRIOR**2
+        self._rerun(np.append(z, scale), cov, history, before[-1] if before else -1)
+
+    def _rerun(
+        self, pose: Array, cov: Array, history: list[tuple[float, Tip, Array, Array, bool, bool]], i: int
+    ) -> None:
+        """Replace the states after sample ``i`` by the model's, run from ``pose`` and ``cov``."""
+        tips: deque[Tip] = deque((h[1] for h in history[max(0, i - SMOOTHING) : i + 1]), maxlen=SMOOTHING + 1)
+        kept = history[: i + 1]
+        if kept:
+            t0, tip0, _, _, pushing, slipping = kept[-1]
+            kept[-1] = (t0, tip0, pose.copy(), cov.copy(), pushing, slipping)
+        pushing = slipping = False
+        for t_h, tip, _, _, _, _ in history[i + 1 :]:
+            tips.append(tip)
+            if len(tips) >= 2:
+                pose, cov, pushing, slipping = self._predict(pose, cov, tips)
+            kept.append((t_h, tip, pose.copy(), cov.copy(), pushing, slipping))
+        self._history = deque(kept)
+        self.pose, self.cov = pose, cov
+        if i + 1 < len(history):
+            self.pushing, self.slipping = pushing, slipping
+
+    @property
+    def estimate(self) -> tuple[float, float, float] | None:
+        """The filtered pose (table frame), once a camera pose has arrived."""
+        if self.pose is None:
+            return None
+        return (float(self.pose[0]), float(self.pose[1]), float(self.pose[2]))
+
+    @property
+    def pose_covariance(self) -> Array:
+        """The covariance of the pose estimate (x, y, theta), 3 x 3."""
+        return self.cov[:3, :3]
+
+    @property
+    def rho_scale(self) -> float:
+        """How much the filter has come to scale the believed m_max / f_max by."""
+        return float(np.exp(self.pose[3])) if self.pose is not None else 1.0
