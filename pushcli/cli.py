@@ -369,6 +369,52 @@ def predict(
             print(json.dumps(summary, indent=2))
 
 
+@app.command(rich_help_panel=PANEL_LOGS)
+def replay(
+    log: Annotated[Path, typer.Argument(metavar="LOG", help="A pushcli log with fingertip and camera streams.")],
+    predictor: Annotated[
+        str | None, typer.Option("--predictor", metavar="NAME", help="paper | fused (default: the log's).")
+    ] = None,
+    belief: Annotated[
+        Path | None, typer.Option("--belief", metavar="FILE", help="An estimates YAML to believe instead.")
+    ] = None,
+    camera_rate: Annotated[
+        float | None, typer.Option("--camera-rate", metavar="HZ", help="Thin the camera to this rate first.")
+    ] = None,
+    out: Annotated[
+        Path | None, typer.Option("--out", "-o", metavar="OUT", help="New log (default LOG.replay.mcap).")
+    ] = None,
+    json_out: JsonOption = False,
+) -> None:
+    """Run a predictor again on a log's recorded sensor streams; write a new log; print its metrics.
+
+    With the predictor and beliefs the log was recorded with, the prediction is reproduced exactly.
+    [b]--camera-rate[/b] keeps fewer camera poses (the paper's slowed-camera experiment, Fig. 6).
+    """
+    with _errors():
+        from pushcli.runner.replay import replay as run_replay
+
+        name = log.name[: -len(".mcap")] if log.name.endswith(".mcap") else log.name
+        target = out or log.with_name(f"{name}.replay.mcap")
+        summary = run_replay(log, target, predictor, belief, camera_rate)
+        m = summary["metrics"]
+
+        def mm(key: str) -> str:
+            value = m.get(key)
+            return "-" if value is None else f"{1000 * value:.2f} mm"
+
+        def deg(key: str) -> str:
+            value = m.get(key)
+            return "-" if value is None else f"{math.degrees(value):.2f} deg"
+
+        _say(f"log        {summary['log']} (from {summary['source']}; {summary['camera_poses']} camera poses)")
+        _say(f"predictor  {summary['predictor']}")
+        _say(f"prediction position RMSE {mm('position_rmse_m')}, angle RMSE {deg('angle_rmse_rad')}")
+        _say(f"camera     position RMSE {mm('camera_position_rmse_m')}, angle RMSE {deg('camera_angle_rmse_rad')}")
+        if json_out:
+            print(json.dumps(summary, indent=2))
+
+
 PARAMETER_LABELS = {
     "mass": ("mass", "kg"),
     "table_static": ("table mu static", ""),

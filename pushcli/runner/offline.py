@@ -38,12 +38,14 @@ def analyze_log(log: Path) -> Analysis:
         metrics = simulate_metrics(
             data.column("/truth/object", "x", "y", "theta"), data.column("/sensors/fingertip", "fx", "fy")
         )
-    elif command == "predict":
+    elif command in ("predict", "replay"):
         metrics = predict_metrics(
             _timed(data, "/truth/object"), _timed(data, "/predict/object"), _timed(data, "/sensors/camera")
         )
     else:
-        raise InputError(f"{log}: analysis of '{command}' runs is not available yet (simulate and predict runs only)")
+        raise InputError(
+            f"{log}: analysis of '{command}' runs is not available yet (simulate, predict and replay runs only)"
+        )
     return Analysis(data, command, metrics)
 
 

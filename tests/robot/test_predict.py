@@ -215,3 +215,35 @@ def test_fused_rejects_a_camera_jump_and_logs_its_covariance(tmp_path: Path) -> 
     assert len(covariances) > 100
     last = np.array(covariances[-1]["covariance"]).reshape(3, 3)
     assert np.allclose(last, last.T) and np.all(np.linalg.eigvalsh(last) > 0)
+
+
+@pytest.mark.parametrize("kind", ["paper", "fused"])
+def test_replay_reproduces_the_online_prediction_exactly(tmp_path: Path, kind: str) -> None:
+    from pushcli.runner.offline import analyze_log
+    from pushcli.runner.replay import replay
+
+    # A late camera makes the order of arrivals matter: it must be the run's.
+    online = predict(trial_with(f"predictor.type={kind}", "robot.sensors.camera.latency=0.05"), tmp_path / "on.mcap", 0)
+    again = replay(tmp_path / "on.mcap", tmp_path / "again.mcap")
+    assert again["metrics"] == online["metrics"]
+    assert analyze_log(tmp_path / "again.mcap").metrics == again["metrics"]
+    on = read_log(tmp_path / "on.mcap").messages["/predict/object"]
+    re = read_log(tmp_path / "again.mcap").messages["/predict/object"]
+    assert on == re
+
+
+def test_replay_with_a_slower_camera_and_another_predictor(tmp_path: Path) -> None:
+    from pushcli.runner.replay import replay
+
+    predict(trial_with(), tmp_path / "on.mcap", 0)
+    slow = replay(tmp_path / "on.mcap", tmp_path / "slow.mcap", predictor="fused", camera_rate=1.0)
+    # 15.7 s of a 15 Hz camera thinned to 1 Hz: one pose a second.
+    assert slow["predictor"] == "fused" and 15 <= slow["camera_poses"] <= 17
+    assert slow["metrics"]["position_max_m"] < 0.01
+    runner = CliRunner()
+    bad = runner.invoke(
+        app, ["replay", str(tmp_path / "on.mcap"), "--camera-rate", "0", "-o", str(tmp_path / "x.mcap")]
+    )
+    assert bad.exit_code == 2 and "camera-rate" in bad.output
+    missing = runner.invoke(app, ["replay", str(tmp_path / "nothing.mcap")])
+    assert missing.exit_code == 2 and "Traceback" not in missing.output
