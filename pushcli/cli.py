@@ -415,6 +415,40 @@ def replay(
             print(json.dumps(summary, indent=2))
 
 
+import_app = typer.Typer(help="Convert recorded pushes from other formats to pushcli logs.", no_args_is_help=True)
+app.add_typer(import_app, name="import", rich_help_panel=PANEL_LOGS)
+
+
+@import_app.command("mcube")
+def import_mcube(
+    file: Annotated[Path, typer.Argument(metavar="FILE.json", help="One push of the MIT push dataset.")],
+    object_file: Annotated[Path, typer.Option("--object", metavar="OBJECT.yaml", help="The pushed object's config.")],
+    out: Annotated[Path | None, typer.Option("--out", "-o", metavar="LOG", help="Log (default FILE.mcap).")] = None,
+    probe_radius: Annotated[float, typer.Option("--probe-radius", metavar="M", help="Probe radius (m).")] = 0.00475,
+    camera_rate: Annotated[
+        float, typer.Option("--camera-rate", metavar="HZ", help="Object poses kept as camera poses (Hz).")
+    ] = 15.0,
+    json_out: JsonOption = False,
+) -> None:
+    """Convert one push of the MIT push dataset (tip_pose, ft_wrench, object_pose) to a pushcli log.
+
+    The object poses become /truth/object and, thinned to [b]--camera-rate[/b], /sensors/camera; the
+    tip and the force /sensors/fingertip; times start at 0. [b]pushcli replay[/b] then runs a predictor on it.
+    """
+    with _errors():
+        from pushcli.runner.importer import import_mcube as run_import
+
+        target = out or file.with_suffix(".mcap")
+        summary = run_import(file, object_file, target, probe_radius, camera_rate)
+        _say(f"log      {summary['log']}")
+        _say(
+            f"streams  {summary['fingertip_samples']} fingertip samples, {summary['object_poses']} object poses, "
+            f"{summary['camera_poses']} camera poses over {summary['sim_time_s']:.2f} s"
+        )
+        if json_out:
+            print(json.dumps(summary, indent=2))
+
+
 PARAMETER_LABELS = {
     "mass": ("mass", "kg"),
     "table_static": ("table mu static", ""),
