@@ -9,7 +9,6 @@ from typing import Any
 from pushcli.config import estimates_text
 from pushcli.config.types import Estimate, TrialSpec
 from pushcli.errors import LogWriteError
-from pushcli.log import scene
 from pushcli.log.writer import LogWriter
 from pushcli.robot.explore.estimators import combine
 from pushcli.robot.explore.explorer import PARAMETERS, Explorer, ExploreRecord
@@ -83,14 +82,7 @@ def explore(trial: TrialSpec, out: Path, seed: int, estimates_out: Path | None =
     with LogWriter(out, "explore", seed, trial.resolved_yaml) as log:
         loop = TrialLoop(trial, robot, log, seed)
         loop.event(0, f"exploration: {trial.repetitions} repetitions of touch, push, speed-up, finger slide")
-        try:
-            stats = loop.run()
-        except BaseException as exc:  # any way the run ends early (error, Ctrl-C, SIGTERM): record it
-            t = loop.clock.ns(loop.stats.steps)
-            loop.event(t, f"run stopped: {exc or type(exc).__name__}", scene.ERROR)
-            summary.update(sim_time_s=t / NS, wall_time_s=loop.stats.wall_time, success=None, error=str(exc))
-            log.write("/summary", t, summary)
-            raise
+        stats = loop.run_recorded(summary)
         t = loop.clock.ns(stats.steps)
         record = robot.record
         found = estimates_of(record)

@@ -10,7 +10,6 @@ import numpy as np
 from pushcli.analysis.metrics import predict_metrics
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
-from pushcli.log import scene
 from pushcli.log.writer import LogWriter
 from pushcli.robot.predict.fused import FusedPredictor
 from pushcli.robot.predict.paper import PaperPredictor
@@ -119,14 +118,7 @@ def predict(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
         robot = Predicting(path, predictor, log)
         loop = TrialLoop(trial, robot, log, seed)
         loop.event(0, f"prediction: the {kind} predictor, belief {trial.belief.kind}")
-        try:
-            stats = loop.run()
-        except BaseException as exc:  # any way the run ends early (error, Ctrl-C, SIGTERM): record it
-            t = loop.clock.ns(loop.stats.steps)
-            loop.event(t, f"run stopped: {exc or type(exc).__name__}", scene.ERROR)
-            summary.update(sim_time_s=t / NS, wall_time_s=loop.stats.wall_time, success=None, error=str(exc))
-            log.write("/summary", t, summary)
-            raise
+        stats = loop.run_recorded(summary)
         t = loop.clock.ns(stats.steps)
         truth = np.column_stack([np.asarray(stats.truth_time) / NS, np.asarray(stats.truth_object).reshape(-1, 3)])
         summary.update(

@@ -9,7 +9,6 @@ from typing import Any
 from pushcli.analysis.metrics import simulate_metrics
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
-from pushcli.log import scene
 from pushcli.log.writer import LogWriter
 from pushcli.model.arm import fingertip
 from pushcli.robot.script import ScriptedPath
@@ -48,14 +47,7 @@ def simulate(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
     with LogWriter(out, "simulate", seed, trial.resolved_yaml) as log:
         loop = TrialLoop(trial, robot, log, seed)
         loop.event(0, f"finger path from the home fingertip ({home[0]:.3f}, {home[1]:.3f}) m")
-        try:
-            stats = loop.run()
-        except BaseException as exc:  # any way the run ends early (error, Ctrl-C, SIGTERM): record it
-            t = loop.clock.ns(loop.stats.steps)
-            loop.event(t, f"run stopped: {exc or type(exc).__name__}", scene.ERROR)
-            summary.update(sim_time_s=t / NS, wall_time_s=loop.stats.wall_time, success=None, error=str(exc))
-            log.write("/summary", t, summary)
-            raise
+        stats = loop.run_recorded(summary)
         t = loop.clock.ns(stats.steps)
         summary.update(
             sim_time_s=t / NS,

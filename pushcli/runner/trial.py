@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -141,6 +142,18 @@ class TrialLoop:
             self.stats.camera_captured, self.stats.camera_dropped = self.camera.captured, self.camera.dropped
         self.event(self.clock.ns(step), f"stop: {self.stats.stop_reason}")
         return self.stats
+
+    def run_recorded(self, summary: dict[str, Any]) -> RunStats:
+        """:meth:`run`, and if the run ends early in any way (an error, Ctrl-C, SIGTERM), record why
+        on ``/events`` and a ``/summary`` (``summary`` with the time so far and the ``error``) first."""
+        try:
+            return self.run()
+        except BaseException as exc:
+            t = self.clock.ns(self.stats.steps)
+            self.event(t, f"run stopped: {exc or type(exc).__name__}", scene.ERROR)
+            summary.update(sim_time_s=t / NS, wall_time_s=self.stats.wall_time, success=None, error=str(exc))
+            self.log.write("/summary", t, summary)
+            raise
 
     def _sense(self, step: int, t: int) -> None:
         world, log = self.world, self.log
