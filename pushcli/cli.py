@@ -58,24 +58,22 @@ OutOption = Annotated[
 ]
 
 
-def _in_mm(metrics: dict[str, Any]) -> Any:
-    """A formatter of a metrics dict's lengths (m) in mm, "-" where missing."""
+def _say_prediction(metrics: dict[str, Any]) -> None:
+    """The prediction's errors beside the raw camera's (``predict``, ``replay``), "-" where missing."""
 
     def mm(key: str) -> str:
         value = metrics.get(key)
         return "-" if value is None else f"{1000 * value:.2f} mm"
 
-    return mm
-
-
-def _in_deg(metrics: dict[str, Any]) -> Any:
-    """A formatter of a metrics dict's angles (rad) in degrees, "-" where missing."""
-
     def deg(key: str) -> str:
         value = metrics.get(key)
         return "-" if value is None else f"{math.degrees(value):.2f} deg"
 
-    return deg
+    rmse, worst, final = mm("position_rmse_m"), mm("position_max_m"), mm("final_position_error_m")
+    _say(f"prediction position RMSE {rmse}, max {worst}, final {final}")
+    rmse, worst, final = deg("angle_rmse_rad"), deg("angle_max_rad"), deg("final_angle_error_rad")
+    _say(f"           angle RMSE {rmse}, max {worst}, final {final}")
+    _say(f"camera     position RMSE {mm('camera_position_rmse_m')}, angle RMSE {deg('camera_angle_rmse_rad')}")
 
 
 def _say(message: str) -> None:
@@ -372,12 +370,7 @@ def predict(
         _say(f"log        {summary['log']}")
         _say(f"ran        {sim:.2f} s simulated in {wall:.2f} s; predictor {summary['predictor']}")
 
-        mm, deg = _in_mm(m), _in_deg(m)
-        rmse, worst, final = mm("position_rmse_m"), mm("position_max_m"), mm("final_position_error_m")
-        _say(f"prediction position RMSE {rmse}, max {worst}, final {final}")
-        rmse, worst, final = deg("angle_rmse_rad"), deg("angle_max_rad"), deg("final_angle_error_rad")
-        _say(f"           angle RMSE {rmse}, max {worst}, final {final}")
-        _say(f"camera     position RMSE {mm('camera_position_rmse_m')}, angle RMSE {deg('camera_angle_rmse_rad')}")
+        _say_prediction(m)
         if json_out:
             print(json.dumps(summary, indent=2))
 
@@ -412,11 +405,9 @@ def replay(
         summary = run_replay(log, target, predictor, belief, camera_rate)
         m = summary["metrics"]
 
-        mm, deg = _in_mm(m), _in_deg(m)
         _say(f"log        {summary['log']} (from {summary['source']}; {summary['camera_poses']} camera poses)")
         _say(f"predictor  {summary['predictor']}")
-        _say(f"prediction position RMSE {mm('position_rmse_m')}, angle RMSE {deg('angle_rmse_rad')}")
-        _say(f"camera     position RMSE {mm('camera_position_rmse_m')}, angle RMSE {deg('camera_angle_rmse_rad')}")
+        _say_prediction(m)
         if json_out:
             print(json.dumps(summary, indent=2))
 

@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pushcli.errors import EstimationError
-from pushcli.model.limit_surface import GRAVITY
+from pushcli.model.limit_surface import normal_force
 
 Array = NDArray[np.float64]
 
@@ -343,7 +343,7 @@ def coefficient(force: float | Measured, mass: float | Measured) -> Measured:
     """A friction coefficient from a friction force and the mass: ``mu = F / (m g)``, errors propagated."""
     F = force if isinstance(force, Measured) else Measured(float(force), 0.0, 1)
     m = mass if isinstance(mass, Measured) else Measured(float(mass), 0.0, 1)
-    mu = F.value / (m.value * GRAVITY)
+    mu = F.value / float(normal_force(m.value))
     relative = np.hypot(F.std / F.value if F.value else 0.0, m.std / m.value)
     return Measured(float(mu), float(abs(mu) * relative), min(F.n, m.n))
 

@@ -34,12 +34,13 @@ from numpy.typing import NDArray
 
 from pushcli.errors import EstimationError
 from pushcli.model.arm import ArmGeometry, fingertip, reachable
-from pushcli.model.limit_surface import GRAVITY, mean_distance, start_stop_ratio
+from pushcli.model.limit_surface import mean_distance, start_stop_ratio
 from pushcli.model.se2 import invert, rotate, transform_points, wrap_angle
 from pushcli.model.shapes import Shape
 from pushcli.robot.explore.estimators import (
     Measured,
     breakaway_and_sliding,
+    coefficient,
     finger_friction,
     mass_from_acceleration,
 )
@@ -156,11 +157,10 @@ class Repetition:
         out: dict[str, float] = {}
         if self.mass is not None:
             out["mass"] = self.mass.value
-            weight = self.mass.value * GRAVITY
             if self.breakaway is not None:
-                out["table_static"] = self.breakaway.value / weight
+                out["table_static"] = coefficient(self.breakaway, self.mass).value
             if self.sliding is not None:
-                out["table_kinetic"] = self.sliding.value / weight
+                out["table_kinetic"] = coefficient(self.sliding, self.mass).value
         if self.finger_static is not None and self.finger_kinetic is not None:
             out["finger_static"] = self.finger_static.value
             out["finger_kinetic"] = self.finger_kinetic.value
