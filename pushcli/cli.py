@@ -375,6 +375,57 @@ def predict(
             print(json.dumps(summary, indent=2))
 
 
+@app.command(rich_help_panel=PANEL_RUN)
+def push(
+    trial_file: Annotated[Path, typer.Argument(metavar="TRIAL.yaml", help="Trial config with a goal (task: push).")],
+    seed: SeedOption = None,
+    set_: SetOption = None,
+    out: OutOption = None,
+    json_out: JsonOption = False,
+) -> None:
+    """Push the object to the trial's [b]goal[/b] with one fingertip (Sec. VII); score where it ends.
+
+    The robot chooses a pushing point (Fig. 7), goes around the object, touches it, checks with eq. 8
+    that it pushes the object it believes, and pushes with the feedback law of eq. 23 on the fused
+    predictor's state; when a push ends off the goal (contact lost, a poke, the goal behind the
+    pushing face) it backs off and approaches again. [b]success[/b]: the object ends within 1 cm and
+    5 deg of the goal. Exit 0 also for a miss; exit 2 for a goal off the table or out of reach.
+    """
+    import signal
+
+    signal.signal(signal.SIGTERM, _on_sigterm)
+    with _errors():
+        from pushcli.config import load_trial
+        from pushcli.runner.push import push as run_push
+        from pushcli.runner.simulate import default_log_path
+
+        trial = load_trial(trial_file, _overrides(set_))
+        path = out or default_log_path(trial)
+        summary = run_push(trial, path, trial.seed if seed is None else seed)
+        m = summary["metrics"]
+        sim, wall = summary["sim_time_s"], summary["wall_time_s"]
+        _say(f"log        {summary['log']}")
+        _say(f"ran        {sim:.2f} s simulated in {wall:.2f} s ({sim / max(wall, 1e-9):.0f}x real time)")
+        _say(
+            f"program    {summary['stop_reason']}; {summary['approaches']} approach(es): "
+            + "; ".join(summary["pushes"])
+        )
+        if m["final_position_error_m"] is not None:
+            verdict = "success" if summary["success"] else "missed (1 cm, 5 deg)"
+            _say(
+                f"final      {1000 * m['final_position_error_m']:.1f} mm, "
+                f"{math.degrees(m['final_angle_error_rad']):.2f} deg from the goal (truth): {verdict}"
+            )
+        to_goal = m["time_to_goal_s"]
+        _say(
+            f"push       path {1000 * (m['path_length_m'] or 0.0):.0f} mm, time to goal "
+            + ("-" if to_goal is None else f"{to_goal:.1f} s")
+            + f", slip at most {1000 * (m['max_slip_m'] or 0.0):.1f} mm, {m['contact_losses']} contact loss(es)"
+        )
+        if json_out:
+            print(json.dumps(summary, indent=2))
+
+
 @app.command(rich_help_panel=PANEL_LOGS)
 def replay(
     log: Annotated[Path, typer.Argument(metavar="LOG", help="A pushcli log with fingertip and camera streams.")],

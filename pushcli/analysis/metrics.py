@@ -109,3 +109,81 @@ def predict_metrics(truth_object: ArrayLike, prediction: ArrayLike, camera: Arra
             camera_angle_rmse_rad=float(np.sqrt(np.mean(angle**2))),
         )
     return out
+
+
+def push_metrics(
+    truth_object: ArrayLike,
+    truth_finger: ArrayLike,
+    phases: list[tuple[float, str]],
+    goal: ArrayLike,
+    boundary_gap: Any,
+) -> dict[str, Any]:
+    """The metrics of ``pushcli push`` (DESIGN §6).
+
+    Parameters
+    ----------
+    truth_object : array_like, shape (n, 4)
+        ``/truth/object`` as (t s, x, y, theta), time order.
+    truth_finger : array_like, shape (n, 3)
+        ``/truth/finger`` as (t s, x, y), at the same times.
+    phases : list of (t s, phase)
+        The pushing program's phase at each ``/control/command``.
+    goal : array_like, shape (3,)
+        The goal pose, table frame.
+    boundary_gap : callable
+        ``gap(points_O) -> m``: the finger centre's distance outside the footprint less the finger's
+        radius, for points in the object frame (contact: gap <= 1 mm).
+
+    Returns
+    -------
+    dict
+        ``final_position_error_m`` and ``final_angle_error_rad`` (the last true pose against the
+        goal), ``time_to_goal_s`` (when the program believed the object at the goal and stopped;
+        None if it never did), ``path_length_m`` (the true centre's path), ``max_slip_m`` (the
+        farthest the finger moved over the object's surface during one contact) and
+        ``contact_losses`` (contacts that ended while the program was pushing).
+    """
+    truth = np.asarray(truth_object, dtype=float).reshape(-1, 4)
+    finger = np.asarray(truth_finger, dtype=float).reshape(-1, 3)
+    g = np.asarray(goal, dtype=float)
+    out: dict[str, Any] = dict.fromkeys(
+        (
+            "final_position_error_m",
+            "final_angle_error_rad",
+            "time_to_goal_s",
+            "path_length_m",
+            "max_slip_m",
+            "contact_losses",
+        )
+    )
+    done = [t for t, phase in phases if phase == "done"]
+    out["time_to_goal_s"] = float(done[0]) if done else None
+    if not len(truth):
+        return out
+    last = truth[-1]
+    out["final_position_error_m"] = math.hypot(float(last[1] - g[0]), float(last[2] - g[1]))
+    out["final_angle_error_rad"] = abs(float((last[3] - g[2] + np.pi) % (2.0 * np.pi) - np.pi))
+    out["path_length_m"] = float(np.sum(np.hypot(np.diff(truth[:, 1]), np.diff(truth[:, 2]))))
+    n = min(len(truth), len(finger))
+    if n == 0:
+        out.update(max_slip_m=0.0, contact_losses=0)
+        return out
+    c, s = np.cos(truth[:n, 3]), np.sin(truth[:n, 3])
+    dx, dy = finger[:n, 1] - truth[:n, 1], finger[:n, 2] - truth[:n, 2]
+    finger_O = np.stack([c * dx + s * dy, -s * dx + c * dy], axis=-1)
+    touching = np.asarray(boundary_gap(finger_O)) <= 1e-3
+    times = np.array([t for t, _ in phases])
+    names = [p for _, p in phases]
+    slip, losses, began = 0.0, 0, None
+    for i in range(n):
+        if touching[i] and began is None:
+            began = i
+        elif not touching[i] and began is not None:
+            at = int(np.searchsorted(times, truth[i, 0], side="right")) - 1
+            if at >= 0 and names[at] == "push":
+                losses += 1
+            began = None
+        if began is not None:
+            slip = max(slip, float(np.hypot(*(finger_O[i] - finger_O[began]))))
+    out.update(max_slip_m=slip, contact_losses=losses)
+    return out

@@ -175,6 +175,18 @@ class ControllerConfig(Strict):
     s2: Annotated[Positive, Field(description="gain of r_phi, eq. (23d)")] = 45.0
     b: Annotated[Positive, Field(description="phi_a = b eta (Fig. 8)")] = 1.5
     speed: Annotated[Positive, Field(description="v_ref, forward pushing speed (m/s)")] = 0.015
+    d_extra: Annotated[Positive, Field(description="d saturated to this in r_e, eq. (23c) (m)")] = 0.4
+    stop_distance: Annotated[Positive, Field(description="a push ends this close to the goal (m)")] = 0.002
+    max_slip_speed: Annotated[
+        NonNegative, Field(description="finger slip along the face allowed beyond the friction cone (m/s)")
+    ] = 0.002
+    reapproaches: Annotated[
+        int, Field(ge=0, description="approaches after the first, when a push ends off the goal")
+    ] = 4
+    tolerance: Annotated[
+        tuple[Positive, Positive],
+        Field(description="at the goal, by the robot's estimate: position (m), angle (rad)"),
+    ] = (0.004, 0.0436)
 
 
 class Waypoint(Strict):

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from pushcli.analysis.metrics import predict_metrics, simulate_metrics
+from pushcli.analysis.metrics import predict_metrics, push_metrics, simulate_metrics
 from pushcli.config import load_trial_text, make_override
 from pushcli.errors import InputError
 from pushcli.log.reader import LogData, read_log
@@ -42,9 +42,17 @@ def analyze_log(log: Path) -> Analysis:
         metrics = predict_metrics(
             _timed(data, "/truth/object"), _timed(data, "/predict/object"), _timed(data, "/sensors/camera")
         )
+    elif command == "push":
+        from pushcli.runner.push import gap_function
+
+        nominal = make_override("belief", "nominal", f"{log} (analyze)", Path.cwd())
+        trial = load_trial_text(data.metadata.get("config", ""), f"{log} (its config)", [nominal])
+        finger = _timed(data, "/truth/finger")[:, :3]
+        phases = [(m["t"] / 1e9, str(m.get("phase", ""))) for m in data.messages.get("/control/command", [])]
+        metrics = push_metrics(_timed(data, "/truth/object"), finger, phases, trial.goal, gap_function(trial))
     else:
         raise InputError(
-            f"{log}: analysis of '{command}' runs is not available yet (simulate, predict and replay runs only)"
+            f"{log}: analysis of '{command}' runs is not available yet (simulate, predict, replay and push runs only)"
         )
     return Analysis(data, command, metrics)
 

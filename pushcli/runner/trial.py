@@ -47,6 +47,7 @@ class RunStats:
     # from the log): /truth/object poses and /sensors/fingertip forces.
     truth_object: list[tuple[float, float, float]] = field(default_factory=list)
     truth_time: list[int] = field(default_factory=list)  # ns, one per truth_object sample
+    truth_finger: list[tuple[float, float]] = field(default_factory=list)  # /truth/finger x, y
     fingertip_force: list[tuple[float, float]] = field(default_factory=list)
     camera: list[tuple[float, float, float, float]] = field(default_factory=list)  # capture s, x, y, theta
 
@@ -204,6 +205,7 @@ class TrialLoop:
         self.stats.truth_object.append((x, y, theta))
         self.stats.truth_time.append(t)
         self.log.write_pose("/truth/finger", t, fx, fy, 0.0)
+        self.stats.truth_finger.append((fx, fy))
         contact = world.contact
         if contact.touching != self._touching:
             self._touching = contact.touching

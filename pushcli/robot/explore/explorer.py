@@ -33,9 +33,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from pushcli.errors import EstimationError
-from pushcli.model.arm import ArmGeometry, fingertip, reachable
+from pushcli.model.arm import ArmGeometry, reachable
 from pushcli.model.limit_surface import mean_distance, start_stop_ratio
-from pushcli.model.se2 import invert, rotate, transform_points, wrap_angle
+from pushcli.model.se2 import rotate, transform_points
 from pushcli.model.shapes import Shape
 from pushcli.robot.explore.estimators import (
     Measured,
@@ -44,24 +44,14 @@ from pushcli.robot.explore.estimators import (
     finger_friction,
     mass_from_acceleration,
 )
-from pushcli.streams import NS, FingerCommand, Fingertip, JointState, Pose2D
+from pushcli.robot.program import CLEARANCE, CONTACT_SIGMAS, TOUCH_SPEED, Action, ActionError, ArmProgram, Velocity
 
 Array = NDArray[np.float64]
-Velocity = tuple[float, float]
-Action = Generator[Velocity, None, None]
 
 PARAMETERS = ("mass", "table_static", "table_kinetic", "finger_static", "finger_kinetic")
 
 # The program's settings. Speeds in m/s, forces relative to the measured noise or limits.
-NOISE_TIME = 0.5  # s at rest at the start: the force sensor's noise level is measured
-LOOK_FRAMES = 8  # camera poses averaged to locate the resting object
-CLEARANCE = 0.02  # m between the finger and the object when moving around it
 CORNER_MARGIN = 0.01  # m between a touched point and the face's corners (NOTES §2)
-TRAVEL_SPEED = 0.7  # going around the object
-APPROACH_SPEED = 0.12  # towards the face, until it is near
-TOUCH_SPEED = 0.01  # the last millimetres, until the force rises
-TOUCH_GAP = 0.002  # m: where the slow touch starts, by the camera
-CONTACT_SIGMAS = 5.0  # contact: a force above this many noise deviations
 PROBE_SPEED = (0.003, 0.003)  # m/s and m/s^2: the first, pacing push starts slow and speeds up
 LOAD_FAST_TIME = 0.2  # s: a load rises this fast to most of the expected break-away force ...
 LOAD_SLOW_TIME = 0.35  # s: ... and its last part, at least this long, slowly:
@@ -180,12 +170,6 @@ class Failure:
         return f"{self.action}{where}: {self.reason}"
 
 
-class _ActionError(Exception):
-    def __init__(self, action: str, reason: str) -> None:
-        super().__init__(reason)
-        self.action = action
-
-
 @dataclass
 class ExploreRecord:
     """Everything the program measured, repetition by repetition."""
@@ -195,7 +179,7 @@ class ExploreRecord:
     failure: Failure | None = None
 
 
-class Explorer:
+class Explorer(ArmProgram):
     """Explore an object with a planar arm and one fingertip (see the module docstring).
 
     Parameters
@@ -223,75 +207,24 @@ class Explorer:
         period: float,
         repetitions: int = 10,
     ) -> None:
-        self._shape, self._arm = shape, arm
-        self._radius, self._stiffness, self._force_limit = radius, stiffness, force_limit
-        self._period = period
+        super().__init__(shape, arm, radius, period)
+        self._stiffness, self._force_limit = stiffness, force_limit
         self._repetitions = repetitions
         self.record = ExploreRecord()
-        self.events: list[tuple[int, str]] = []
-        self.now = 0.0  # s, time of the latest fingertip sample
-        self._t = 0  # ns
-        self._tip: Array | None = None  # the arm's tip (the finger's commanded point)
-        self._finger = np.zeros(2)  # measured fingertip centre
-        self._force = np.zeros(2)  # measured force on what the finger touches
-        self._poses: list[tuple[float, float, float, float]] = []  # capture time s, x, y, theta
-        self._program = self._run()
-        self._done = False
         self._last_push: Array | None = None
         self._home: Array | None = None
 
-    # RobotStack -------------------------------------------------------------------------------
+    def _failed(self, error: ActionError) -> None:
+        self.record.failure = Failure(error.action, len(self.record.repetitions), str(error))
+        self._say(f"exploration failed: {self.record.failure}")
 
-    @property
-    def done(self) -> bool:
-        """The program has finished, or stopped at a failed action."""
-        return self._done
-
-    def on_fingertip(self, msg: Fingertip) -> None:
-        """The fingertip's measured position and force."""
-        self.now = msg.t / NS
-        self._finger = np.array([msg.x, msg.y])
-        self._force = np.array([msg.fx, msg.fy])
-
-    def on_camera(self, msg: Pose2D) -> None:
-        """A camera pose of the object."""
-        self._poses.append((msg.t / NS, msg.x, msg.y, msg.theta))
-
-    def on_joints(self, msg: JointState) -> None:
-        """Where the arm's tip is."""
-        self._tip = fingertip(self._arm, msg.q)
-
-    def command(self, t: int) -> FingerCommand:
-        """The next fingertip velocity of the program."""
-        self._t = t
-        if self._done or self._tip is None:
-            return FingerCommand(t, 0.0, 0.0)
-        try:
-            vx, vy = next(self._program)
-        except StopIteration:
-            self._done = True
-            self._say("exploration finished")
-            return FingerCommand(t, 0.0, 0.0)
-        except _ActionError as failed:
-            self.record.failure = Failure(failed.action, len(self.record.repetitions), str(failed))
-            self._done = True
-            self._say(f"exploration failed: {self.record.failure}")
-            return FingerCommand(t, 0.0, 0.0)
-        return FingerCommand(t, float(vx), float(vy))
-
-    def pop_events(self) -> list[tuple[int, str]]:
-        """Events since the last call: (time ns, text)."""
-        events, self.events = self.events, []
-        return events
-
-    # The program ------------------------------------------------------------------------------
-
-    def _say(self, text: str) -> None:
-        self.events.append((self._t, text))
+    def _finished(self) -> None:
+        self._say("exploration finished")
 
     def _run(self) -> Action:
         start = self.now
         yield from self._measure_noise()
+        self.record.noise = self.noise
         pose = yield from self._look(start)
         self._home = pose.copy()
         for index in range(1, self._repetitions + 1):
@@ -304,59 +237,21 @@ class Explorer:
         face = self._choose_face(pose)
         rep.face = face.index
         self._say(f"repetition {rep.index}/{n}: face {face.index} (push along {_direction(face.inward)})")
-        yield from self._go_around(pose, face)
+        yield from self._go_around(pose, self._front(face))
         self._say("at the face")
-        yield from self._touch(face)
+        yield from self._touch(face.point, face.inward)
         yield from self._push(face, rep)
         after = yield from self._press_and_slide(face, rep)
-        yield from self._back_off(face)
+        yield from self._back_off(face.inward)
         return after
 
     # Actions ----------------------------------------------------------------------------------
-
-    def _hold(self, seconds: float) -> Action:
-        for _ in range(max(1, round(seconds / self._period))):
-            yield (0.0, 0.0)
-
-    def _measure_noise(self) -> Action:
-        """Stay still, not touching anything: the spread of the measured force is its noise."""
-        samples = []
-        for _ in range(max(10, round(NOISE_TIME / self._period))):
-            samples.append(self._force.copy())
-            yield (0.0, 0.0)
-        forces = np.asarray(samples)
-        noise = float(forces.std(axis=0, ddof=1).mean())
-        self.record.noise = max(noise, 1e-4)
-        resting = float(np.hypot(*forces.mean(axis=0)))
-        if resting > max(0.05, 3.0 * self.record.noise):  # a free finger reads zero on average
-            raise _ActionError(
-                "start",
-                f"the finger already feels {resting:.2f} N before moving: it touches something (the object?)",
-            )
-        self._say(f"force noise {self.record.noise:.3g} N (std, at rest)")
-
-    def _look(self, since: float) -> Generator[Velocity, None, Array]:
-        """Wait for camera poses of the resting object (captured since ``since``) and average them."""
-        waited = 0.0
-        while sum(p[0] >= since for p in self._poses) < LOOK_FRAMES:
-            if waited > 5.0:
-                raise _ActionError("look", f"fewer than {LOOK_FRAMES} camera poses of the object arrive in 5 s")
-            waited += self._period
-            yield (0.0, 0.0)
-        return self._mean_pose(since, math.inf)
-
-    def _mean_pose(self, start: float, end: float) -> Array:
-        rows = np.array([p[1:] for p in self._poses if start <= p[0] <= end]).reshape(-1, 3)
-        if len(rows) == 0:
-            raise _ActionError("look", f"no camera pose of the object captured after t = {start:.2f} s")
-        theta = float(np.angle(np.exp(1j * rows[:, 2]).mean()))
-        return np.array([rows[:, 0].mean(), rows[:, 1].mean(), theta])
 
     def _choose_face(self, pose: Array) -> Face:
         """The face whose push brings the object back towards where it was first seen."""
         candidates = faces_to_push(self._shape, pose, CORNER_MARGIN + self._radius)
         if not candidates:
-            raise _ActionError("choose a face", "no face can be pushed through the object's centre away from corners")
+            raise ActionError("choose a face", "no face can be pushed through the object's centre away from corners")
         # Push along the object's short side: its long faces stand the finger's press best.
         thin = min(f.depth for f in candidates)
         candidates = [f for f in candidates if f.depth <= 1.25 * thin]
@@ -364,7 +259,7 @@ class Explorer:
         candidates = [f for f, ok in zip(candidates, reach, strict=True) if ok]
         if not candidates:
             x, y = pose[:2]
-            raise _ActionError("reach", f"the arm cannot reach a face of the object at ({x:.3f}, {y:.3f}) m")
+            raise ActionError("reach", f"the arm cannot reach a face of the object at ({x:.3f}, {y:.3f}) m")
         assert self._home is not None
         back = self._home[:2] - pose[:2]
         if float(np.hypot(*back)) > 0.005:
@@ -379,80 +274,8 @@ class Explorer:
         """Where the finger waits in front of a face."""
         return face.point - face.inward * (self._radius + CLEARANCE)
 
-    def _deadline(self, action: str, seconds: float) -> float:
-        """When an action that should take at most ``seconds`` has failed (see :meth:`_late`)."""
-        return self.now + seconds
-
-    def _late(self, deadline: float, action: str, what: str) -> None:
-        if self.now > deadline:
-            raise _ActionError(action, f"{what} did not happen in time (the arm may be stuck at its limits)")
-
-    def _move(self, target: Array, speed: float) -> Action:
-        """Move the arm's tip straight to a point (the finger follows on its spring)."""
-        assert self._tip is not None
-        deadline = self._deadline("move", 2.0 + 3.0 * float(np.hypot(*(target - self._tip))) / speed)
-        while True:
-            assert self._tip is not None
-            d = target - self._tip
-            distance = float(np.hypot(*d))
-            if distance < 5e-4:
-                return
-            self._late(deadline, "move", f"reaching ({target[0]:.3f}, {target[1]:.3f}) m")
-            v = d / distance * min(speed, distance / (2.0 * self._period))
-            yield (float(v[0]), float(v[1]))
-
-    def _go_around(self, pose: Array, face: Face) -> Action:
-        """Go to the front of the face, around the object if it is in the way, staying in reach."""
-        centre, goal = pose[:2], self._front(face)
-        safe = self._shape.radius + self._radius + CLEARANCE
-        start = self._finger.copy()
-        # Straight there if the way keeps clear of the object (the finger's radius and half the
-        # clearance from every face, checked every 2 mm).
-        steps = max(2, math.ceil(float(np.hypot(*(goal - start))) / 0.002))
-        way = start + (goal - start) * np.linspace(0.0, 1.0, steps)[:, None]
-        clear = self._shape.closest_boundary_point(transform_points(invert(pose), way)).distance
-        if bool(np.all(clear > self._radius + 0.5 * CLEARANCE)):
-            yield from self._move(goal, TRAVEL_SPEED)
-            return
-        a0 = math.atan2(*(start - centre)[::-1])
-        a1 = math.atan2(*(goal - centre)[::-1])
-        turn = float(wrap_angle(a1 - a0))
-        routes = []
-        for sweep in (turn, turn - math.copysign(2.0 * math.pi, turn)):
-            steps = max(1, math.ceil(abs(sweep) / math.radians(30.0)))
-            outer = safe / math.cos(0.5 * abs(sweep) / steps)  # chords stay outside the safe circle
-            angles = a0 + sweep * np.arange(steps + 1) / steps
-            points = centre + outer * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
-            routes.append(np.vstack([points, goal]))
-        for route in routes:
-            if reachable(self._arm, route).all():
-                for point in route:
-                    yield from self._move(point, TRAVEL_SPEED)
-                return
-        raise _ActionError("reach", "the arm cannot go around the object to the face it must push")
-
-    def _touch(self, face: Face) -> Action:
-        """Approach the face along its normal until the force rises above the noise."""
-        threshold = CONTACT_SIGMAS * self.record.noise
-        surface = float(face.point @ face.inward)  # the face, by the camera, along the push
-        start = float(self._finger @ face.inward)
-        deadline = self._deadline("touch", 3.0 + (CLEARANCE + 0.02) / TOUCH_SPEED)
-        while float(np.hypot(*self._force)) <= threshold:
-            self._late(deadline, "touch", "contact with the face")
-            gap = surface - float(self._finger @ face.inward) - self._radius
-            if float(self._finger @ face.inward) - start > CLEARANCE + 0.02:
-                raise _ActionError(
-                    "touch",
-                    f"no contact: the force never rose above the noise ({threshold:.2g} N) within "
-                    f"{1000 * 0.02:.0f} mm past where the camera sees the face",
-                )
-            speed = APPROACH_SPEED if gap > TOUCH_GAP else TOUCH_SPEED
-            v = face.inward * speed
-            yield (float(v[0]), float(v[1]))
-        self._say(f"touch: contact, force {float(np.hypot(*self._force)):.3f} N")
-
-    def _too_heavy(self, force: float) -> _ActionError:
-        return _ActionError(
+    def _too_heavy(self, force: float) -> ActionError:
+        return ActionError(
             "table friction",
             f"the object did not move at {force:.1f} N ({100 * FORCE_SAFETY:.0f} % of the finger's "
             f"{self._force_limit:g} N force limit): too heavy for this arm",
@@ -483,7 +306,7 @@ class Explorer:
             yield _scaled(d, speed)
         # Let go (back off until the finger feels nothing), let the object settle, and touch it
         # again: the load must start from rest.
-        threshold = CONTACT_SIGMAS * self.record.noise
+        threshold = CONTACT_SIGMAS * self.noise
         deadline = self._deadline("table friction", 5.0)
         while float(np.hypot(*self._force)) > threshold:
             self._late(deadline, "table friction", "letting go after the first push")
@@ -550,9 +373,9 @@ class Explorer:
         steady = len(rows)
         t, force, advance_ = (np.asarray(c) for c in zip(*rows, strict=True))
         try:
-            breakaway, rep.sliding = breakaway_and_sliding(t, force, advance_, self.record.noise)
+            breakaway, rep.sliding = breakaway_and_sliding(t, force, advance_, self.noise)
         except EstimationError as exc:
-            raise _ActionError("table friction", str(exc)) from None
+            raise ActionError("table friction", str(exc)) from None
         rep.holds = breakaway.value
         if load_speed == fast and slow < fast:
             rep.holds = min(breakaway.value, expected)  # the overshooting reading is not the limit
@@ -570,7 +393,7 @@ class Explorer:
             along, _ = sample()
             if along > ACCELERATION_FORCE * self._force_limit:  # stay clear of the force limit
                 if step < 3:  # too little speed-up to tell the mass
-                    raise _ActionError(
+                    raise ActionError(
                         "mass",
                         f"sliding it takes {rep.sliding.value:.1f} N, too close to the finger's "
                         f"{self._force_limit:g} N force limit to also accelerate it",
@@ -597,17 +420,17 @@ class Explorer:
         still = np.flatnonzero(speed_now[first : steady - 4] < 0.3 * SLIDE_SPEED)
         if len(still):
             first += int(still[-1]) + 1
-        lost = np.flatnonzero(force[steady:sliding] < CONTACT_SIGMAS * self.record.noise)
+        lost = np.flatnonzero(force[steady:sliding] < CONTACT_SIGMAS * self.noise)
         last = steady + int(lost[0]) if len(lost) else sliding
         rep.samples["mass"] = np.stack([t[first:last], force[first:last], advance_[first:last]])
         rep.samples["push"] = np.stack([t, force, advance_])
         try:
             rep.mass, _ = mass_from_acceleration(t[first:last], force[first:last], advance_[first:last])
         except EstimationError as exc:
-            raise _ActionError("mass", str(exc)) from None
+            raise ActionError("mass", str(exc)) from None
         if rep.mass.std > MASS_PRECISION * rep.mass.value:
             found, rep.mass = rep.mass, None
-            raise _ActionError(
+            raise ActionError(
                 "mass",
                 f"the speed-up was too small to tell the mass ({found.value:.3g} +- {found.std:.2g} kg from the fit)",
             )
@@ -663,11 +486,11 @@ class Explorer:
         d = face.inward
         s = face.along if rep.index % 2 else -face.along  # alternate, so the finger stays central
         gain = 1.0 / (self._stiffness * PRESS_TIME)
-        threshold = CONTACT_SIGMAS * self.record.noise
-        if press < PRESS_SIGMAS * self.record.noise:
-            raise _ActionError(
+        threshold = CONTACT_SIGMAS * self.noise
+        if press < PRESS_SIGMAS * self.noise:
+            raise ActionError(
                 "finger friction",
-                f"the safe press ({press:.3f} N) is too weak against the force noise ({self.record.noise:.3g} N)",
+                f"the safe press ({press:.3f} N) is too weak against the force noise ({self.noise:.3g} N)",
             )
 
         def pressing() -> float:
@@ -677,11 +500,11 @@ class Explorer:
         begin = self.now
         normals: list[float] = []
         # Settled: the last ten readings average within 10 % of the press (or their noise).
-        band = max(0.1 * press, 3.0 * self.record.noise / math.sqrt(10.0))
+        band = max(0.1 * press, 3.0 * self.noise / math.sqrt(10.0))
         while len(normals) < 10 or abs(sum(normals[-10:]) / 10.0 - press) > band:  # press
             normals.append(float(self._force @ d))
             if self.now - begin > 2.0:
-                raise _ActionError("finger friction", f"the press did not settle at {press:.3f} N")
+                raise ActionError("finger friction", f"the press did not settle at {press:.3f} N")
             yield _scaled(d, pressing())
         origin = float(self._finger @ s)
         raw: list[tuple[float, float, float, float, float]] = []  # t, force x y, finger x y
@@ -701,13 +524,13 @@ class Explorer:
                 along_speed = SLIDE_ALONG_SPEED
                 slipped = self.now if slipped is None else slipped
             elif len(raw) >= 5 and _ratio(raw[-5:], d, s) > mu_bound and tangential > threshold:
-                raise _ActionError(
+                raise ActionError(
                     "finger friction",
                     f"the finger did not slip at a friction ratio of {mu_bound:.3g}, the most the "
                     "press was made safe for",
                 )
             if self.now - begin > 8.0:
-                raise _ActionError("finger friction", "the finger did not slide along the face in time")
+                raise ActionError("finger friction", "the finger did not slide along the face in time")
             v = d * pressing() + s * along_speed
             yield (float(v[0]), float(v[1]))
         end = self.now
@@ -723,16 +546,14 @@ class Explorer:
         normal_, tangential_, advance_ = force @ d, force @ s, (finger - finger[0]) @ s
         rep.samples["finger"] = np.stack([t, normal_, tangential_, advance_])
         try:
-            rep.finger_static, rep.finger_kinetic = finger_friction(
-                t, normal_, tangential_, advance_, self.record.noise
-            )
+            rep.finger_static, rep.finger_kinetic = finger_friction(t, normal_, tangential_, advance_, self.noise)
         except EstimationError as exc:
-            raise _ActionError("finger friction", f"the finger's force along the face: {exc}") from None
+            raise ActionError("finger friction", f"the finger's force along the face: {exc}") from None
         # The object must not have moved: compare the camera's first and last poses of the action.
         if len(seen) >= 6:
             rep.moved, limit = _moved(np.array([p[1:3] for p in seen]))
             if rep.moved > limit:
-                raise _ActionError(
+                raise ActionError(
                     "finger friction",
                     f"the object moved {1000 * rep.moved:.1f} mm while the finger slid along it "
                     f"(more than the camera's noise explains: {1000 * limit:.1f} mm)",
@@ -747,10 +568,6 @@ class Explorer:
             )
         )
         return self._mean_pose(begin, end) if seen else self._mean_pose(begin - 1.0, math.inf)
-
-    def _back_off(self, face: Face) -> Action:
-        """Leave the face along its normal."""
-        yield from self._move(self._tip - face.inward * CLEARANCE if self._tip is not None else self._finger, 0.2)
 
 
 def _moved(positions: Array) -> tuple[float, float]:

@@ -18,14 +18,13 @@ An extended Kalman filter on the object's pose (x, y, theta in the table frame):
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import replace
 
 import numpy as np
 from numpy.typing import NDArray
 
 from pushcli.model.params import ObjectModel
 from pushcli.model.se2 import wrap_angle
-from pushcli.robot.predict.paper import SMOOTHING, Tip, model_step
+from pushcli.robot.predict.paper import SMOOTHING, Tip, model_steps
 from pushcli.streams import NS, Fingertip, Pose2D
 
 Array = NDArray[np.float64]
@@ -40,7 +39,8 @@ PUSH_WALK = (0.001, 0.005)
 #: ellipsoid's turning rate is the model's largest error. Its prior spread and drift per sqrt(s).
 SCALE_PRIOR = 0.3
 SCALE_WALK = 0.1
-SCALE_STEP = 1e-3  # for the numerical derivative of the model step
+#: Steps for the numerical derivatives of the model step: x, y (m), theta (rad), log scale.
+STATE_STEP = (1e-5, 1e-5, 1e-4, 1e-3)
 #: Gate on camera poses: squared Mahalanobis distance (chi-square, 3 dof, p = 0.999) and a jump.
 GATE = 16.27
 JUMP = 0.03  # m
@@ -78,29 +78,31 @@ class FusedPredictor:
 
     # The filter's two steps -------------------------------------------------------------------
 
-    def _model_at(self, log_scale: float) -> ObjectModel:
-        return replace(self._model, m_max_scale=self._model.m_max_scale * float(np.exp(log_scale)))
-
     def _predict(self, state: Array, cov: Array, tips: deque[Tip]) -> tuple[Array, Array, bool, bool]:
         pose, log_scale = state[:3], float(state[3])
-        step = model_step(self._model_at(log_scale), self._radius, pose, tips)
-        if not step.pushing:
-            return np.append(step.pose, log_scale), cov, False, False
-        d = step.pose - pose
+        # The model step from the state, and from the state nudged along each of its four
+        # coordinates (x, y, theta, log scale) for the step's numerical derivatives: the turning rate
+        # depends on where the finger is on the face, so an error across the face becomes an error
+        # in angle, and on m_max / f_max.
+        nudge = np.diag(STATE_STEP)
+        starts = np.vstack([pose, pose + nudge[:, :3]])
+        scales = np.exp(log_scale + np.concatenate([[0.0], nudge[:, 3]]))
+        poses, pushing, slipping, dt = model_steps(self._model, self._radius, starts, scales, tips)
+        if not pushing[0]:
+            return np.append(poses[0], log_scale), cov, False, False
+        new = poses[0]
+        d = new - pose
         d[2] = float(wrap_angle(d[2]))
         moved = float(np.hypot(d[0], d[1]))
+        change = poses[1:] - new  # (4, 3): how each nudge moved the step's end
+        change[:, 2] = wrap_angle(change[:, 2])
         F = np.eye(4)
-        F[0, 2], F[1, 2] = -d[1], d[0]  # the step's translation turns with the heading
-        # How the step would differ with a larger m_max / f_max: a numerical derivative.
-        other = model_step(self._model_at(log_scale + SCALE_STEP), self._radius, pose, tips).pose
-        change = other - step.pose
-        change[2] = float(wrap_angle(change[2]))
-        F[:3, 3] = change / SCALE_STEP
+        F[:3, :] += np.where(pushing[1:, None], (change - nudge[:, :3]) / np.asarray(STATE_STEP)[:, None], 0.0).T
         walk_p, walk_a = PUSH_WALK
-        q_p = (MODEL_ERROR_POSITION * moved) ** 2 + walk_p**2 * step.dt
-        q_a = (MODEL_ERROR_ANGLE * abs(d[2])) ** 2 + (MODEL_ERROR_TURN_PER_METRE * moved) ** 2 + walk_a**2 * step.dt
-        Q = np.diag([q_p, q_p, q_a, SCALE_WALK**2 * step.dt])
-        return np.append(step.pose, log_scale), F @ cov @ F.T + Q, True, step.slipping
+        q_p = (MODEL_ERROR_POSITION * moved) ** 2 + walk_p**2 * dt
+        q_a = (MODEL_ERROR_ANGLE * abs(d[2])) ** 2 + (MODEL_ERROR_TURN_PER_METRE * moved) ** 2 + walk_a**2 * dt
+        Q = np.diag([q_p, q_p, q_a, SCALE_WALK**2 * dt])
+        return np.append(new, log_scale), F @ cov @ F.T + Q, True, bool(slipping[0])
 
     def _update(self, state: Array, cov: Array, z: Array) -> tuple[Array, Array, bool]:
         innovation = z - state[:3]

@@ -65,31 +65,46 @@ def model_step(model: ObjectModel, radius: float, pose: Array, tips: deque[Tip])
     tips : deque of (t, x, y, fx, fy)
         The last ``SMOOTHING + 1`` fingertip samples (at least two), oldest first.
     """
+    poses, pushing, slipping, dt = model_steps(model, radius, np.asarray(pose)[None, :], np.ones(1), tips)
+    return Step(poses[0], bool(pushing[0]), bool(slipping[0]), dt)
+
+
+def model_steps(
+    model: ObjectModel, radius: float, poses: Array, scales: Array, tips: deque[Tip]
+) -> tuple[Array, NDArray[np.bool_], NDArray[np.bool_], float]:
+    """:func:`model_step` for several starting poses and ``m_max`` factors at once (the filter's
+    derivatives): ``poses`` (k, 3), ``scales`` (k,) on the model's ``m_max``. Returns the new poses
+    (k, 3), whether the finger pushes and slips in each, and the interval (s)."""
     rows = np.asarray(tips)
+    k = len(poses)
     dt = float(rows[-1, 0] - rows[-2, 0])
+    idle = np.zeros(k, dtype=bool)
     if dt <= 0.0:
-        return Step(pose, False, False, 0.0)
+        return poses.copy(), idle, idle, 0.0
     span = float(rows[-1, 0] - rows[0, 0])
     v_T = (rows[-1, 1:3] - rows[0, 1:3]) / span  # finger velocity, table frame, smoothed
     F_T = rows[1:, 3:5].mean(axis=0)  # force on the object, table frame, smoothed
-    theta = float(pose[2])
-    finger_O = transform_points(invert(pose), rows[-1, 1:3])
+    theta = poses[:, 2]
+    finger_O = transform_points(invert(poses), rows[-1, 1:3])
     where = model.shape.closest_boundary_point(finger_O)
-    gap = float(where.distance) - radius
-    normal = model.shape.faces.normal[int(where.face)]
-    c = np.asarray(where.point)
+    gap = where.distance - radius
+    normal = model.shape.faces.normal[where.face]
+    c = where.point
     F_O = rotate(-theta, F_T)
-    pressing = float(F_O @ -normal) > 0.0
-    ratio = float(start_stop_ratio(F_O, c, model.f_max(kinetic=True), model.m_max(kinetic=True)))
-    if not (gap < CONTACT_GAP and pressing and ratio >= SLIDE_RATIO):
-        return Step(pose, False, False, dt)
-    motion = finger_contact(c, normal, rotate(-theta, v_T), model.rho, model.finger.static, model.finger.kinetic)
-    slipping = int(motion.state) in (ContactState.SLIDE_LEFT, ContactState.SLIDE_RIGHT)
-    V_T = table_twist(theta, object_twist(c, motion.v_C, model.rho))
+    pressing = np.sum(F_O * -normal, axis=-1) > 0.0
+    ratio = start_stop_ratio(F_O, c, model.f_max(kinetic=True), model.m_max(kinetic=True) * scales)
+    pushing = (gap < CONTACT_GAP) & pressing & (ratio >= SLIDE_RATIO)
+    if not pushing.any():
+        return poses.copy(), idle, idle, dt
+    rho = model.rho * scales
+    motion = finger_contact(c, normal, rotate(-theta, v_T), rho, model.finger.static, model.finger.kinetic)
+    slipping = pushing & np.isin(motion.state, (ContactState.SLIDE_LEFT, ContactState.SLIDE_RIGHT))
+    V_T = table_twist(theta, object_twist(c, motion.v_C, rho))
     # Midpoint rotation for the translation (eq. 17 integrated over the interval).
-    step = rotate(0.5 * float(V_T[2]) * dt, V_T[:2]) * dt
-    new = np.array([pose[0] + step[0], pose[1] + step[1], float(wrap_angle(theta + float(V_T[2]) * dt))])
-    return Step(new, True, slipping, dt)
+    omega = V_T[:, 2]
+    step = rotate(0.5 * omega * dt, V_T[:, :2]) * dt
+    moved = np.column_stack([poses[:, 0] + step[:, 0], poses[:, 1] + step[:, 1], wrap_angle(theta + omega * dt)])
+    return np.where(pushing[:, None], moved, poses), pushing, slipping, dt
 
 
 class PaperPredictor:

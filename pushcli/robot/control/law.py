@@ -1,0 +1,161 @@
+"""The push controller (Sec. VII-B, eqs. 22-23, Figs. 8-10): one fingertip velocity from the object's
+believed pose, the contact point and the goal.
+
+Frames and symbols (Figs. 8 and 9, NOTES §2):
+
+* the **pushing frame** (Fig. 9) has its x axis from the contact point through the centre, so the
+  contact is at ``(c_x, 0)`` with ``c_x < 0``; the finger's velocity there is ``v_for`` along x and
+  ``v_lat`` along y, and by eq. 22 the object moves ``v_for`` forward, ``t1 v_lat`` sideways and
+  turns at ``t2 v_lat`` (``t2 < 0``: a positive ``v_lat`` turns it clockwise);
+* the **goal frame** (Fig. 8) has the goal position at its origin and its axis along the pushing
+  axis the object has when it is at the goal orientation (the contact stays where it is on the
+  object), so the object must arrive moving along that axis; ``d`` is the distance of the centre to
+  the goal, ``eta`` the centre's polar angle about the goal, measured from the axis behind the goal;
+* ``phi_a = b eta`` (clamped to +-0.9 pi) turns the wanted direction of motion past the direction
+  to the goal, so the path curves onto the goal's axis ([21]; ``b`` = 1.5 in the paper);
+* ``e`` is the pushing axis' direction less the wanted one, ``phi`` the orientation error.
+
+Eq. 23: ``v_for = v_ref alpha``; ``v_lat = r_e + r_phi``; ``r_e = s1 e v_for d_extra^2``;
+``r_phi = s2 phi v_for / exp(|t2| d / t1)`` (the magnitude of ``t2``: NOTES §1 on 23d). Both terms
+turn the object against their error because ``t2 < 0``. ``v_lat`` is then limited to ``15.8 v_for``
+and to the finger's friction cone (eq. 19, with a safety share of the finger friction) plus a
+largest slip speed (eq. 20). ``alpha`` slows the push near the goal; the push stops at the goal or
+once the goal is behind the pushing face (Fig. 10a).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from pushcli.model.contact import velocity_cone_edges
+from pushcli.model.kinematics import pushing_frame_gains
+from pushcli.model.params import ObjectModel
+from pushcli.model.se2 import rotate, wrap_angle
+
+Array = NDArray[np.float64]
+
+#: ``|v_lat| <= LATERAL_RATIO v_for`` (the authors' code, NOTES §2).
+LATERAL_RATIO = 15.8
+#: The friction cone used to limit ``v_lat``: this share of the finger's static friction (a band).
+CONE_SHARE = 0.8
+#: ``phi_a`` is clamped to this (rad).
+PHI_A_LIMIT = 0.9 * math.pi
+
+
+@dataclass(frozen=True)
+class Gains:
+    """The controller's settings (the trial's ``controller:``)."""
+
+    s1: float = 830.0
+    s2: float = 45.0
+    b: float = 1.5
+    speed: float = 0.015  # v_ref, m/s
+    d_extra: float = 0.4  # m: d is saturated to this in r_e
+    stop_distance: float = 0.002  # m: the push ends this close to the goal
+    min_speed: float = 0.002  # m/s: the slowest forward push (the object must keep sliding)
+    max_slip_speed: float = 0.002  # m/s the finger may slip along the face beyond the cone
+
+
+@dataclass(frozen=True)
+class Command:
+    """One output of the controller, and the quantities it came from."""
+
+    v_for: float  # m/s, pushing frame
+    v_lat: float
+    velocity: Array  # (2,) the fingertip velocity, table frame
+    d: float  # m
+    eta: float  # rad
+    e: float
+    phi: float
+    stop: str | None  # why the push ends here, or None
+
+
+def slow_down(d: float, size: tuple[float, float]) -> float:
+    """``alpha`` (NOTES §2): 1 far away, in proportion to ``d`` below ``max(size) / 1.5`` and
+    quadratically below ``min(size) / 4``; ``size`` is the footprint's extent (m)."""
+    far, near = max(size) / 1.5, min(size) / 4.0
+    if d >= far:
+        return 1.0
+    if d >= near:
+        return d / far
+    return (near / far) * (d / near) ** 2
+
+
+def push_command(
+    model: ObjectModel,
+    pose: ArrayLike,
+    goal: ArrayLike,
+    contact: ArrayLike,
+    normal: ArrayLike,
+    gains: Gains,
+    size: tuple[float, float],
+) -> Command:
+    """The fingertip velocity that pushes the object at ``pose`` towards ``goal`` (eq. 23).
+
+    Parameters
+    ----------
+    model : ObjectModel
+        The believed object (``rho`` and the finger friction are used).
+    pose, goal : array_like, shape (3,)
+        Believed object pose and goal pose, table frame.
+    contact : array_like, shape (2,)
+        The contact point on the object's boundary, object frame (m).
+    normal : array_like, shape (2,)
+        The touched face's outward unit normal, object frame.
+    gains : Gains
+        The controller's settings.
+    size : tuple of float
+        The footprint's extent (m), for the slow-down near the goal.
+    """
+    pose, goal = np.asarray(pose, dtype=float), np.asarray(goal, dtype=float)
+    c, n_O = np.asarray(contact, dtype=float), np.asarray(normal, dtype=float)
+    theta = float(pose[2])
+    c_x = -float(np.hypot(*c))
+    axis_O = -c / -c_x  # the pushing axis in frame O: from the contact through the centre
+    lateral_O = np.array([-axis_O[1], axis_O[0]])
+    through = math.atan2(float(axis_O[1]), float(axis_O[0]))
+    psi = theta + through  # the pushing axis, table frame
+    psi_goal = float(goal[2]) + through  # ... and at the goal orientation
+    r = pose[:2] - goal[:2]
+    d = float(np.hypot(*r))
+    eta = float(wrap_angle(math.atan2(float(r[1]), float(r[0])) - (psi_goal + math.pi)))
+    phi_a = float(np.clip(gains.b * eta, -PHI_A_LIMIT, PHI_A_LIMIT))
+    e = float(wrap_angle(psi - (psi_goal + phi_a)))
+    phi = float(wrap_angle(theta - float(goal[2])))
+    stop = None
+    if d < gains.stop_distance:
+        stop = "at the goal"
+    elif float(r @ np.array([math.cos(psi), math.sin(psi)])) > 0.0:
+        stop = "the goal is behind the pushing face"  # Fig. 10a: less than 90 deg
+    t1, t2 = (float(v) for v in pushing_frame_gains(c_x, model.rho))
+    v_for = max(gains.speed * slow_down(d, size), min(gains.min_speed, gains.speed))
+    r_e = gains.s1 * e * v_for * min(d, gains.d_extra) ** 2
+    r_phi = gains.s2 * phi * v_for / math.exp(abs(t2) * d / t1)
+    v_lat = lateral_limit(model, c, n_O, axis_O, lateral_O, v_for, r_e + r_phi, gains.max_slip_speed)
+    velocity = rotate(theta, v_for * axis_O + v_lat * lateral_O)
+    return Command(v_for, v_lat, velocity, d, eta, e, phi, stop)
+
+
+def lateral_limit(
+    model: ObjectModel,
+    contact: Array,
+    normal: Array,
+    axis: Array,
+    lateral: Array,
+    v_for: float,
+    v_lat: float,
+    max_slip_speed: float,
+) -> float:
+    """``v_lat`` limited to ``LATERAL_RATIO v_for`` and to the friction cone (eq. 19) with a safety
+    share of the finger friction, plus ``max_slip_speed`` of slip along the face (eq. 20)."""
+    limit = LATERAL_RATIO * v_for
+    left, right = velocity_cone_edges(contact, normal, model.rho, CONE_SHARE * model.finger.static)
+    for edge in (left, right):
+        forward, side = float(edge @ axis), float(edge @ lateral)
+        if forward > 1e-12 and side * v_lat > 0.0:
+            limit = min(limit, abs(side) / forward * v_for + max_slip_speed)
+    return float(np.clip(v_lat, -limit, limit))

@@ -1,0 +1,285 @@
+"""The pushing program: push an object to a goal pose with one fingertip (paper Sec. VII).
+
+1. measure the force sensor's noise at rest and locate the object with the camera;
+2. choose the pushing point (Fig. 7, :mod:`~pushcli.robot.control.pushing_point`), go around the
+   object to a point in front of it without touching it, and touch the face slowly along its normal
+   until the force rises above the noise;
+3. **start** (the paper's eq. 8 check): push on along the pushing axis until the measured force
+   brings eq. 8's ratio (static coefficients, the believed object) near 1, the object starts to
+   slide; a force far beyond what the belief predicts, with nothing moving, means the finger is not
+   on the object it believes;
+4. **push**: the feedback law of eq. 23 (:mod:`~pushcli.robot.control.law`) at every fingertip
+   sample, on the state of the predictor (the fused filter: the camera and the model between), until
+   the goal is reached or falls behind the pushing face (Fig. 10a);
+5. **recovery**: when the push ends off the goal, contact is lost (a poke, a slip), or the contact
+   has slid to a corner, back off and approach again from a new pushing point, at most
+   ``reapproaches`` times.
+
+It is a :class:`~pushcli.robot.base.RobotStack`: it sees the sensor streams only, and believes the
+object model it is given (nominal or explored), never the truth.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Generator
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from pushcli.errors import GeometryError
+from pushcli.model.arm import ArmGeometry, reachable
+from pushcli.model.limit_surface import start_stop_ratio
+from pushcli.model.params import ObjectModel
+from pushcli.model.se2 import invert, rotate, transform_points, wrap_angle
+from pushcli.robot.control.law import Command, Gains, push_command
+from pushcli.robot.control.pushing_point import corner_limits, pushing_point
+from pushcli.robot.predict.fused import FusedPredictor
+from pushcli.robot.predict.paper import PaperPredictor
+from pushcli.robot.program import CLEARANCE, CONTACT_SIGMAS, Action, ActionError, ArmProgram, Velocity
+from pushcli.streams import Fingertip, Pose2D
+
+Array = NDArray[np.float64]
+
+START_RATIO = 0.7  # eq. 8 ratio (static) at which the object is about to slide: control starts
+START_SPEED = 0.5  # of v_ref, while loading the face before control starts
+START_FORCE = 3.0  # the belief is wrong (or it is not the object) when the force passes this x the expected break-away
+LOST_TIME = 0.15  # s of force below the contact threshold: contact is lost
+CORNER_SLACK = 0.003  # m beyond the corner limit that the contact may slide before the push is redone
+SETTLE_TIME = 0.3  # s after backing off before the object's pose is read again
+LEAD = 0.5  # share of the turn still to make that the pushing line is turned by (see pushing_point)
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """When the robot believes it is at the goal: position (m) and angle (rad) by its estimate."""
+
+    position: float = 0.004
+    angle: float = math.radians(2.5)
+
+
+@dataclass
+class PushRecord:
+    """What the program did: its outcome and each push."""
+
+    outcome: str = ""  # why it ended
+    reached: bool = False  # it believes the object is at the goal
+    reached_at: float | None = None  # s, when it believed so
+    approaches: int = 0  # approaches to a pushing point (1 without recovery)
+    contact_losses: int = 0
+    pushes: list[str] | None = None  # how each push ended
+
+
+class Pusher(ArmProgram):
+    """Push an object to a goal pose (see the module docstring).
+
+    Parameters
+    ----------
+    model : ObjectModel
+        The believed object (its footprint as the camera sees it; mass and friction believed).
+    predictor : FusedPredictor or PaperPredictor
+        The state estimator, fed by this program with every message.
+    arm : ArmGeometry
+        The robot's kinematics.
+    radius, force_limit : float
+        Fingertip radius (m) and the largest force it may apply (N).
+    period : float
+        Time between fingertip samples (s).
+    goal : array_like, shape (3,)
+        The goal pose, table frame.
+    gains : Gains
+        The controller's settings.
+    reapproaches : int
+        How many times the program may approach again after the first push.
+    tolerance : Tolerance
+        When the object is at the goal, by the estimate.
+    """
+
+    def __init__(
+        self,
+        model: ObjectModel,
+        predictor: FusedPredictor | PaperPredictor,
+        arm: ArmGeometry,
+        radius: float,
+        force_limit: float,
+        period: float,
+        goal: tuple[float, float, float],
+        gains: Gains,
+        reapproaches: int = 4,
+        tolerance: Tolerance = Tolerance(),
+    ) -> None:
+        super().__init__(model.shape, arm, radius, period)
+        self.model, self.predictor = model, predictor
+        self._force_limit = force_limit
+        self.goal = np.asarray(goal, dtype=float)
+        self.gains, self._reapproaches, self._tolerance = gains, reapproaches, tolerance
+        lo, hi = model.shape.vertices.min(axis=0), model.shape.vertices.max(axis=0)
+        self._size = (float(hi[0] - lo[0]), float(hi[1] - lo[1]))
+        self.record = PushRecord(pushes=[])
+        self.phase = "start"
+        self.last: Command | None = None  # the controller's latest output (for the log)
+
+    # Messages go to the predictor too ------------------------------------------------------------
+
+    def on_fingertip(self, msg: Fingertip) -> None:
+        """The fingertip's measured position and force, to the program and the predictor."""
+        super().on_fingertip(msg)
+        self.predictor.on_fingertip(msg)
+
+    def on_camera(self, msg: Pose2D) -> None:
+        """A camera pose, to the program and the predictor."""
+        super().on_camera(msg)
+        self.predictor.on_camera(msg)
+
+    def _failed(self, error: ActionError) -> None:
+        self.record.outcome = f"{error.action}: {error}"
+        self.phase = "failed"
+        self._say(f"push failed: {self.record.outcome}")
+
+    def _finished(self) -> None:
+        self.phase = "done"
+
+    # The program ------------------------------------------------------------------------------
+
+    def _estimate(self) -> Array:
+        estimate = self.predictor.estimate
+        if estimate is None:
+            raise ActionError("look", "the predictor has no pose of the object (no camera pose arrived)")
+        return np.asarray(estimate, dtype=float)
+
+    def _errors(self, pose: Array) -> tuple[float, float]:
+        return float(np.hypot(*(pose[:2] - self.goal[:2]))), abs(float(wrap_angle(pose[2] - self.goal[2])))
+
+    def _run(self) -> Action:
+        start = self.now
+        self.phase = "look"
+        yield from self._measure_noise()
+        yield from self._look(start)
+        assert self.record.pushes is not None
+        while True:
+            pose = self._estimate()
+            distance, angle = self._errors(pose)
+            if distance <= self._tolerance.position and angle <= self._tolerance.angle:
+                self.record.reached, self.record.reached_at = True, self.now
+                self.record.outcome = f"at the goal: {1000 * distance:.1f} mm, {math.degrees(angle):.1f} deg (estimate)"
+                self._say(self.record.outcome)
+                return
+            if self.record.approaches > self._reapproaches:
+                raise ActionError(
+                    "push",
+                    f"still {1000 * distance:.1f} mm, {math.degrees(angle):.1f} deg from the goal after "
+                    f"{self.record.approaches} approaches",
+                )
+            self.record.approaches += 1
+            ended = yield from self._attempt(pose)
+            self.record.pushes.append(ended)
+            self.phase = "back off"
+            yield from self._back_off_from_object()
+            yield from self._hold(SETTLE_TIME)
+
+    def _attempt(self, pose: Array) -> Generator[Velocity, None, str]:
+        """One approach and push; returns how the push ended."""
+        try:
+            point = pushing_point(self._shape, pose, self.goal, LEAD)
+        except GeometryError as exc:
+            raise ActionError("pushing point", str(exc)) from None
+        point_T = transform_points(pose, point.point)
+        inward_T = rotate(float(pose[2]), point.inward)
+        front = point_T - inward_T * (self._radius + CLEARANCE)
+        if not bool(reachable(self._arm, np.array([front, point_T]))[0:2].all()):
+            raise ActionError(
+                "reach", f"the arm cannot reach the pushing point at ({point_T[0]:.3f}, {point_T[1]:.3f}) m"
+            )
+        n = self.record.approaches
+        self._say(
+            f"approach {n}: face {point.face}, contact at "
+            f"({point.point[0]:+.3f}, {point.point[1]:+.3f}) m (object frame)"
+        )
+        self.phase = "approach"
+        yield from self._go_around(pose, front)
+        self.phase = "touch"
+        yield from self._touch(point_T, inward_T)
+        self.phase = "start"
+        yield from self._start()
+        self.phase = "push"
+        ended = yield from self._push()
+        self._say(f"push {n} ended: {ended}")
+        return ended
+
+    def _start(self) -> Action:
+        """Load the face along the pushing axis until eq. 8 says the object slides (the paper's check
+        that the finger is on the object it believes)."""
+        expected = self.model.f_max()  # N, a centre push's break-away force, for the messages
+        deadline = self._deadline("start", 4.0)
+        while True:
+            pose = self._estimate()
+            where = self._contact(pose)
+            if where is None:
+                raise ActionError("start", "the finger lost the face before the object started to slide")
+            c = where[0]
+            force_O = rotate(-float(pose[2]), self._force)
+            ratio = float(start_stop_ratio(force_O, c, self.model.f_max(), self.model.m_max()))
+            if ratio >= START_RATIO:
+                self._say(f"start: eq. 8 ratio {ratio:.2f} at {float(np.hypot(*self._force)):.2f} N: the object slides")
+                return
+            force = float(np.hypot(*self._force))
+            if force > min(START_FORCE * expected, 0.95 * self._force_limit) or self.now > deadline:
+                raise ActionError(
+                    "start",
+                    f"the object does not slide at {force:.2f} N (eq. 8 ratio {ratio:.2f}; the belief expects "
+                    f"about {expected:.2f} N): not the object the robot believes it pushes",
+                )
+            axis = rotate(float(pose[2]), -c / float(np.hypot(*c)))
+            v = axis * START_SPEED * self.gains.speed
+            yield (float(v[0]), float(v[1]))
+
+    def _contact(self, pose: Array) -> tuple[Array, Array, int] | None:
+        """Where the finger touches the object by the estimate: the boundary point (frame O), the
+        face's outward normal and index; None when the finger is clearly off the object."""
+        finger_O = transform_points(invert(pose), self._finger)
+        where = self._shape.closest_boundary_point(finger_O)
+        if float(where.distance) - self._radius > 0.01:
+            return None
+        face = int(where.face)
+        return np.asarray(where.point), self._shape.faces.normal[face], face
+
+    def _push(self) -> Generator[Velocity, None, str]:
+        """Eq. 23 until the goal, or until contact is lost or slides to a corner."""
+        threshold = CONTACT_SIGMAS * self.noise
+        quiet = 0
+        deadline = self._deadline(
+            "push", 10.0 + 4.0 * float(np.hypot(*(self._estimate()[:2] - self.goal[:2]))) / self.gains.speed
+        )
+        while True:
+            pose = self._estimate()
+            quiet = quiet + 1 if float(np.hypot(*self._force)) < threshold else 0
+            where = self._contact(pose)
+            if quiet * self._period >= LOST_TIME or where is None:
+                self.record.contact_losses += 1
+                self.last = None
+                return "contact lost"
+            c, normal, face = where
+            lo, hi = corner_limits(self._shape, face)
+            faces = self._shape.faces
+            along = float((c - faces.start[face]) @ (faces.end[face] - faces.start[face])) / float(faces.length[face])
+            if along < lo - CORNER_SLACK or along > hi + CORNER_SLACK:
+                self.last = None
+                return "the contact slid to a corner"
+            command = push_command(self.model, pose, self.goal, c, normal, self.gains, self._size)
+            self.last = command
+            if command.stop is not None:
+                self.last = None
+                return command.stop
+            if self.now > deadline:
+                return "out of time for this push"
+            yield (float(command.velocity[0]), float(command.velocity[1]))
+
+    def _back_off_from_object(self) -> Action:
+        """Leave the object: away from it along the touched face's normal, by the estimate."""
+        pose = self._estimate()
+        where = self._contact(pose)
+        if where is None:
+            return
+        _, normal, _ = where
+        yield from self._back_off(rotate(float(pose[2]), -normal))

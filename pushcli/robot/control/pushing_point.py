@@ -1,0 +1,96 @@
+"""Where to push (Sec. VII-A, Fig. 7): the line from the goal through the centre of mass meets the
+far face; the point is kept away from the corners (NOTES §2).
+
+With ``lead`` > 0 the line is turned by ``-lead`` times the orientation change still to make, so
+that the pushed object turns both ways along its path (an arc) instead of heading straight for the
+goal and making the whole turn near it; ``lead = 0`` is the paper's rule.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from pushcli.errors import GeometryError
+from pushcli.model.se2 import invert, rotate, transform_points, wrap_angle
+from pushcli.model.shapes import Shape
+
+Array = NDArray[np.float64]
+
+#: A contact may be at most this share of the angle (seen from the centre) between the face's
+#: foot of the normal and its corner (NOTES §2: 0.8 atan(b / a) for a rectangle).
+CORNER_SHARE = 0.8
+
+
+@dataclass(frozen=True)
+class PushingPoint:
+    """A point on the footprint's boundary to push, and the face it lies on (object frame)."""
+
+    face: int
+    point: Array  # (2,) m, frame O
+    inward: Array  # (2,) unit normal into the object, frame O
+    direction: Array  # (2,) unit push direction through the centre, from the point, frame O
+
+
+def corner_limits(shape: Shape, face: int) -> tuple[float, float]:
+    """The range of positions along a face (m from its start corner) that stays off the corners.
+
+    Seen from the centre, the face spans the angles from its start corner to its end corner about
+    its normal; the contact stays within ``CORNER_SHARE`` of that span from the normal's foot (and
+    within the face when the foot is off it, as on irregular polygons).
+    """
+    faces = shape.faces
+    start, end, normal = faces.start[face], faces.end[face], faces.normal[face]
+    length = float(faces.length[face])
+    edge = (end - start) / length
+    depth = float(start @ normal)
+    foot = float(-start @ edge)  # the normal's foot, along the face from its start
+    a_start = math.atan2(0.0 - foot, depth)
+    a_end = math.atan2(length - foot, depth)
+    middle = 0.5 * (a_start + a_end) if not (a_start <= 0.0 <= a_end) else 0.0
+    lo = middle + CORNER_SHARE * (a_start - middle)
+    hi = middle + CORNER_SHARE * (a_end - middle)
+    return foot + depth * math.tan(lo), foot + depth * math.tan(hi)
+
+
+def pushing_point(shape: Shape, pose: ArrayLike, goal: ArrayLike, lead: float = 0.0) -> PushingPoint:
+    """The initial pushing point for an object at ``pose`` and a goal pose (table frame).
+
+    Parameters
+    ----------
+    shape : Shape
+        The footprint (convex, centred on O).
+    pose, goal : array_like, shape (3,)
+        Object and goal poses, table frame (x, y, theta).
+    lead : float
+        Share of the orientation change by which the pushing line is turned (0: the paper's rule).
+
+    Raises
+    ------
+    GeometryError
+        When the goal is where the object is (no line through the centre).
+    """
+    pose, goal = np.asarray(pose, dtype=float), np.asarray(goal, dtype=float)
+    away = transform_points(invert(pose), goal[:2])  # the goal in frame O
+    distance = float(np.hypot(*away))
+    if distance < 1e-6:
+        raise GeometryError("the goal position is the object's: no pushing line through its centre")
+    # The push direction in frame O: towards the goal, turned back by a share of the turn to make.
+    turn = float(wrap_angle(goal[2] - pose[2]))
+    direction = rotate(-lead * turn, away / distance)
+    faces = shape.faces
+    depth = np.sum(faces.start * faces.normal, axis=1)  # > 0: the centre is inside
+    behind = faces.normal @ -direction  # the ray from the centre away from the push
+    hit = np.where(behind > 1e-12, depth / np.where(behind > 1e-12, behind, 1.0), np.inf)
+    face = int(np.argmin(hit))
+    point = -direction * float(hit[face])
+    start, length = faces.start[face], float(faces.length[face])
+    edge = (faces.end[face] - start) / length
+    lo, hi = corner_limits(shape, face)
+    along = float(np.clip((point - start) @ edge, lo, hi))
+    point = start + along * edge
+    through = -point / float(np.hypot(*point))
+    return PushingPoint(face, point, -faces.normal[face], through)

@@ -1,0 +1,203 @@
+"""``pushcli push``: approach, push the object to the trial's goal (and recover), score the outcome."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pushcli.analysis.metrics import push_metrics
+from pushcli.config.types import TrialSpec
+from pushcli.errors import InputError
+from pushcli.log.writer import LogWriter
+from pushcli.model.arm import reachable
+from pushcli.model.se2 import transform_points
+from pushcli.model.shapes import Shape
+from pushcli.robot.control.law import Gains
+from pushcli.robot.control.pusher import Pusher, Tolerance
+from pushcli.robot.predict.fused import FusedPredictor
+from pushcli.runner.predict import predictor_for
+from pushcli.runner.trial import TrialLoop
+from pushcli.streams import NS, FingerCommand, Fingertip, JointState, Pose2D
+
+#: The trial counts as a success when the object ends this close to the goal (m, rad): Control issue.
+SUCCESS = (0.01, math.radians(5.0))
+
+
+class Pushing:
+    """The pushing program as the runner's robot stack, recording what it does.
+
+    The predictor's pose goes to ``/predict/object`` (and its covariance), the command with the
+    controller's ``v_for``, ``v_lat`` and the program's phase to ``/control/command``.
+    """
+
+    def __init__(self, pusher: Pusher, log: LogWriter) -> None:
+        self.pusher, self._log = pusher, log
+        self.phases: list[tuple[float, str]] = []
+
+    @property
+    def done(self) -> bool:
+        """The program has finished (at the goal, or given up)."""
+        return self.pusher.done
+
+    def on_joints(self, msg: JointState) -> None:
+        """To the program."""
+        self.pusher.on_joints(msg)
+
+    def on_camera(self, msg: Pose2D) -> None:
+        """To the program (and its predictor)."""
+        self.pusher.on_camera(msg)
+
+    def on_fingertip(self, msg: Fingertip) -> None:
+        """To the program (and its predictor); record the prediction."""
+        self.pusher.on_fingertip(msg)
+        predictor = self.pusher.predictor
+        estimate = predictor.estimate
+        if estimate is not None:
+            self._log.write_pose("/predict/object", msg.t, *estimate)
+            if isinstance(predictor, FusedPredictor):
+                covariance = [float(v) for v in predictor.pose_covariance.ravel()]
+                self._log.write("/predict/covariance", msg.t, {"t": msg.t, "covariance": covariance})
+
+    def command(self, t: int) -> FingerCommand:
+        """The program's command, recorded with the controller's view of it."""
+        command = self.pusher.command(t)
+        last = self.pusher.last if self.pusher.phase == "push" else None
+        phase = self.pusher.phase
+        self._log.write(
+            "/control/command",
+            t,
+            {
+                "t": t,
+                "vx": command.vx,
+                "vy": command.vy,
+                "v_for": last.v_for if last is not None else 0.0,
+                "v_lat": last.v_lat if last is not None else 0.0,
+                "phase": phase,
+            },
+        )
+        self.phases.append((t / NS, phase))
+        return command
+
+    def pop_events(self) -> list[tuple[int, str]]:
+        """The program's events."""
+        return self.pusher.pop_events()
+
+
+def check_goal(trial: TrialSpec) -> None:
+    """Refuse a push trial whose goal the arm cannot push the object to (before running): the config
+    check has made sure that the object at the goal lies on the table and its centre is in reach;
+    here the arm must reach the middle of every face there (it may have to push from any side).
+
+    Raises
+    ------
+    InputError
+        Naming the trial file and key.
+    """
+    where = f"{trial.source}: goal" if trial.source is not None else "goal"
+    if trial.goal is None:
+        raise InputError(f"{where}: a push trial needs a goal pose [x, y, theta]")
+    goal = np.asarray(trial.goal, dtype=float)
+    if not _can_push_at(trial.object.shape, goal, trial.robot.arm.geometry, trial.robot.finger.radius):
+        raise InputError(
+            f"{where}: the arm cannot reach around the object at the goal "
+            f"({goal[0]:.3f}, {goal[1]:.3f}) m to push it there"
+        )
+
+
+def _can_push_at(shape: Shape, pose: np.ndarray, arm: Any, radius: float) -> bool:
+    """The arm reaches the footprint's faces at ``pose`` from behind in every direction it may come
+    from: a finger position one radius outside each face's middle."""
+    faces = shape.faces
+    middles = 0.5 * (faces.start + faces.end) + faces.normal * (radius + 0.002)
+    return bool(reachable(arm, transform_points(pose, middles)).all())
+
+
+def pusher_for(trial: TrialSpec) -> Pusher:
+    """The pushing program for a trial: its belief, predictor, arm, goal and controller settings."""
+    assert trial.goal is not None
+    c = trial.controller
+    gains = Gains(c.s1, c.s2, c.b, c.speed, c.d_extra, c.stop_distance, max_slip_speed=c.max_slip_speed)
+    robot = trial.robot
+    return Pusher(
+        trial.belief.model(trial.object),
+        predictor_for(trial),
+        robot.arm.geometry,
+        robot.finger.radius,
+        robot.finger.force_limit,
+        1.0 / robot.sensors.fingertip.rate,
+        (trial.goal[0], trial.goal[1], trial.goal[2]),
+        gains,
+        c.reapproaches,
+        Tolerance(*c.tolerance),
+    )
+
+
+def push(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
+    """Approach and push the trial's object to its goal; write the log; score the outcome.
+
+    Returns
+    -------
+    dict
+        The summary of DESIGN §6 (also written to ``/summary``): push ``metrics``, ``success``
+        (the object ends within 1 cm and 5 deg of the goal, by the truth), ``stop_reason`` (how the
+        program ended), ``approaches`` and ``pushes`` (how each push ended).
+
+    Raises
+    ------
+    InputError
+        When the goal is missing, off the table or out of reach (nothing is run).
+    SimulationError
+        When the simulation diverges; the log is finished first.
+    """
+    check_goal(trial)
+    assert trial.goal is not None
+    pusher = pusher_for(trial)
+    summary: dict[str, Any] = {"command": "push", "trial": trial.name, "seed": seed, "log": str(out)}
+    with LogWriter(out, "push", seed, trial.resolved_yaml) as log:
+        robot = Pushing(pusher, log)
+        loop = TrialLoop(trial, robot, log, seed)
+        goal = trial.goal
+        loop.event(
+            0,
+            f"push: goal ({goal[0]:.3f}, {goal[1]:.3f}) m, {math.degrees(goal[2]):.1f} deg; belief {trial.belief.kind}",
+        )
+        stats = loop.run_recorded(summary)
+        t = loop.clock.ns(stats.steps)
+        metrics = push_metrics(
+            np.column_stack([np.asarray(stats.truth_time) / NS, np.asarray(stats.truth_object).reshape(-1, 3)]),
+            np.column_stack([np.asarray(stats.truth_time) / NS, np.asarray(stats.truth_finger).reshape(-1, 2)]),
+            robot.phases,
+            goal,
+            gap_function(trial),
+        )
+        record = pusher.record
+        success = (
+            metrics["final_position_error_m"] is not None
+            and metrics["final_position_error_m"] <= SUCCESS[0]
+            and metrics["final_angle_error_rad"] <= SUCCESS[1]
+        )
+        summary.update(
+            sim_time_s=t / NS,
+            wall_time_s=stats.wall_time,
+            success=bool(success),
+            metrics=metrics,
+            stop_reason=record.outcome or stats.stop_reason,
+            approaches=record.approaches,
+            pushes=list(record.pushes or []),
+        )
+        log.write("/summary", t, summary)
+    return summary
+
+
+def gap_function(trial: TrialSpec) -> Any:
+    """``gap(points_O)``: how far finger centres (object frame) are outside the footprint, less the
+    finger's radius (m); the contact test of :func:`~pushcli.analysis.metrics.push_metrics`."""
+    shape, radius = trial.object.shape, trial.robot.finger.radius
+
+    def gap(points: np.ndarray) -> np.ndarray:
+        return np.asarray(shape.closest_boundary_point(points).distance) - radius
+
+    return gap
