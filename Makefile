@@ -7,7 +7,7 @@ RUNTIME := $(VENV)/.installed
 DEV     := $(VENV)/.installed-dev
 
 .DEFAULT_GOAL := help
-.PHONY: help demo test test-all lint format bench bench-explore explore clean
+.PHONY: help demo test test-all lint format bench bench-explore bench-predict bench-push explore clean
 
 help:  ## List the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-14s %s\n", $$1, $$2}'
@@ -24,16 +24,16 @@ $(DEV): pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install --quiet -e '.[dev]'
 	@touch $@ $(RUNTIME)
 
-demo: $(RUNTIME)  ## Set up, check the configs, ask the model about a push, simulate one
+demo: $(RUNTIME)  ## Set up, check the configs, ask the model about a push, push the ice tea box to a goal
 	$(BIN)/pushcli validate configs
 	$(BIN)/pushcli model configs/objects/icetea.yaml --contact -0.045 0.01 --push 0.02 0.0 --force 1.3 0.0
-	$(BIN)/pushcli simulate configs/trials/predict-icetea.yaml -o logs/demo-simulate.mcap
-	$(BIN)/pushcli plot logs/demo-simulate.mcap -o logs/demo-simulate.png
+	$(BIN)/pushcli push configs/trials/push-icetea.yaml -o logs/demo-push.mcap
+	$(BIN)/pushcli plot logs/demo-push.mcap -o logs/demo-push.png
 	@echo
 	@echo "demo done: the shipped configs are valid; the table is the model's answer for a push of the"
-	@echo "ice tea box 1 cm left of its centre line; the simulated push is logs/demo-simulate.mcap"
-	@echo "(open it in Foxglove, or: .venv/bin/pushcli info logs/demo-simulate.mcap) and its figure"
-	@echo "is logs/demo-simulate.png."
+	@echo "ice tea box 1 cm left of its centre line; the robot then pushed the box to the paper's goal"
+	@echo "(0.70, -0.12) m: the log is logs/demo-push.mcap (open it in Foxglove, or:"
+	@echo ".venv/bin/pushcli info logs/demo-push.mcap) and its figure (Fig. 11 style) logs/demo-push.png."
 
 test: $(DEV)  ## Set up with dev extras and run the test suite (slow tests excluded)
 	$(BIN)/python -m pytest
@@ -65,6 +65,12 @@ explore: $(RUNTIME)  ## Explore the three paper objects; logs and estimate files
 
 bench-explore: $(RUNTIME)  ## Exploration accuracy on 13 objects x 5 seeds, and error vs force noise
 	$(BIN)/python bench/explore.py --seeds 5 --noise
+
+bench-predict: $(RUNTIME)  ## Fused and paper predictors against the raw camera; error vs camera rate
+	$(BIN)/python bench/predict.py --seeds 4 --rates
+
+bench-push: $(RUNTIME)  ## 200 random pushes of the paper's boxes (Control issue bars), ~10 min
+	$(BIN)/python bench/push.py --trials 200
 
 clean:  ## Remove the virtualenv, caches and run outputs
 	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache .hypothesis build dist *.egg-info

@@ -46,9 +46,17 @@ def sample(n: int, seed: int, objects: tuple[str, ...] = OBJECTS) -> list[dict[s
         turn = rng.uniform(-math.radians(60.0), math.radians(60.0))
         goal = start + np.array([distance * math.cos(heading), distance * math.sin(heading), turn])
         goal[2] = (goal[2] + math.pi) % (2.0 * math.pi) - math.pi
-        if _can_push_at(shape, start, arm, radius) and _can_push_at(shape, goal, arm, radius):
+        if all(on_table(shape, pose, base) and _can_push_at(shape, pose, arm, radius) for pose in (start, goal)):
             trials.append({"id": len(trials), "object": obj, "start": start.tolist(), "goal": goal.tolist()})
     return trials
+
+
+def on_table(shape: Any, pose: np.ndarray, trial: Any) -> bool:
+    """The footprint at ``pose`` lies on the trial's table."""
+    from pushcli.model.se2 import transform_points
+
+    corners = transform_points(pose, shape.vertices)
+    return bool(np.all((corners >= np.asarray(trial.table.min)) & (corners <= np.asarray(trial.table.max))))
 
 
 def one(job: tuple[dict[str, Any], tuple[str, ...], int]) -> dict[str, Any]:
@@ -63,9 +71,9 @@ def one(job: tuple[dict[str, Any], tuple[str, ...], int]) -> dict[str, Any]:
         "time_limit=120",
         *extra,
     ]
-    trial = load_trial(TRIAL, [parse_override(o) for o in overrides])
     with tempfile.TemporaryDirectory() as folder:
         try:
+            trial = load_trial(TRIAL, [parse_override(o) for o in overrides])
             summary = push(trial, Path(folder) / "run.mcap", seed)
         except Exception as exc:  # a benchmark reports, it does not stop
             return {**spec, "error": f"{type(exc).__name__}: {exc}"}

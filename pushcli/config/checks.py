@@ -19,8 +19,8 @@ from pushcli.config.schema import (
     RobotConfig,
     TrialConfig,
 )
-from pushcli.model.arm import ArmGeometry, reachable
-from pushcli.model.se2 import transform_points
+from pushcli.model.arm import ArmGeometry, fingertip, reachable
+from pushcli.model.se2 import invert, transform_points
 from pushcli.model.shapes import Polygon, Rectangle, Shape
 
 Problems = list[tuple[Key, str]]
@@ -174,11 +174,26 @@ def _reach(trial: TrialConfig) -> Problems:
     where = (
         f"base at ({arm.base[0]:g}, {arm.base[1]:g}) m, {geometry.reach:.2f} m fully stretched, joints within limits"
     )
-    return [
+    problems: Problems = [
         (key, f"({p[0]:g}, {p[1]:g}) m is out of the arm's reach ({where})")
         for (key, p), fine in zip(points, ok, strict=True)
         if not fine
     ]
+    # The finger starts at the arm's home position: the object must not stand on it.
+    if len(arm.home) == len(arm.links):
+        home = fingertip(geometry, np.asarray(arm.home, dtype=float))
+        shape = shape_of(trial.object.shape)
+        start = np.asarray(trial.start, dtype=float)
+        gap = float(shape.closest_boundary_point(transform_points(invert(start), home)).distance)
+        if gap < trial.robot.finger.radius + 0.002:
+            problems.append(
+                (
+                    ("start",),
+                    f"the object at {trial.start} would stand on the fingertip, which starts at the arm's home "
+                    f"position ({home[0]:.3f}, {home[1]:.3f}) m: start the object elsewhere",
+                )
+            )
+    return problems
 
 
 def check_estimates(estimates: EstimatesConfig) -> Problems:

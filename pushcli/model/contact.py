@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pushcli.errors import GeometryError
+from pushcli.model._arrays import vector
 from pushcli.model.kinematics import velocity_direction
 
 Array = NDArray[np.float64]
@@ -69,7 +70,7 @@ def contact_axes(n_O: ArrayLike) -> tuple[Array, Array]:
     """
     n = np.asarray(n_O, dtype=float)
     x_in = -n
-    return x_in, np.stack([-x_in[..., 1], x_in[..., 0]], axis=-1)
+    return x_in, vector(-x_in[..., 1], x_in[..., 0])
 
 
 def friction_cone_edges(n_O: ArrayLike, mu: ArrayLike) -> tuple[Array, Array]:

@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pushcli.errors import GeometryError
+from pushcli.model._arrays import matrix, vector
 from pushcli.model.se2 import rotate_twist
 
 Array = NDArray[np.float64]
@@ -40,7 +41,7 @@ def C_matrix(p_OC: ArrayLike) -> Array:
     """
     cx, cy = _xy("p_OC", p_OC)
     one, zero = np.ones_like(cx), np.zeros_like(cx)
-    return np.stack([np.stack([one, zero], -1), np.stack([zero, one], -1), np.stack([-cy, cx], -1)], -2)
+    return matrix((one, zero), (zero, one), (-cy, cx))
 
 
 def contact_wrench(F_C: ArrayLike, p_OC: ArrayLike) -> Array:
@@ -60,8 +61,7 @@ def contact_wrench(F_C: ArrayLike, p_OC: ArrayLike) -> Array:
     """
     fx, fy = _xy("F_C", F_C)
     cx, cy = _xy("p_OC", p_OC)
-    fx, fy, cx, cy = np.broadcast_arrays(fx, fy, cx, cy)
-    return np.stack([fx, fy, cx * fy - cy * fx], axis=-1)
+    return vector(fx, fy, cx * fy - cy * fx)
 
 
 def B_matrix(p_OC: ArrayLike, rho: ArrayLike) -> Array:
@@ -84,10 +84,8 @@ def B_matrix(p_OC: ArrayLike, rho: ArrayLike) -> Array:
     """
     cx, cy = _xy("p_OC", p_OC)
     r2 = np.asarray(rho, dtype=float) ** 2
-    cx, cy, r2 = np.broadcast_arrays(cx, cy, r2)
-    row0 = np.stack([r2 + cy**2, -cx * cy], -1)
-    row1 = np.stack([-cx * cy, r2 + cx**2], -1)
-    return 2.0 * np.stack([row0, row1], -2)
+    off = -2.0 * cx * cy
+    return matrix((2.0 * (r2 + cy**2), off), (off, 2.0 * (r2 + cx**2)))
 
 
 def D_matrix(p_OC: ArrayLike) -> Array:
@@ -105,7 +103,7 @@ def D_matrix(p_OC: ArrayLike) -> Array:
     """
     cx, cy = _xy("p_OC", p_OC)
     one, zero = np.ones_like(cx), np.zeros_like(cx)
-    return np.stack([np.stack([one, zero, -cy], -1), np.stack([zero, one, cx], -1)], -2)
+    return matrix((one, zero, -cy), (zero, one, cx))
 
 
 def M_matrix(p_OC: ArrayLike, rho: ArrayLike) -> Array:
@@ -128,10 +126,9 @@ def M_matrix(p_OC: ArrayLike, rho: ArrayLike) -> Array:
     """
     cx, cy = _xy("p_OC", p_OC)
     r2 = np.asarray(rho, dtype=float) ** 2
-    cx, cy, r2 = np.broadcast_arrays(cx, cy, r2)
     den = r2 + cx**2 + cy**2
-    rows = [np.stack([r2 + cx**2, cx * cy], -1), np.stack([cx * cy, r2 + cy**2], -1), np.stack([-cy, cx], -1)]
-    return np.stack(rows, -2) / den[..., None, None]
+    off = cx * cy / den
+    return matrix(((r2 + cx**2) / den, off), (off, (r2 + cy**2) / den), (-cy / den, cx / den))
 
 
 def object_twist(p_OC: ArrayLike, v_C: ArrayLike, rho: ArrayLike) -> Array:

@@ -14,6 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pushcli.errors import GeometryError
+from pushcli.model._arrays import vector
 from pushcli.model.kinematics import contact_wrench
 from pushcli.model.shapes import Polygon, Rectangle, Shape
 
@@ -162,7 +163,7 @@ def ellipsoid_normal(F_O: ArrayLike, f_max: ArrayLike, m_max: ArrayLike) -> Arra
     F_O = np.asarray(F_O, dtype=float)
     f2 = np.asarray(f_max, dtype=float) ** 2
     m2 = np.asarray(m_max, dtype=float) ** 2
-    return np.stack([2.0 * F_O[..., 0] / f2, 2.0 * F_O[..., 1] / f2, 2.0 * F_O[..., 2] / m2], axis=-1)
+    return vector(2.0 * F_O[..., 0] / f2, 2.0 * F_O[..., 1] / f2, 2.0 * F_O[..., 2] / m2)
 
 
 def start_stop_ratio(F_C: ArrayLike, p_OC: ArrayLike, f_max: ArrayLike, m_max: ArrayLike) -> Array:

@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pushcli.errors import GeometryError
+from pushcli.model._arrays import matrix, vector
 
 Array = NDArray[np.float64]
 
@@ -56,7 +57,7 @@ def rotation(theta: ArrayLike) -> Array:
     """
     theta = np.asarray(theta, dtype=float)
     c, s = np.cos(theta), np.sin(theta)
-    return np.stack([np.stack([c, -s], axis=-1), np.stack([s, c], axis=-1)], axis=-2)
+    return matrix((c, -s), (s, c))
 
 
 def rotate(theta: ArrayLike, v_B: ArrayLike) -> Array:
@@ -77,7 +78,8 @@ def rotate(theta: ArrayLike, v_B: ArrayLike) -> Array:
     v_B = _last_dim("v_B", v_B, 2)
     theta = np.asarray(theta, dtype=float)
     c, s = np.cos(theta), np.sin(theta)
-    return np.stack([c * v_B[..., 0] - s * v_B[..., 1], s * v_B[..., 0] + c * v_B[..., 1]], axis=-1)
+    x, y = v_B[..., 0], v_B[..., 1]
+    return vector(c * x - s * y, s * x + c * y)
 
 
 def compose(X_AB: ArrayLike, X_BC: ArrayLike) -> Array:

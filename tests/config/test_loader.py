@@ -129,6 +129,7 @@ def test_bad_overrides_are_reported(text: str, words: str) -> None:
         (["goal=null"], "goal", "a push trial needs a goal"),
         (["goal=[3.0, 0.0, 0.0]"], "goal", "does not lie on the table"),
         (["start=[0.02, 0.0, 0.0]"], "start", "does not lie on the table"),
+        (["start=[0.46, -0.29, 0.0]"], "start", "would stand on the fingertip"),
         (["task=predict"], "finger_path", "a predict trial needs a finger_path"),
         (["finger_path=[{to: [2.0, 0.0], speed: 0.02}]"], "finger_path.0.to", "off the table"),
         (

@@ -66,6 +66,18 @@ def test_the_pushing_point_keeps_off_the_corners() -> None:
     assert (lo, hi) == pytest.approx((0.045 - offset, 0.045 + offset))
 
 
+def test_a_push_through_the_centre_stays_inside_the_finger_friction_cone() -> None:
+    # The cereal box's long face: the corner rule allows contacts 60 deg off the normal (seen from the
+    # centre), but a push through the centre from there slides the finger off; with the cone of
+    # friction 0.75 the contact stays within atan(0.75) = 36.9 deg.
+    box = Rectangle((0.052, 0.192))
+    goal = [0.1, 0.3, 0.0]  # up and to the right: the line leaves through the -x face far from its middle
+    free = pushing_point(box, [0.0, 0.0, 0.0], goal)
+    kept = pushing_point(box, [0.0, 0.0, 0.0], goal, cone=0.75)
+    assert abs(free.point[1]) > 0.04
+    assert math.degrees(math.atan2(abs(kept.point[1]), 0.026)) == pytest.approx(36.87, abs=0.01)
+
+
 @pytest.mark.parametrize("angle", [10.0, 100.0, 190.0, 280.0])
 def test_the_pushing_point_of_a_polygon(angle: float) -> None:
     a = math.radians(angle)

@@ -33,7 +33,7 @@ from pushcli.model.arm import ArmGeometry, reachable
 from pushcli.model.limit_surface import start_stop_ratio
 from pushcli.model.params import ObjectModel
 from pushcli.model.se2 import invert, rotate, transform_points, wrap_angle
-from pushcli.robot.control.law import Command, Gains, push_command
+from pushcli.robot.control.law import CONE_SHARE, Command, Gains, push_command
 from pushcli.robot.control.pushing_point import corner_limits, pushing_point
 from pushcli.robot.predict.fused import FusedPredictor
 from pushcli.robot.predict.paper import PaperPredictor
@@ -116,6 +116,7 @@ class Pusher(ArmProgram):
         self.gains, self._reapproaches, self._tolerance = gains, reapproaches, tolerance
         lo, hi = model.shape.vertices.min(axis=0), model.shape.vertices.max(axis=0)
         self._size = (float(hi[0] - lo[0]), float(hi[1] - lo[1]))
+        self._cone = CONE_SHARE * model.finger.static  # the contacts pushed through the centre keep inside
         self.record = PushRecord(pushes=[])
         self.phase = "start"
         self.last: Command | None = None  # the controller's latest output (for the log)
@@ -181,7 +182,7 @@ class Pusher(ArmProgram):
     def _attempt(self, pose: Array) -> Generator[Velocity, None, str]:
         """One approach and push; returns how the push ended."""
         try:
-            point = pushing_point(self._shape, pose, self.goal, LEAD)
+            point = pushing_point(self._shape, pose, self.goal, LEAD, self._cone)
         except GeometryError as exc:
             raise ActionError("pushing point", str(exc)) from None
         point_T = transform_points(pose, point.point)
@@ -260,12 +261,12 @@ class Pusher(ArmProgram):
                 self.last = None
                 return "contact lost"
             c, normal, face = where
-            lo, hi = corner_limits(self._shape, face)
+            lo, hi = corner_limits(self._shape, face, self._cone)
             faces = self._shape.faces
             along = float((c - faces.start[face]) @ (faces.end[face] - faces.start[face])) / float(faces.length[face])
             if along < lo - CORNER_SLACK or along > hi + CORNER_SLACK:
                 self.last = None
-                return "the contact slid to a corner"
+                return "the contact slid towards a corner"
             command = push_command(self.model, pose, self.goal, c, normal, self.gains, self._size)
             self.last = command
             if command.stop is not None:

@@ -35,12 +35,15 @@ class PushingPoint:
     direction: Array  # (2,) unit push direction through the centre, from the point, frame O
 
 
-def corner_limits(shape: Shape, face: int) -> tuple[float, float]:
+def corner_limits(shape: Shape, face: int, cone: float | None = None) -> tuple[float, float]:
     """The range of positions along a face (m from its start corner) that stays off the corners.
 
     Seen from the centre, the face spans the angles from its start corner to its end corner about
     its normal; the contact stays within ``CORNER_SHARE`` of that span from the normal's foot (and
-    within the face when the foot is off it, as on irregular polygons).
+    within the face when the foot is off it, as on irregular polygons). With ``cone`` (a friction
+    coefficient), the line from the contact through the centre also stays inside the finger's
+    friction cone, ``atan(cone)`` from the normal: a push through the centre from farther out
+    would slide the finger off along the face.
     """
     faces = shape.faces
     start, end, normal = faces.start[face], faces.end[face], faces.normal[face]
@@ -53,10 +56,17 @@ def corner_limits(shape: Shape, face: int) -> tuple[float, float]:
     middle = 0.5 * (a_start + a_end) if not (a_start <= 0.0 <= a_end) else 0.0
     lo = middle + CORNER_SHARE * (a_start - middle)
     hi = middle + CORNER_SHARE * (a_end - middle)
+    if cone is not None:
+        steepest = math.atan(cone)
+        lo, hi = max(lo, -steepest), min(hi, steepest)
+        if lo > hi:  # the face is all outside the cone: its point nearest the normal's foot
+            lo = hi = min(max(0.0, a_start), a_end)
     return foot + depth * math.tan(lo), foot + depth * math.tan(hi)
 
 
-def pushing_point(shape: Shape, pose: ArrayLike, goal: ArrayLike, lead: float = 0.0) -> PushingPoint:
+def pushing_point(
+    shape: Shape, pose: ArrayLike, goal: ArrayLike, lead: float = 0.0, cone: float | None = None
+) -> PushingPoint:
     """The initial pushing point for an object at ``pose`` and a goal pose (table frame).
 
     Parameters
@@ -67,6 +77,9 @@ def pushing_point(shape: Shape, pose: ArrayLike, goal: ArrayLike, lead: float = 
         Object and goal poses, table frame (x, y, theta).
     lead : float
         Share of the orientation change by which the pushing line is turned (0: the paper's rule).
+    cone : float, optional
+        Finger friction coefficient the push through the centre must stay within (see
+        :func:`corner_limits`).
 
     Raises
     ------
@@ -89,7 +102,7 @@ def pushing_point(shape: Shape, pose: ArrayLike, goal: ArrayLike, lead: float = 
     point = -direction * float(hit[face])
     start, length = faces.start[face], float(faces.length[face])
     edge = (faces.end[face] - start) / length
-    lo, hi = corner_limits(shape, face)
+    lo, hi = corner_limits(shape, face, cone)
     along = float(np.clip((point - start) @ edge, lo, hi))
     point = start + along * edge
     through = -point / float(np.hypot(*point))

@@ -84,6 +84,12 @@ def model_steps(
     span = float(rows[-1, 0] - rows[0, 0])
     v_T = (rows[-1, 1:3] - rows[0, 1:3]) / span  # finger velocity, table frame, smoothed
     F_T = rows[1:, 3:5].mean(axis=0)  # force on the object, table frame, smoothed
+    # A force too weak to move the object wherever it touches (the largest moment arm, the weakest
+    # m_max believed): no push, and no need to look where the finger is.
+    f_k, m_k = model.f_max(kinetic=True), model.m_max(kinetic=True) * float(np.min(scales))
+    strongest = start_stop_ratio(np.array([float(np.hypot(*F_T)), 0.0]), np.array([0.0, model.shape.radius]), f_k, m_k)
+    if float(strongest) < SLIDE_RATIO:
+        return poses.copy(), idle, idle, dt
     theta = poses[:, 2]
     finger_O = transform_points(invert(poses), rows[-1, 1:3])
     where = model.shape.closest_boundary_point(finger_O)
@@ -92,7 +98,7 @@ def model_steps(
     c = where.point
     F_O = rotate(-theta, F_T)
     pressing = np.sum(F_O * -normal, axis=-1) > 0.0
-    ratio = start_stop_ratio(F_O, c, model.f_max(kinetic=True), model.m_max(kinetic=True) * scales)
+    ratio = start_stop_ratio(F_O, c, f_k, model.m_max(kinetic=True) * scales)
     pushing = (gap < CONTACT_GAP) & pressing & (ratio >= SLIDE_RATIO)
     if not pushing.any():
         return poses.copy(), idle, idle, dt
