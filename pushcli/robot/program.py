@@ -196,6 +196,16 @@ class ArmProgram:
     def _go_around(self, pose: Array, goal: Array) -> Action:
         """Go to ``goal`` (a point near the object), around the object at ``pose`` if it is in the
         way, staying in reach."""
+        route = self._route(pose, goal)
+        if route is None:
+            raise ActionError("reach", "the arm cannot go around the object to the face it must push")
+        for point in route:
+            yield from self._move(point, TRAVEL_SPEED)
+
+    def _route(self, pose: Array, goal: Array) -> Array | None:
+        """Waypoints from the finger to ``goal`` that keep clear of the object at ``pose`` and in the
+        arm's reach: straight if the way is clear, else along a circle round the object, either way
+        round; None if there is no such route."""
         centre = pose[:2]
         safe = self._shape.radius + self._radius + CLEARANCE
         start = self._finger.copy()
@@ -205,8 +215,7 @@ class ArmProgram:
         way = start + (goal - start) * np.linspace(0.0, 1.0, steps)[:, None]
         clear = self._shape.closest_boundary_point(transform_points(invert(pose), way)).distance
         if bool(np.all(clear > self._radius + 0.5 * CLEARANCE)):
-            yield from self._move(goal, TRAVEL_SPEED)
-            return
+            return np.asarray([goal])
         a0 = math.atan2(*(start - centre)[::-1])
         a1 = math.atan2(*(goal - centre)[::-1])
         turn = float(wrap_angle(a1 - a0))
@@ -219,10 +228,8 @@ class ArmProgram:
             routes.append(np.vstack([points, goal]))
         for route in routes:
             if reachable(self._arm, route).all():
-                for point in route:
-                    yield from self._move(point, TRAVEL_SPEED)
-                return
-        raise ActionError("reach", "the arm cannot go around the object to the face it must push")
+                return route
+        return None
 
     def _touch(self, point: Array, inward: Array) -> Action:
         """Approach a face (``point`` on it, ``inward`` its normal into the object, table frame, by

@@ -49,6 +49,7 @@ LOST_TIME = 0.15  # s of force below the contact threshold: contact is lost
 CORNER_SLACK = 0.003  # m beyond the corner limit that the contact may slide before the push is redone
 SETTLE_TIME = 0.3  # s after backing off before the object's pose is read again
 LEAD = 0.5  # share of the turn still to make that the pushing line is turned by (see pushing_point)
+ALTERNATIVES = (0.0, 0.4, -0.4, 0.8, -0.8, 1.2, -1.2)  # rad: further turns of the line, when out of reach
 
 
 @dataclass(frozen=True)
@@ -181,17 +182,22 @@ class Pusher(ArmProgram):
 
     def _attempt(self, pose: Array) -> Generator[Velocity, None, str]:
         """One approach and push; returns how the push ended."""
-        try:
-            point = pushing_point(self._shape, pose, self.goal, LEAD, self._cone)
-        except GeometryError as exc:
-            raise ActionError("pushing point", str(exc)) from None
-        point_T = transform_points(pose, point.point)
-        inward_T = rotate(float(pose[2]), point.inward)
-        front = point_T - inward_T * (self._radius + CLEARANCE)
-        if not bool(reachable(self._arm, np.array([front, point_T]))[0:2].all()):
-            raise ActionError(
-                "reach", f"the arm cannot reach the pushing point at ({point_T[0]:.3f}, {point_T[1]:.3f}) m"
-            )
+        # The pushing point of Fig. 7 or, when the arm cannot get there, the nearest alternative.
+        for offset in ALTERNATIVES:
+            try:
+                point = pushing_point(self._shape, pose, self.goal, LEAD, self._cone, offset)
+            except GeometryError as exc:
+                raise ActionError("pushing point", str(exc)) from None
+            point_T = transform_points(pose, point.point)
+            inward_T = rotate(float(pose[2]), point.inward)
+            front = point_T - inward_T * (self._radius + CLEARANCE)
+            if bool(reachable(self._arm, np.array([front, point_T])).all()) and self._route(pose, front) is not None:
+                break
+        else:
+            x, y = pose[:2]
+            raise ActionError("reach", f"the arm cannot reach a face to push of the object at ({x:.3f}, {y:.3f}) m")
+        if offset:
+            self._say(f"the arm cannot reach the pushing point: the line turned by {math.degrees(offset):+.0f} deg")
         n = self.record.approaches
         self._say(
             f"approach {n}: face {point.face}, contact at "

@@ -65,7 +65,12 @@ def corner_limits(shape: Shape, face: int, cone: float | None = None) -> tuple[f
 
 
 def pushing_point(
-    shape: Shape, pose: ArrayLike, goal: ArrayLike, lead: float = 0.0, cone: float | None = None
+    shape: Shape,
+    pose: ArrayLike,
+    goal: ArrayLike,
+    lead: float = 0.0,
+    cone: float | None = None,
+    offset: float = 0.0,
 ) -> PushingPoint:
     """The initial pushing point for an object at ``pose`` and a goal pose (table frame).
 
@@ -80,6 +85,8 @@ def pushing_point(
     cone : float, optional
         Finger friction coefficient the push through the centre must stay within (see
         :func:`corner_limits`).
+    offset : float
+        A further turn of the pushing line (rad): an alternative when the arm cannot reach the first.
 
     Raises
     ------
@@ -93,7 +100,7 @@ def pushing_point(
         raise GeometryError("the goal position is the object's: no pushing line through its centre")
     # The push direction in frame O: towards the goal, turned back by a share of the turn to make.
     turn = float(wrap_angle(goal[2] - pose[2]))
-    direction = rotate(-lead * turn, away / distance)
+    direction = rotate(offset - lead * turn, away / distance)
     faces = shape.faces
     depth = np.sum(faces.start * faces.normal, axis=1)  # > 0: the centre is inside
     behind = faces.normal @ -direction  # the ray from the centre away from the push
