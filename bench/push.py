@@ -31,7 +31,7 @@ OBJECTS = ("icetea", "coffee", "cereal")
 def sample(n: int, seed: int, objects: tuple[str, ...] = OBJECTS) -> list[dict[str, Any]]:
     """``n`` trials: object, start, goal; the same for the same seed."""
     from pushcli.config import load_object, load_trial
-    from pushcli.runner.push import _can_push_at
+    from pushcli.robot.control.pushing_point import faces_reachable
 
     rng = np.random.default_rng(seed)
     base = load_trial(TRIAL)
@@ -46,7 +46,7 @@ def sample(n: int, seed: int, objects: tuple[str, ...] = OBJECTS) -> list[dict[s
         turn = rng.uniform(-math.radians(60.0), math.radians(60.0))
         goal = start + np.array([distance * math.cos(heading), distance * math.sin(heading), turn])
         goal[2] = (goal[2] + math.pi) % (2.0 * math.pi) - math.pi
-        if all(on_table(shape, pose, base) and _can_push_at(shape, pose, arm, radius) for pose in (start, goal)):
+        if all(on_table(shape, pose, base) and faces_reachable(shape, pose, arm, radius) for pose in (start, goal)):
             trials.append({"id": len(trials), "object": obj, "start": start.tolist(), "goal": goal.tolist()})
     return trials
 

@@ -12,11 +12,9 @@ from pushcli.analysis.metrics import push_metrics
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.log.writer import LogWriter
-from pushcli.model.arm import reachable
-from pushcli.model.se2 import transform_points
-from pushcli.model.shapes import Shape
 from pushcli.robot.control.law import Gains
 from pushcli.robot.control.pusher import Pusher, Tolerance
+from pushcli.robot.control.pushing_point import faces_reachable
 from pushcli.robot.predict.fused import FusedPredictor
 from pushcli.runner.predict import predictor_for
 from pushcli.runner.trial import TrialLoop
@@ -100,19 +98,11 @@ def check_goal(trial: TrialSpec) -> None:
     if trial.goal is None:
         raise InputError(f"{where}: a push trial needs a goal pose [x, y, theta]")
     goal = np.asarray(trial.goal, dtype=float)
-    if not _can_push_at(trial.object.shape, goal, trial.robot.arm.geometry, trial.robot.finger.radius):
+    if not faces_reachable(trial.object.shape, goal, trial.robot.arm.geometry, trial.robot.finger.radius):
         raise InputError(
             f"{where}: the arm cannot reach around the object at the goal "
             f"({goal[0]:.3f}, {goal[1]:.3f}) m to push it there"
         )
-
-
-def _can_push_at(shape: Shape, pose: np.ndarray, arm: Any, radius: float) -> bool:
-    """The arm reaches the footprint's faces at ``pose`` from behind in every direction it may come
-    from: a finger position one radius outside each face's middle."""
-    faces = shape.faces
-    middles = 0.5 * (faces.start + faces.end) + faces.normal * (radius + 0.002)
-    return bool(reachable(arm, transform_points(pose, middles)).all())
 
 
 def pusher_for(trial: TrialSpec) -> Pusher:

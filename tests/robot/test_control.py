@@ -67,15 +67,27 @@ def test_the_pushing_point_keeps_off_the_corners() -> None:
 
 
 def test_a_push_through_the_centre_stays_inside_the_finger_friction_cone() -> None:
-    # The cereal box's long face: the corner rule allows contacts 60 deg off the normal (seen from the
-    # centre), but a push through the centre from there slides the finger off; with the cone of
-    # friction 0.75 the contact stays within atan(0.75) = 36.9 deg.
+    # The cereal box's long face: the corner rule allows contacts up to 60 deg off the normal (seen
+    # from the centre), but a push through the centre from there slides the finger off. A goal 50 deg
+    # up: the paper's line leaves the -x face 50 deg off its normal; with the cone of friction 0.75
+    # the contact moves in to atan(0.75) = 36.9 deg (the short faces would be 28 deg off the goal).
     box = Rectangle((0.052, 0.192))
-    goal = [0.1, 0.3, 0.0]  # up and to the right: the line leaves through the -x face far from its middle
+    goal = [math.cos(math.radians(50.0)), math.sin(math.radians(50.0)), 0.0]
     free = pushing_point(box, [0.0, 0.0, 0.0], goal)
     kept = pushing_point(box, [0.0, 0.0, 0.0], goal, cone=0.75)
-    assert abs(free.point[1]) > 0.04
-    assert math.degrees(math.atan2(abs(kept.point[1]), 0.026)) == pytest.approx(36.87, abs=0.01)
+    assert free.face == kept.face and box.faces.normal[free.face] == pytest.approx([-1.0, 0.0])
+    assert free.point[1] == pytest.approx(-0.026 * math.tan(math.radians(50.0)))
+    assert kept.point[1] == pytest.approx(-0.026 * 0.75)
+
+
+def test_the_face_whose_allowed_points_push_nearest_the_goal_wins() -> None:
+    # A goal 72 deg up: the -x face's line point is beyond its corner limit (60 deg), which would push
+    # 12 deg off; the -y short face's limit (90 - 12 deg) comes within 6.6 deg and wins.
+    box = Rectangle((0.052, 0.192))
+    p = pushing_point(box, [0.0, 0.0, 0.0], [0.1, 0.3, 0.0])
+    assert box.faces.normal[p.face] == pytest.approx([0.0, -1.0])
+    corner = 0.8 * math.degrees(math.atan(0.026 / 0.096))
+    assert math.degrees(math.atan2(p.direction[1], p.direction[0])) == pytest.approx(90.0 - corner)
 
 
 @pytest.mark.parametrize("angle", [10.0, 100.0, 190.0, 280.0])

@@ -34,7 +34,7 @@ from pushcli.model.limit_surface import start_stop_ratio
 from pushcli.model.params import ObjectModel
 from pushcli.model.se2 import invert, rotate, transform_points, wrap_angle
 from pushcli.robot.control.law import CONE_SHARE, Command, Gains, push_command
-from pushcli.robot.control.pushing_point import corner_limits, pushing_point
+from pushcli.robot.control.pushing_point import corner_limits, faces_reachable, pushing_point
 from pushcli.robot.predict.fused import FusedPredictor
 from pushcli.robot.predict.paper import PaperPredictor
 from pushcli.robot.program import CLEARANCE, CONTACT_SIGMAS, Action, ActionError, ArmProgram, Velocity
@@ -49,6 +49,8 @@ LOST_TIME = 0.15  # s of force below the contact threshold: contact is lost
 CORNER_SLACK = 0.003  # m beyond the corner limit that the contact may slide before the push is redone
 SETTLE_TIME = 0.3  # s after backing off before the object's pose is read again
 LEAD = 0.5  # share of the turn still to make that the pushing line is turned by (see pushing_point)
+DETOUR_NEAR = 0.015  # m: closer than this to the goal but turned, the object is pushed past the goal first ...
+DETOUR = 0.03  # m: ... by this much
 ALTERNATIVES = (0.0, 0.4, -0.4, 0.8, -0.8, 1.2, -1.2)  # rad: further turns of the line, when out of reach
 
 
@@ -174,18 +176,36 @@ class Pusher(ArmProgram):
                     f"{self.record.approaches} approaches",
                 )
             self.record.approaches += 1
-            ended = yield from self._attempt(pose)
+            target = self.goal
+            if distance < DETOUR_NEAR and angle > self._tolerance.angle:
+                # At the goal but turned: a push cannot turn the object without moving it, so push
+                # it past the goal while turning it, then back.
+                target = self._detour()
+                self._say(
+                    f"at the goal's position but {math.degrees(angle):.1f} deg off: first to "
+                    f"({target[0]:.3f}, {target[1]:.3f}) m, {1000 * DETOUR:.0f} mm past it, turning"
+                )
+            ended = yield from self._attempt(pose, target)
             self.record.pushes.append(ended)
             self.phase = "back off"
             yield from self._back_off_from_object()
             yield from self._hold(SETTLE_TIME)
 
-    def _attempt(self, pose: Array) -> Generator[Velocity, None, str]:
-        """One approach and push; returns how the push ended."""
+    def _detour(self) -> Array:
+        """A pose ``DETOUR`` from the goal, at the goal's orientation, where the arm reaches every face."""
+        for k in range(12):
+            heading = float(self.goal[2]) + k * math.pi / 6.0
+            target: Array = self.goal + np.array([DETOUR * math.cos(heading), DETOUR * math.sin(heading), 0.0])
+            if faces_reachable(self._shape, target, self._arm, self._radius):
+                return target
+        return self.goal
+
+    def _attempt(self, pose: Array, goal: Array) -> Generator[Velocity, None, str]:
+        """One approach and push towards ``goal``; returns how the push ended."""
         # The pushing point of Fig. 7 or, when the arm cannot get there, the nearest alternative.
         for offset in ALTERNATIVES:
             try:
-                point = pushing_point(self._shape, pose, self.goal, LEAD, self._cone, offset)
+                point = pushing_point(self._shape, pose, goal, LEAD, self._cone, offset)
             except GeometryError as exc:
                 raise ActionError("pushing point", str(exc)) from None
             point_T = transform_points(pose, point.point)
@@ -210,7 +230,7 @@ class Pusher(ArmProgram):
         self.phase = "start"
         yield from self._start()
         self.phase = "push"
-        ended = yield from self._push()
+        ended = yield from self._push(goal)
         self._say(f"push {n} ended: {ended}")
         return ended
 
@@ -251,12 +271,12 @@ class Pusher(ArmProgram):
         face = int(where.face)
         return np.asarray(where.point), self._shape.faces.normal[face], face
 
-    def _push(self) -> Generator[Velocity, None, str]:
+    def _push(self, goal: Array) -> Generator[Velocity, None, str]:
         """Eq. 23 until the goal, or until contact is lost or slides to a corner."""
         threshold = CONTACT_SIGMAS * self.noise
         quiet = 0
         deadline = self._deadline(
-            "push", 10.0 + 4.0 * float(np.hypot(*(self._estimate()[:2] - self.goal[:2]))) / self.gains.speed
+            "push", 10.0 + 4.0 * float(np.hypot(*(self._estimate()[:2] - goal[:2]))) / self.gains.speed
         )
         while True:
             pose = self._estimate()
@@ -273,7 +293,7 @@ class Pusher(ArmProgram):
             if along < lo - CORNER_SLACK or along > hi + CORNER_SLACK:
                 self.last = None
                 return "the contact slid towards a corner"
-            command = push_command(self.model, pose, self.goal, c, normal, self.gains, self._size)
+            command = push_command(self.model, pose, goal, c, normal, self.gains, self._size)
             self.last = command
             if command.stop is not None:
                 self.last = None

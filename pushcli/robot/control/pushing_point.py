@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pushcli.errors import GeometryError
+from pushcli.model.arm import ArmGeometry, reachable
 from pushcli.model.se2 import invert, rotate, transform_points, wrap_angle
 from pushcli.model.shapes import Shape
 
@@ -102,15 +103,36 @@ def pushing_point(
     turn = float(wrap_angle(goal[2] - pose[2]))
     direction = rotate(offset - lead * turn, away / distance)
     faces = shape.faces
-    depth = np.sum(faces.start * faces.normal, axis=1)  # > 0: the centre is inside
-    behind = faces.normal @ -direction  # the ray from the centre away from the push
-    hit = np.where(behind > 1e-12, depth / np.where(behind > 1e-12, behind, 1.0), np.inf)
-    face = int(np.argmin(hit))
-    point = -direction * float(hit[face])
-    start, length = faces.start[face], float(faces.length[face])
-    edge = (faces.end[face] - start) / length
-    lo, hi = corner_limits(shape, face, cone)
-    along = float(np.clip((point - start) @ edge, lo, hi))
-    point = start + along * edge
+    # On each face, the allowed point nearest where the line from the centre, away from the push,
+    # meets the face's line; the point whose push through the centre is nearest the wanted
+    # direction wins. Where the line leaves through a face within its limits that is the paper's
+    # point (no turn); where the limits move it, another face may serve better.
+    best: tuple[float, int, Array] | None = None
+    for face in range(len(faces.length)):
+        start, normal, length = faces.start[face], faces.normal[face], float(faces.length[face])
+        edge = (faces.end[face] - start) / length
+        lo, hi = corner_limits(shape, face, cone)
+        behind = float(normal @ -direction)
+        if behind > 1e-12:
+            hit = -direction * float(start @ normal) / behind
+            alongs = [float(np.clip((hit - start) @ edge, lo, hi))]
+        else:
+            alongs = [lo, hi]
+        for along in alongs:
+            point = start + along * edge
+            through = -point / float(np.hypot(*point))
+            miss = math.acos(float(np.clip(through @ direction, -1.0, 1.0)))
+            if best is None or miss < best[0] - 1e-9:
+                best = (miss, face, point)
+    assert best is not None
+    _, face, point = best
     through = -point / float(np.hypot(*point))
     return PushingPoint(face, point, -faces.normal[face], through)
+
+
+def faces_reachable(shape: Shape, pose: ArrayLike, arm: ArmGeometry, radius: float) -> bool:
+    """The arm reaches every face of the footprint at ``pose`` (table frame) from outside: a finger
+    of ``radius`` just off each face's middle. A push may have to come from any side."""
+    faces = shape.faces
+    middles = 0.5 * (faces.start + faces.end) + faces.normal * (radius + 0.002)
+    return bool(reachable(arm, transform_points(np.asarray(pose, dtype=float), middles)).all())
