@@ -26,17 +26,37 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 TRIAL = ROOT / "configs" / "trials" / "push-icetea.yaml"
 OBJECTS = ("icetea", "coffee", "cereal")
+#: Objects kept out of all tuning (bench/objects/, as for exploration).
+HELD_OUT = (
+    "flat-box",
+    "heavy-grippy",
+    "irregular-hexagon",
+    "light-slippery",
+    "long-box",
+    "pentagon",
+    "small-grippy",
+    "square-box",
+    "thin-bar",
+)
+
+
+def object_file(name: str) -> Path:
+    """A paper object (configs/objects/) or a held-out one (bench/objects/), by name."""
+    shipped = ROOT / "configs" / "objects" / f"{name}.yaml"
+    return shipped if shipped.exists() else ROOT / "bench" / "objects" / f"{name}.yaml"
 
 
 def sample(n: int, seed: int, objects: tuple[str, ...] = OBJECTS) -> list[dict[str, Any]]:
     """``n`` trials: object, start, goal; the same for the same seed."""
     from pushcli.config import load_object, load_trial
+    from pushcli.model.arm import fingertip
     from pushcli.robot.control.pushing_point import faces_reachable
 
     rng = np.random.default_rng(seed)
     base = load_trial(TRIAL)
     arm, radius = base.robot.arm.geometry, base.robot.finger.radius
-    shapes = {o: load_object(ROOT / "configs" / "objects" / f"{o}.yaml").shape for o in objects}
+    home = fingertip(arm, np.asarray(base.robot.arm.home))
+    shapes = {o: load_object(object_file(o)).shape for o in objects}
     trials: list[dict[str, Any]] = []
     while len(trials) < n:
         obj = objects[len(trials) % len(objects)]
@@ -46,9 +66,19 @@ def sample(n: int, seed: int, objects: tuple[str, ...] = OBJECTS) -> list[dict[s
         turn = rng.uniform(-math.radians(60.0), math.radians(60.0))
         goal = start + np.array([distance * math.cos(heading), distance * math.sin(heading), turn])
         goal[2] = (goal[2] + math.pi) % (2.0 * math.pi) - math.pi
-        if all(on_table(shape, pose, base) and faces_reachable(shape, pose, arm, radius) for pose in (start, goal)):
+        if clear_of(shape, start, home, radius) and all(
+            on_table(shape, pose, base) and faces_reachable(shape, pose, arm, radius) for pose in (start, goal)
+        ):
             trials.append({"id": len(trials), "object": obj, "start": start.tolist(), "goal": goal.tolist()})
     return trials
+
+
+def clear_of(shape: Any, pose: np.ndarray, point: np.ndarray, radius: float) -> bool:
+    """The footprint at ``pose`` keeps clear of a fingertip at ``point`` (where the finger starts)."""
+    from pushcli.model.se2 import invert, transform_points
+
+    gap = float(shape.closest_boundary_point(transform_points(invert(pose), point)).distance)
+    return gap >= radius + 0.002
 
 
 def on_table(shape: Any, pose: np.ndarray, trial: Any) -> bool:
@@ -65,7 +95,7 @@ def one(job: tuple[dict[str, Any], tuple[str, ...], int]) -> dict[str, Any]:
 
     spec, extra, seed = job
     overrides = [
-        f"object={ROOT}/configs/objects/{spec['object']}.yaml",
+        f"object={object_file(spec['object'])}",
         "start=[{:.5f}, {:.5f}, {:.5f}]".format(*spec["start"]),
         "goal=[{:.5f}, {:.5f}, {:.5f}]".format(*spec["goal"]),
         "time_limit=120",
@@ -110,6 +140,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0, help="sampling seed (the trial's noise seed is its id)")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--poke", action="store_true", help="one random poke per trial")
+    parser.add_argument("--held-out", action="store_true", help="the 9 held-out objects of bench/objects/")
     parser.add_argument("--camera-noise", type=float, default=None, help="camera position noise (m), e.g. 0.015")
     parser.add_argument(
         "--belief-error", type=float, default=0.0, help="beliefs this share off (m_max/f_max, finger friction)"
@@ -117,7 +148,7 @@ def main() -> None:
     parser.add_argument("--set", action="append", default=[], help="extra trial override")
     parser.add_argument("--show", type=int, default=10, help="misses to list")
     args = parser.parse_args()
-    trials = sample(args.trials, args.seed)
+    trials = sample(args.trials, args.seed, HELD_OUT if args.held_out else OBJECTS)
     rng = np.random.default_rng(args.seed + 1)
     jobs = []
     for spec in trials:
@@ -143,7 +174,7 @@ def belief_overrides(obj: str, share: float, rng: np.random.Generator) -> tuple[
     """Beliefs ``share`` off, each up or down at random: m_max / f_max, finger friction."""
     from pushcli.config import load_object
 
-    finger = load_object(ROOT / "configs" / "objects" / f"{obj}.yaml").finger
+    finger = load_object(object_file(obj)).finger
     s1, s2 = rng.choice([-1.0, 1.0], size=2)
     fs, fk = finger.static * (1 + s2 * share), finger.kinetic * (1 + s2 * share)
     return (f"belief={{finger_static: {fs:.4f}, finger_kinetic: {fk:.4f}, m_max_scale: {1 + s1 * share:.3f}}}",)
@@ -166,7 +197,7 @@ def report(rows: list[dict[str, Any]], elapsed: float, args: argparse.Namespace)
             f"final error: median {1000 * statistics.median(pos):.1f} mm, {statistics.median(ang):.2f} deg; "
             f"90th percentile {1000 * float(np.percentile(pos, 90)):.1f} mm, {float(np.percentile(ang, 90)):.2f} deg"
         )
-        for obj in OBJECTS:
+        for obj in dict.fromkeys(r["object"] for r in rows):
             mine = [r for r in done if r["object"] == obj]
             ok = sum(1 for r in mine if r in within)
             if mine:

@@ -231,21 +231,22 @@ class ArmProgram:
                 return route
         return None
 
-    def _touch(self, point: Array, inward: Array) -> Action:
+    def _touch(self, point: Array, inward: Array, beyond: float = 0.02) -> Action:
         """Approach a face (``point`` on it, ``inward`` its normal into the object, table frame, by
-        the camera) along the normal until the force rises above the noise."""
+        the camera) along the normal until the force rises above the noise, at most ``beyond`` (m)
+        past where the camera sees the face."""
         threshold = CONTACT_SIGMAS * self.noise
         surface = float(point @ inward)  # the face, by the camera, along the push
         start = float(self._finger @ inward)
-        deadline = self._deadline("touch", 3.0 + (CLEARANCE + 0.02) / TOUCH_SPEED)
+        deadline = self._deadline("touch", 3.0 + (CLEARANCE + beyond) / TOUCH_SPEED)
         while float(np.hypot(*self._force)) <= threshold:
             self._late(deadline, "touch", "contact with the face")
             gap = surface - float(self._finger @ inward) - self._radius
-            if float(self._finger @ inward) - start > CLEARANCE + 0.02:
+            if float(self._finger @ inward) - start > CLEARANCE + beyond:
                 raise ActionError(
                     "touch",
                     f"no contact: the force never rose above the noise ({threshold:.2g} N) within "
-                    f"{1000 * 0.02:.0f} mm past where the camera sees the face",
+                    f"{1000 * beyond:.0f} mm past where the camera sees the face",
                 )
             speed = APPROACH_SPEED if gap > TOUCH_GAP else TOUCH_SPEED
             v = inward * speed

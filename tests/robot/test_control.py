@@ -21,6 +21,8 @@ from pushcli.runner.push import push
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 TRIAL = CONFIGS / "trials" / "push-icetea.yaml"
+COFFEE = (f"object={CONFIGS}/objects/coffee.yaml", "start=[0.60, 0.10, 0.5]", "goal=[0.66, -0.10, -0.3]")
+CEREAL = (f"object={CONFIGS}/objects/cereal.yaml", "start=[0.55, -0.15, 1.2]", "goal=[0.62, 0.08, 1.6]")
 HEXAGON = Polygon(tuple((0.06 * math.cos(k * math.pi / 3), 0.06 * math.sin(k * math.pi / 3)) for k in range(6)))
 
 
@@ -165,8 +167,8 @@ def test_the_push_stops_once_the_goal_is_behind_the_face() -> None:
     "overrides",
     [
         (),
-        (f"object={CONFIGS}/objects/coffee.yaml", "start=[0.60, 0.10, 0.5]", "goal=[0.66, -0.10, -0.3]"),
-        (f"object={CONFIGS}/objects/cereal.yaml", "start=[0.55, -0.15, 1.2]", "goal=[0.62, 0.08, 1.6]"),
+        COFFEE,
+        CEREAL,
     ],
     ids=["icetea", "coffee", "cereal"],
 )
@@ -178,22 +180,15 @@ def test_the_paper_objects_reach_their_goals_with_nominal_beliefs(tmp_path: Path
     assert m["time_to_goal_s"] is not None and m["path_length_m"] > 0.15
 
 
-def test_the_paper_objects_reach_their_goals_with_explored_beliefs(tmp_path: Path) -> None:
+@pytest.mark.parametrize("name", ["icetea", "coffee", "cereal"])
+def test_the_paper_objects_reach_their_goals_with_explored_beliefs(tmp_path: Path, name: str) -> None:
     from pushcli.runner.explore import explore
 
-    estimates = tmp_path / "coffee.estimates.yaml"
-    explored = load_trial(CONFIGS / "trials" / "explore-coffee.yaml")
+    estimates = tmp_path / f"{name}.estimates.yaml"
+    explored = load_trial(CONFIGS / "trials" / f"explore-{name}.yaml")
     assert explore(explored, tmp_path / "explore.mcap", 0, estimates)["success"]
-    summary = push(
-        trial_with(
-            f"object={CONFIGS}/objects/coffee.yaml",
-            f"belief={estimates}",
-            "start=[0.60, 0.10, 0.5]",
-            "goal=[0.66, -0.10, -0.3]",
-        ),
-        tmp_path / "push.mcap",
-        0,
-    )
+    where = {"icetea": (), "coffee": COFFEE, "cereal": CEREAL}[name]
+    summary = push(trial_with(*where, f"belief={estimates}"), tmp_path / "push.mcap", 0)
     assert summary["success"], summary
 
 

@@ -49,6 +49,7 @@ LOST_TIME = 0.15  # s of force below the contact threshold: contact is lost
 CORNER_SLACK = 0.003  # m beyond the corner limit that the contact may slide before the push is redone
 SETTLE_TIME = 0.3  # s after backing off before the object's pose is read again
 LEAD = 0.5  # share of the turn still to make that the pushing line is turned by (see pushing_point)
+SEARCH_SIGMAS = 3.0  # the touch searches, and contact is believed, this many position deviations farther
 DETOUR_NEAR = 0.015  # m: closer than this to the goal but turned, the object is pushed past the goal first ...
 DETOUR = 0.03  # m: ... by this much
 ALTERNATIVES = (0.0, 0.4, -0.4, 0.8, -0.8, 1.2, -1.2)  # rad: further turns of the line, when out of reach
@@ -185,7 +186,14 @@ class Pusher(ArmProgram):
                     f"at the goal's position but {math.degrees(angle):.1f} deg off: first to "
                     f"({target[0]:.3f}, {target[1]:.3f}) m, {1000 * DETOUR:.0f} mm past it, turning"
                 )
-            ended = yield from self._attempt(pose, target)
+            try:
+                ended = yield from self._attempt(pose, target)
+            except ActionError as failed:
+                if failed.action not in ("touch", "start"):
+                    raise
+                # The object is not where the estimate put it (a noisy camera, a poke): look again.
+                ended = f"{failed.action} failed: {failed}"
+                self._say(f"approach {self.record.approaches}: {ended}")
             self.record.pushes.append(ended)
             self.phase = "back off"
             yield from self._back_off_from_object()
@@ -226,7 +234,7 @@ class Pusher(ArmProgram):
         self.phase = "approach"
         yield from self._go_around(pose, front)
         self.phase = "touch"
-        yield from self._touch(point_T, inward_T)
+        yield from self._touch(point_T, inward_T, 0.02 + SEARCH_SIGMAS * self._uncertainty())
         self.phase = "start"
         yield from self._start()
         self.phase = "push"
@@ -261,12 +269,19 @@ class Pusher(ArmProgram):
             v = axis * START_SPEED * self.gains.speed
             yield (float(v[0]), float(v[1]))
 
+    def _uncertainty(self) -> float:
+        """The estimate's position uncertainty (m, the larger axis' standard deviation); 0 for a
+        predictor that reports none."""
+        if isinstance(self.predictor, FusedPredictor):
+            return float(np.sqrt(np.max(np.linalg.eigvalsh(self.predictor.pose_covariance[:2, :2]))))
+        return 0.0
+
     def _contact(self, pose: Array) -> tuple[Array, Array, int] | None:
         """Where the finger touches the object by the estimate: the boundary point (frame O), the
         face's outward normal and index; None when the finger is clearly off the object."""
         finger_O = transform_points(invert(pose), self._finger)
         where = self._shape.closest_boundary_point(finger_O)
-        if float(where.distance) - self._radius > 0.01:
+        if float(where.distance) - self._radius > 0.01 + SEARCH_SIGMAS * self._uncertainty():
             return None
         face = int(where.face)
         return np.asarray(where.point), self._shape.faces.normal[face], face
@@ -290,7 +305,8 @@ class Pusher(ArmProgram):
             lo, hi = corner_limits(self._shape, face, self._cone)
             faces = self._shape.faces
             along = float((c - faces.start[face]) @ (faces.end[face] - faces.start[face])) / float(faces.length[face])
-            if along < lo - CORNER_SLACK or along > hi + CORNER_SLACK:
+            slack = CORNER_SLACK + 2.0 * self._uncertainty()  # the estimate's own error moves the contact
+            if along < lo - slack or along > hi + slack:
                 self.last = None
                 return "the contact slid towards a corner"
             command = push_command(self.model, pose, goal, c, normal, self.gains, self._size)

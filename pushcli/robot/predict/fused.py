@@ -43,7 +43,8 @@ SCALE_WALK = 0.1
 STATE_STEP = (1e-5, 1e-5, 1e-4, 1e-3)
 #: Gate on camera poses: squared Mahalanobis distance (chi-square, 3 dof, p = 0.999) and a jump.
 GATE = 16.27
-JUMP = 0.03  # m
+JUMP = 0.03  # m, or this many camera position deviations if more (a camera far noisier than NOTES §2's)
+JUMP_SIGMAS = 5.0
 RESET_AFTER = 3
 #: Seconds of fingertip samples kept to re-integrate after a late camera pose.
 HISTORY = 2.0
@@ -109,7 +110,8 @@ class FusedPredictor:
         innovation[2] = float(wrap_angle(innovation[2]))
         S = cov[:3, :3] + self._R
         distance = float(innovation @ np.linalg.solve(S, innovation))
-        if distance > GATE or float(np.hypot(innovation[0], innovation[1])) > JUMP:
+        jump = max(JUMP, JUMP_SIGMAS * float(np.sqrt(self._R[0, 0])))
+        if distance > GATE or float(np.hypot(innovation[0], innovation[1])) > jump:
             return state, cov, False
         K = cov[:, :3] @ np.linalg.inv(S)  # (4, 3)
         new = state + K @ innovation
