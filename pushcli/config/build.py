@@ -122,7 +122,10 @@ def trial_spec(
             (c.controller.tolerance[0], c.controller.tolerance[1]),
         ),
         finger_path=tuple(t.WaypointSpec(_vec2(w.to), w.speed) for w in c.finger_path),
-        predictor=t.PredictorSpec(c.predictor.type),
+        # A push runs on the fused filter's state unless the trial says otherwise (Control issue).
+        predictor=t.PredictorSpec(
+            c.predictor.type if "predictor" in c.model_fields_set or c.task != "push" else "fused"
+        ),
         repetitions=c.repetitions,
         source=source,
         resolved_yaml=resolved_yaml,

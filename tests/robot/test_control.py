@@ -235,3 +235,10 @@ def test_goals_off_the_table_or_out_of_reach_are_refused(tmp_path: Path, goal: s
     assert result.exit_code == 2, result.output
     assert why in result.output and "goal" in result.output
     assert not (tmp_path / "p.mcap").exists()
+
+
+def test_a_push_trial_runs_on_the_fused_filter_unless_it_says_otherwise(tmp_path: Path) -> None:
+    text = TRIAL.read_text().replace("predictor: {type: fused}\n", "").replace("../", f"{CONFIGS}/")
+    (tmp_path / "push.yaml").write_text(text)
+    assert load_trial(tmp_path / "push.yaml").predictor.type == "fused"
+    assert load_trial(tmp_path / "push.yaml", [parse_override("predictor.type=paper")]).predictor.type == "paper"
