@@ -44,6 +44,7 @@ Array = NDArray[np.float64]
 
 START_RATIO = 0.7  # eq. 8 ratio (static) at which the object is about to slide: control starts
 START_SPEED = 0.5  # of v_ref, while loading the face before control starts
+START_TIME = 4.0  # s the load may take, and longer while the force keeps rising (by 5 % of the break-away per s)
 START_FORCE = 3.0  # the belief is wrong (or it is not the object) when the force passes this x the expected break-away
 LOST_TIME = 0.15  # s of force below the contact threshold: contact is lost
 CORNER_SLACK = 0.003  # m beyond the corner limit that the contact may slide before the push is redone
@@ -246,7 +247,9 @@ class Pusher(ArmProgram):
         """Load the face along the pushing axis until eq. 8 says the object slides (the paper's check
         that the finger is on the object it believes)."""
         expected = self.model.f_max()  # N, a centre push's break-away force, for the messages
-        deadline = self._deadline("start", 4.0)
+        # The finger's spring loads the face as fast as it can: the load may take as long as it keeps
+        # rising (a heavy object); it has failed when it stops rising with nothing moving.
+        deadline, last = self._deadline("start", START_TIME), 0.0
         while True:
             pose = self._estimate()
             where = self._contact(pose)
@@ -259,6 +262,8 @@ class Pusher(ArmProgram):
                 self._say(f"start: eq. 8 ratio {ratio:.2f} at {float(np.hypot(*self._force)):.2f} N: the object slides")
                 return
             force = float(np.hypot(*self._force))
+            if self.now > deadline and force - last > 0.05 * expected:
+                deadline, last = self._deadline("start", 1.0), force
             if force > min(START_FORCE * expected, 0.95 * self._force_limit) or self.now > deadline:
                 raise ActionError(
                     "start",
