@@ -176,7 +176,7 @@ def push(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
             metrics=metrics,
             stop_reason=record.outcome or stats.stop_reason,
             approaches=record.approaches,
-            pushes=list(record.pushes or []),
+            pushes=list(record.pushes),
         )
         log.write("/summary", t, summary)
     return summary

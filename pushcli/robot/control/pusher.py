@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Generator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
@@ -73,7 +73,7 @@ class PushRecord:
     reached_at: float | None = None  # s, when it believed so
     approaches: int = 0  # approaches to a pushing point (1 without recovery)
     contact_losses: int = 0
-    pushes: list[str] | None = None  # how each push ended
+    pushes: list[str] = field(default_factory=list)  # how each push ended
 
 
 class Pusher(ArmProgram):
@@ -122,7 +122,7 @@ class Pusher(ArmProgram):
         lo, hi = model.shape.vertices.min(axis=0), model.shape.vertices.max(axis=0)
         self._size = (float(hi[0] - lo[0]), float(hi[1] - lo[1]))
         self._cone = CONE_SHARE * model.finger.static  # the contacts pushed through the centre keep inside
-        self.record = PushRecord(pushes=[])
+        self.record = PushRecord()
         self.phase = "start"
         self.last: Command | None = None  # the controller's latest output (for the log)
 
@@ -162,7 +162,6 @@ class Pusher(ArmProgram):
         self.phase = "look"
         yield from self._measure_noise()
         yield from self._look(start)
-        assert self.record.pushes is not None
         while True:
             pose = self._estimate()
             distance, angle = self._errors(pose)
