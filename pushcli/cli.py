@@ -7,6 +7,7 @@ imported inside the commands, so ``pushcli --help`` starts fast.
 
 from __future__ import annotations
 
+import inspect
 import json
 import math
 import os
@@ -679,6 +680,21 @@ def plot(
         _say(f"wrote    {target}")
         if json_out:
             print(json.dumps({"command": "plot", "log": str(log), "png": str(target)}, indent=2))
+
+
+def _unwrap(doc: str | None) -> str | None:
+    """A docstring's paragraphs as single lines: the help wraps them to the terminal (in rich markup
+    mode a newline in the text would otherwise stay a line break)."""
+    if doc is None:
+        return None
+    paragraphs = inspect.cleandoc(doc).split("\n\n")
+    return "\n\n".join(" ".join(line.strip() for line in p.splitlines()) for p in paragraphs)
+
+
+for _typer in (app, import_app):
+    for _command in _typer.registered_commands:
+        if _command.callback is not None:
+            _command.callback.__doc__ = _unwrap(_command.callback.__doc__)
 
 
 def main() -> None:
