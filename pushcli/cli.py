@@ -12,7 +12,7 @@ import json
 import math
 import os
 import sys
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, NoReturn
@@ -23,6 +23,7 @@ from pushcli import __version__
 
 if TYPE_CHECKING:
     from pushcli.config.overrides import Override
+    from pushcli.config.types import TrialSpec
 
 PANEL_CONFIG = "Configs and the model"
 PANEL_RUN = "Run trials in the simulator"
@@ -124,6 +125,22 @@ def _overrides(values: list[str] | None) -> list[Override]:
     from pushcli.config import parse_override
 
     return [parse_override(text) for text in values or []]
+
+
+def _run_trial(
+    trial_file: Path,
+    set_: list[str] | None,
+    out: Path | None,
+    seed: int | None,
+    run: Callable[[TrialSpec, Path, int], dict[str, Any]],
+) -> tuple[TrialSpec, dict[str, Any]]:
+    """Load a trial (with --set), pick its log path (-o or the default) and seed (--seed or the
+    trial's), and run it; return the trial and the run's summary."""
+    from pushcli.config import load_trial
+    from pushcli.runner.simulate import default_log_path
+
+    trial = load_trial(trial_file, _overrides(set_))
+    return trial, run(trial, out or default_log_path(trial), trial.seed if seed is None else seed)
 
 
 def _version(value: bool) -> None:
@@ -359,13 +376,9 @@ def predict(
 
     signal.signal(signal.SIGTERM, _on_sigterm)
     with _errors():
-        from pushcli.config import load_trial
         from pushcli.runner.predict import predict as run_predict
-        from pushcli.runner.simulate import default_log_path
 
-        trial = load_trial(trial_file, _overrides(set_))
-        path = out or default_log_path(trial)
-        summary = run_predict(trial, path, trial.seed if seed is None else seed)
+        _, summary = _run_trial(trial_file, set_, out, seed, run_predict)
         m = summary["metrics"]
         sim, wall = summary["sim_time_s"], summary["wall_time_s"]
         _say(f"log        {summary['log']}")
@@ -396,13 +409,9 @@ def push(
 
     signal.signal(signal.SIGTERM, _on_sigterm)
     with _errors():
-        from pushcli.config import load_trial
         from pushcli.runner.push import push as run_push
-        from pushcli.runner.simulate import default_log_path
 
-        trial = load_trial(trial_file, _overrides(set_))
-        path = out or default_log_path(trial)
-        summary = run_push(trial, path, trial.seed if seed is None else seed)
+        _, summary = _run_trial(trial_file, set_, out, seed, run_push)
         m = summary["metrics"]
         sim, wall = summary["sim_time_s"], summary["wall_time_s"]
         _say(f"log        {summary['log']}")

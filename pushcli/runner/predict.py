@@ -48,13 +48,9 @@ class Predicting:
     def on_fingertip(self, msg: Fingertip) -> None:
         """To the predictor; record its pose."""
         self.predictor.on_fingertip(msg)
-        estimate = self.predictor.estimate
+        estimate = record_prediction(self._log, msg.t, self.predictor)
         if estimate is not None:
-            self._log.write_pose("/predict/object", msg.t, *estimate)
             self.predictions.append((msg.t / NS, *estimate))
-            if isinstance(self.predictor, FusedPredictor):
-                covariance = [float(v) for v in self.predictor.pose_covariance.ravel()]
-                self._log.write("/predict/covariance", msg.t, {"t": msg.t, "covariance": covariance})
         state = (self.predictor.pushing, self.predictor.slipping)
         self.beliefs.append((msg.t / NS, *state))
         if state != self._state:
@@ -73,6 +69,20 @@ class Predicting:
         """The predictor's belief changes since the last call."""
         events, self._events = self._events, []
         return events
+
+
+def record_prediction(
+    log: LogWriter, t: int, predictor: PaperPredictor | FusedPredictor
+) -> tuple[float, float, float] | None:
+    """Write the predictor's pose to ``/predict/object`` (and a fused filter's covariance to
+    ``/predict/covariance``) at time ``t`` (ns); return the pose, None before the first camera pose."""
+    estimate = predictor.estimate
+    if estimate is not None:
+        log.write_pose("/predict/object", t, *estimate)
+        if isinstance(predictor, FusedPredictor):
+            covariance = [float(v) for v in predictor.pose_covariance.ravel()]
+            log.write("/predict/covariance", t, {"t": t, "covariance": covariance})
+    return estimate
 
 
 def predictor_for(trial: TrialSpec) -> PaperPredictor | FusedPredictor:

@@ -15,8 +15,7 @@ from pushcli.log.writer import LogWriter
 from pushcli.robot.control.law import Gains
 from pushcli.robot.control.pusher import Pusher, Tolerance
 from pushcli.robot.control.pushing_point import faces_reachable
-from pushcli.robot.predict.fused import FusedPredictor
-from pushcli.runner.predict import predictor_for
+from pushcli.runner.predict import predictor_for, record_prediction
 from pushcli.runner.trial import TrialLoop
 from pushcli.streams import NS, FingerCommand, Fingertip, JointState, Pose2D
 
@@ -51,13 +50,7 @@ class Pushing:
     def on_fingertip(self, msg: Fingertip) -> None:
         """To the program (and its predictor); record the prediction."""
         self.pusher.on_fingertip(msg)
-        predictor = self.pusher.predictor
-        estimate = predictor.estimate
-        if estimate is not None:
-            self._log.write_pose("/predict/object", msg.t, *estimate)
-            if isinstance(predictor, FusedPredictor):
-                covariance = [float(v) for v in predictor.pose_covariance.ravel()]
-                self._log.write("/predict/covariance", msg.t, {"t": msg.t, "covariance": covariance})
+        record_prediction(self._log, msg.t, self.pusher.predictor)
 
     def command(self, t: int) -> FingerCommand:
         """The program's command, recorded with the controller's view of it."""
