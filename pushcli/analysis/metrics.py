@@ -7,6 +7,7 @@ analyze`` recomputes from its log, so the two can never disagree.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -116,7 +117,7 @@ def push_metrics(
     truth_finger: ArrayLike,
     phases: list[tuple[float, str]],
     goal: ArrayLike,
-    boundary_gap: Any,
+    boundary_gap: Callable[[np.ndarray], ArrayLike],
 ) -> dict[str, Any]:
     """The metrics of ``pushcli push`` (DESIGN §6).
 

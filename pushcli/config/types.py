@@ -188,11 +188,11 @@ class ControllerSpec:
     s2: float
     b: float
     speed: float  # m/s
-    d_extra: float = 0.4  # m
-    stop_distance: float = 0.002  # m
-    max_slip_speed: float = 0.002  # m/s
-    reapproaches: int = 4
-    tolerance: tuple[float, float] = (0.004, 0.0436)  # m, rad
+    d_extra: float  # m
+    stop_distance: float  # m
+    max_slip_speed: float  # m/s
+    reapproaches: int
+    tolerance: tuple[float, float]  # m, rad
 
 
 @dataclass(frozen=True)

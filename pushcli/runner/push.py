@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -98,11 +99,17 @@ def check_goal(trial: TrialSpec) -> None:
         )
 
 
+def gains_for(trial: TrialSpec) -> Gains:
+    """The trial's ``controller:`` settings as the push law takes them."""
+    c = trial.controller
+    return Gains(c.s1, c.s2, c.b, c.speed, c.d_extra, c.stop_distance, c.max_slip_speed)
+
+
 def pusher_for(trial: TrialSpec) -> Pusher:
     """The pushing program for a trial: its belief, predictor, arm, goal and controller settings."""
     assert trial.goal is not None
     c = trial.controller
-    gains = Gains(c.s1, c.s2, c.b, c.speed, c.d_extra, c.stop_distance, max_slip_speed=c.max_slip_speed)
+    gains = gains_for(trial)
     robot = trial.robot
     return Pusher(
         trial.belief.model(trial.object),
@@ -175,7 +182,7 @@ def push(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
     return summary
 
 
-def gap_function(trial: TrialSpec) -> Any:
+def gap_function(trial: TrialSpec) -> Callable[[np.ndarray], np.ndarray]:
     """``gap(points_O)``: how far finger centres (object frame) are outside the footprint, less the
     finger's radius (m); the contact test of :func:`~pushcli.analysis.metrics.push_metrics`."""
     shape, radius = trial.object.shape, trial.robot.finger.radius

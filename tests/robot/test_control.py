@@ -4,6 +4,7 @@ end-to-end pushes in the simulator (nominal and explored beliefs, a poke, goals 
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -15,9 +16,9 @@ from pushcli.config import load_trial, parse_override
 from pushcli.config.types import TrialSpec
 from pushcli.model.kinematics import object_twist
 from pushcli.model.shapes import Polygon, Rectangle
-from pushcli.robot.control.law import Gains, push_command, slow_down
+from pushcli.robot.control.law import push_command, slow_down
 from pushcli.robot.control.pushing_point import corner_limits, pushing_point
-from pushcli.runner.push import push
+from pushcli.runner.push import gains_for, push
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 TRIAL = CONFIGS / "trials" / "push-icetea.yaml"
@@ -114,7 +115,7 @@ def test_a_lead_turns_the_pushing_line_against_the_turn_to_make() -> None:
 def _command(goal: tuple[float, float, float], contact: tuple[float, float] = (-0.045, 0.0)) -> tuple[float, float]:
     trial = trial_with()
     model = trial.belief.model(trial.object)
-    c = push_command(model, [0.0, 0.0, 0.0], goal, contact, [-1.0, 0.0], Gains(), (0.09, 0.09))
+    c = push_command(model, [0.0, 0.0, 0.0], goal, contact, [-1.0, 0.0], gains_for(trial), (0.09, 0.09))
     omega = float(object_twist(np.asarray(contact), np.array([c.v_for, c.v_lat]), model.rho)[2])
     return c.v_lat, omega
 
@@ -141,7 +142,7 @@ def test_near_the_goal_the_orientation_error_drives_the_turn() -> None:
 def test_the_lateral_speed_stays_in_the_finger_friction_cone() -> None:
     trial = trial_with()
     model = trial.belief.model(trial.object)
-    gains = Gains(max_slip_speed=0.0)
+    gains = replace(gains_for(trial), max_slip_speed=0.0)
     c = push_command(model, [0.0, 0.0, 0.0], [0.3, 0.25, 0.0], [-0.045, 0.0], [-1.0, 0.0], gains, (0.09, 0.09))
     from pushcli.model.contact import ContactState, finger_contact
 
@@ -155,7 +156,8 @@ def test_the_lateral_speed_stays_in_the_finger_friction_cone() -> None:
 def test_the_push_stops_once_the_goal_is_behind_the_face() -> None:
     trial = trial_with()
     model = trial.belief.model(trial.object)
-    c = push_command(model, [0.0, 0.0, 0.0], [-0.01, 0.02, 0.0], [-0.045, 0.0], [-1.0, 0.0], Gains(), (0.09, 0.09))
+    goal = [-0.01, 0.02, 0.0]
+    c = push_command(model, [0.0, 0.0, 0.0], goal, [-0.045, 0.0], [-1.0, 0.0], gains_for(trial), (0.09, 0.09))
     assert c.stop == "the goal is behind the pushing face"
     assert slow_down(0.001, (0.09, 0.09)) < slow_down(0.03, (0.09, 0.09)) < slow_down(0.2, (0.09, 0.09)) == 1.0
 

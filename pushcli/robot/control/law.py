@@ -48,16 +48,17 @@ PHI_A_LIMIT = 0.9 * math.pi
 
 @dataclass(frozen=True)
 class Gains:
-    """The controller's settings (the trial's ``controller:``)."""
+    """The controller's settings: the trial's ``controller:`` (defaults, with their meaning, in the
+    config schema; the paper's s1 = 830, s2 = 45, b = 1.5, v_ref = 0.015 m/s)."""
 
-    s1: float = 830.0
-    s2: float = 45.0
-    b: float = 1.5
-    speed: float = 0.015  # v_ref, m/s
-    d_extra: float = 0.4  # m: d is saturated to this in r_e
-    stop_distance: float = 0.002  # m: the push ends this close to the goal
+    s1: float
+    s2: float
+    b: float
+    speed: float  # v_ref, m/s
+    d_extra: float  # m: d is saturated to this in r_e
+    stop_distance: float  # m: the push ends this close to the goal
+    max_slip_speed: float  # m/s the finger may slip along the face beyond the cone
     min_speed: float = 0.002  # m/s: the slowest forward push (the object must keep sliding)
-    max_slip_speed: float = 0.002  # m/s the finger may slip along the face beyond the cone
 
 
 @dataclass(frozen=True)

@@ -60,8 +60,8 @@ ALTERNATIVES = (0.0, 0.4, -0.4, 0.8, -0.8, 1.2, -1.2)  # rad: further turns of t
 class Tolerance:
     """When the robot believes it is at the goal: position (m) and angle (rad) by its estimate."""
 
-    position: float = 0.004
-    angle: float = math.radians(2.5)
+    position: float
+    angle: float
 
 
 @dataclass
@@ -111,8 +111,8 @@ class Pusher(ArmProgram):
         period: float,
         goal: tuple[float, float, float],
         gains: Gains,
-        reapproaches: int = 4,
-        tolerance: Tolerance = Tolerance(),
+        reapproaches: int,
+        tolerance: Tolerance,
     ) -> None:
         super().__init__(model.shape, arm, radius, period)
         self.model, self.predictor = model, predictor
