@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 from pushcli.errors import GeometryError
 from pushcli.model.limit_surface import f_max, m_max, mean_distance, normal_force
@@ -79,13 +80,25 @@ class ObjectModel:
 
     def f_max(self, kinetic: bool = False) -> float:
         """Largest friction force (N), static or kinetic. Eq. (2b)."""
-        return float(f_max(self.table.pick(kinetic), self.normal_force))
+        return self._limits[kinetic][0]
 
     def m_max(self, kinetic: bool = False) -> float:
         """Largest friction moment about the centre (N m), static or kinetic. Eq. (2a), corrected."""
-        return float(m_max(self.table.pick(kinetic), self.normal_force, self.shape)) * self.m_max_scale
+        return self._limits[kinetic][1]
 
-    @property
+    @cached_property
     def rho(self) -> float:
         """``m_max / f_max`` (m): the one length that shapes the motion (end of Sec. IV)."""
         return mean_distance(self.shape) * self.m_max_scale
+
+    @cached_property
+    def _limits(self) -> dict[bool, tuple[float, float]]:
+        """``(f_max, m_max)`` for the static (False) and kinetic (True) coefficients, computed once
+        (the model is frozen; predictors and controllers ask at every sample)."""
+        return {
+            kinetic: (
+                float(f_max(self.table.pick(kinetic), self.normal_force)),
+                float(m_max(self.table.pick(kinetic), self.normal_force, self.shape)) * self.m_max_scale,
+            )
+            for kinetic in (False, True)
+        }
