@@ -7,7 +7,8 @@ RUNTIME := $(VENV)/.installed
 DEV     := $(VENV)/.installed-dev
 
 .DEFAULT_GOAL := help
-.PHONY: help demo test test-all lint format bench bench-explore bench-predict bench-push explore clean
+.PHONY: help demo test test-all lint format bench bench-explore bench-predict bench-push explore clean \
+	sweep-push sweep-camera sweep-beliefs figures
 
 help:  ## List the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-14s %s\n", $$1, $$2}'
@@ -21,7 +22,7 @@ $(RUNTIME): pyproject.toml | $(BIN)/python
 	@touch $@
 
 $(DEV): pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	$(BIN)/python -m pip install --quiet -e '.[dev,cluster]'
 	@touch $@ $(RUNTIME)
 
 demo: $(RUNTIME)  ## Set up, check the configs, ask the model about a push, push the ice tea box to a goal
@@ -71,6 +72,49 @@ bench-predict: $(RUNTIME)  ## Fused and paper predictors against the raw camera;
 
 bench-push: $(RUNTIME)  ## 200 random pushes of the paper's boxes (Control issue bars), ~10 min
 	$(BIN)/python bench/push.py --trials 200
+
+# Sweeps: each into its own folder under logs/sweeps/, resumed when run again (a finished sweep just
+# reports); delete the folder to run it afresh. `pushcli report DIR` prints the table again.
+SWEEPS := logs/sweeps
+
+sweep-push: $(RUNTIME)  ## The Control issue's 200 random pushes as a sweep (~9 min); logs/sweeps/push-random/
+	$(BIN)/pushcli sweep configs/sweeps/push-random.yaml -o $(SWEEPS)/push-random --resume
+	$(BIN)/pushcli report $(SWEEPS)/push-random
+
+sweep-camera: $(RUNTIME)  ## Prediction error against the camera's rate, fused and paper predictors (~1 min)
+	$(BIN)/pushcli sweep configs/sweeps/predict-camera.yaml -o $(SWEEPS)/predict-camera --resume
+	$(BIN)/pushcli report $(SWEEPS)/predict-camera --by predictor.type
+
+sweep-beliefs: $(RUNTIME)  ## Push success against a wrong belief of m_max / f_max, 1/3 to 3x (~3 min)
+	$(BIN)/pushcli sweep configs/sweeps/push-beliefs.yaml -o $(SWEEPS)/push-beliefs --resume
+	$(BIN)/pushcli report $(SWEEPS)/push-beliefs
+
+FIG := logs/figures
+POKE := 'perturbations=[{time: 10.0, impulse: [0.0, 0.1], point: [0.02, 0.0]}]'
+
+figures: $(RUNTIME)  ## Fig. 4, 6 and 11 analogues into figures/: single runs and sweeps (~3 min)
+	@mkdir -p figures $(FIG)
+	$(BIN)/pushcli simulate configs/trials/predict-icetea.yaml -o $(FIG)/fig4-sliding.mcap
+	$(BIN)/pushcli plot $(FIG)/fig4-sliding.mcap -o figures/fig4-sliding.png
+	$(BIN)/pushcli predict configs/trials/predict-icetea.yaml --set robot.sensors.camera.rate=1 -o $(FIG)/fig6a-camera-1hz.mcap
+	$(BIN)/pushcli plot $(FIG)/fig6a-camera-1hz.mcap -o figures/fig6a-camera-1hz.png
+	$(BIN)/pushcli predict configs/trials/predict-icetea.yaml -o $(FIG)/fig6c-camera-15hz.mcap
+	$(BIN)/pushcli plot $(FIG)/fig6c-camera-15hz.mcap -o figures/fig6c-camera-15hz.png
+	$(BIN)/pushcli sweep configs/sweeps/predict-camera.yaml -o $(SWEEPS)/predict-camera --resume
+	$(BIN)/pushcli report $(SWEEPS)/predict-camera --by predictor.type -o figures/fig6-camera-rate.png
+	$(BIN)/pushcli push configs/trials/push-icetea.yaml -o $(FIG)/fig11a-icetea.mcap
+	$(BIN)/pushcli push configs/trials/push-icetea.yaml --set object=configs/objects/coffee.yaml -o $(FIG)/fig11b-coffee.mcap
+	$(BIN)/pushcli push configs/trials/push-icetea.yaml --set object=configs/objects/cereal.yaml -o $(FIG)/fig11c-cereal.mcap
+	$(BIN)/pushcli push configs/trials/push-icetea.yaml --set $(POKE) -o $(FIG)/fig11d-icetea-poke.mcap
+	@for run in fig11a-icetea fig11b-coffee fig11c-cereal fig11d-icetea-poke; do \
+	  $(BIN)/pushcli plot $(FIG)/$$run.mcap -o figures/$$run.png || exit $$?; \
+	done
+	$(BIN)/pushcli sweep configs/sweeps/push-objects.yaml -o $(SWEEPS)/push-objects --resume
+	$(BIN)/pushcli report $(SWEEPS)/push-objects --by object -o figures/fig11-objects.png
+	@echo
+	@echo "figures/: fig4 (a straight push), fig6a/6c (prediction at 1 and 15 Hz), fig6-camera-rate (error"
+	@echo "against the camera's rate), fig11a-d (pushes of the three boxes, one poked), fig11-objects (success"
+	@echo "and error per box, with and without a poke)."
 
 clean:  ## Remove the virtualenv, caches and run outputs
 	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache .hypothesis build dist *.egg-info

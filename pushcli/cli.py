@@ -436,6 +436,90 @@ def push(
             print(json.dumps(summary, indent=2))
 
 
+def _mm_or_deg(name: str, value: float | None) -> str:
+    """A metric value in the unit people read it in (mm for m, deg for rad)."""
+    if value is None or not math.isfinite(value):
+        return "-"
+    if name.endswith("_m"):
+        return f"{1000 * value:.2f} mm"
+    if name.endswith("_rad"):
+        return f"{math.degrees(value):.2f} deg"
+    return f"{value:.4g}"
+
+
+@app.command(rich_help_panel=PANEL_RUN)
+def sweep(
+    sweep_file: Annotated[Path, typer.Argument(metavar="SWEEP.yaml", help="Sweep config (base, trials, seed, vary).")],
+    workers: Annotated[
+        int | None, typer.Option("--workers", min=1, help="Trials at once in local processes (default: one per core).")
+    ] = None,
+    scheduler: Annotated[
+        str | None,
+        typer.Option(
+            "--scheduler",
+            metavar="tcp://HOST:PORT",
+            help="Run the trials on a Dask cluster instead (the extra pushcli\\[cluster]).",
+        ),
+    ] = None,
+    out: Annotated[
+        Path | None,
+        typer.Option("--out", "-o", metavar="DIR", help="The sweep's folder (default logs/<sweep>-<timestamp>/)."),
+    ] = None,
+    resume: Annotated[
+        bool, typer.Option("--resume", help="Continue the sweep in DIR: run only the trials it has not recorded.")
+    ] = False,
+    seed: Annotated[
+        int | None,
+        typer.Option("--seed", min=0, help="Seed of the draws and the trials' seeds (default: the sweep's)."),
+    ] = None,
+    set_: SetOption = None,
+    json_out: JsonOption = False,
+) -> None:
+    """Run a sweep's trials in parallel: one row per trial in [b]DIR/results.csv[/b], each trial's log in DIR/logs/.
+
+    Grid keys combine as a product; [b]trials[/b] samples run at every grid point, their choice,
+    uniform and relative values drawn from the sweep's seed (the same sweep always gives the same
+    trials). A failed trial is a row with its error; Ctrl-C or a kill leaves the table consistent,
+    and [b]--resume[/b] runs the rest. [b]--set[/b] applies to the sweep file (--set trials=12).
+    """
+    import signal
+
+    signal.signal(signal.SIGTERM, _on_sigterm)
+    with _errors():
+        from pushcli.errors import InputError
+        from pushcli.runner.progress import ProgressBar
+        from pushcli.runner.sweep import sweep as run_sweep
+
+        if workers is not None and scheduler is not None:
+            raise InputError("--workers and --scheduler: give one (the cluster decides how many trials run at once)")
+        progress = ProgressBar()
+        try:
+            summary = run_sweep(sweep_file, _overrides(set_), out, seed, workers, scheduler, resume, progress)
+        finally:
+            progress.stop()
+        agg = summary["aggregates"]
+        _say(
+            f"sweep      {summary['folder']}: {summary['trials']} trials, {summary['completed']} done, "
+            f"{summary['failed']} failed" + (f", {summary['pending']} not run" if summary["pending"] else "")
+        )
+        _say(f"results    {summary['results']}")
+        if agg["rated"]:
+            lo, hi = agg["success_interval"]
+            _say(
+                f"success    {agg['successes']} of {agg['rated']} ({100 * agg['success_rate']:.1f} %; "
+                f"95 % interval {100 * lo:.1f}-{100 * hi:.1f} %)"
+            )
+        for name, q in agg["metrics"].items():
+            lo, hi = q["median_interval"]
+            _say(
+                f"{name}  median {_mm_or_deg(name, q['median'])} ({_mm_or_deg(name, lo)} to "
+                f"{_mm_or_deg(name, hi)}), 90th percentile {_mm_or_deg(name, q['p90'])}"
+            )
+        _say(f"ran        {summary['wall_time_s']:.1f} s, {summary['sim_time_s']:.0f} s simulated in all")
+        if json_out:
+            print(json.dumps(summary, indent=2))
+
+
 @app.command(rich_help_panel=PANEL_LOGS)
 def replay(
     log: Annotated[Path, typer.Argument(metavar="LOG", help="A pushcli log with fingertip and camera streams.")],
@@ -689,6 +773,44 @@ def plot(
         _say(f"wrote    {target}")
         if json_out:
             print(json.dumps({"command": "plot", "log": str(log), "png": str(target)}, indent=2))
+
+
+@app.command(rich_help_panel=PANEL_LOGS)
+def report(
+    folder: Annotated[Path, typer.Argument(metavar="DIR", help="A sweep's folder (pushcli sweep -o DIR).")],
+    out: Annotated[Path | None, typer.Option("--out", "-o", help="PNG to write (default DIR/report.png).")] = None,
+    metric: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--metric", metavar="NAME", help="A results column to report (repeatable; default: the task's errors)."
+        ),
+    ] = None,
+    by: Annotated[
+        str | None, typer.Option("--by", metavar="KEY", help="Split every other key's groups by this grid/choice key.")
+    ] = None,
+    bins: Annotated[int, typer.Option("--bins", min=1, help="Bins of a value drawn from a range.")] = 5,
+    json_out: JsonOption = False,
+) -> None:
+    """A sweep's success rate and error quantiles per varied value: a table here, a figure in a PNG.
+
+    Grid, choice and cycle values are groups; values drawn from a range are binned. Success rates
+    come with Wilson 95 % intervals, medians with distribution-free (order-statistic) 95 % intervals.
+    """
+    with _errors():
+        from rich.console import Console
+
+        from pushcli.runner.report import make_report, plot_report_file, report_json, report_table
+
+        found = make_report(folder, metric or (), by, bins)
+        table = report_table(found)
+        console = Console(stderr=True)
+        if not console.is_terminal:
+            console.width = max(console.width, 200)  # a log file keeps the whole table
+        console.print(table)
+        png = plot_report_file(found, out)
+        _say(f"wrote    {png}")
+        if json_out:
+            print(json.dumps(report_json(found, png), indent=2))
 
 
 def _unwrap(doc: str | None) -> str | None:

@@ -10,10 +10,13 @@ from pushcli.config.checks import shape_of
 from pushcli.config.schema import (
     BeliefConfig,
     ChoiceVary,
+    CycleVary,
     Estimate,
     EstimatesConfig,
     GridVary,
     ObjectConfig,
+    RelativeVary,
+    ResampleConfig,
     RobotConfig,
     SweepConfig,
     TrialConfig,
@@ -132,17 +135,45 @@ def trial_spec(
     )
 
 
-def sweep_spec(c: SweepConfig, source: Path | None) -> t.SweepSpec:
-    """Build a :class:`~pushcli.config.types.SweepSpec` (the base path is already absolute)."""
+def _span(value: float | list[float]) -> tuple[t.Span, bool]:
+    """A relative pose's span: ``[low, high]`` (drawn) or one number (fixed)."""
+    if isinstance(value, list):
+        return (float(value[0]), float(value[1])), True
+    return (float(value), float(value)), False
+
+
+def sweep_spec(
+    c: SweepConfig, source: Path | None, origins: dict[str, tuple[str, Path]], resample_where: str = ""
+) -> t.SweepSpec:
+    """Build a :class:`~pushcli.config.types.SweepSpec` (the base path is already absolute).
+
+    ``origins`` gives each varied key's ``file:line:col`` and the folder its relative paths resolve
+    against; ``resample_where`` the position of ``resample``.
+    """
     vary = []
     for key, v in c.vary.items():
+        where, base_dir = origins[key]
         if isinstance(v, GridVary):
-            vary.append(t.VarySpec(key, "grid", tuple(v.grid)))
+            vary.append(t.VarySpec(key, "grid", tuple(v.grid), where=where, base_dir=base_dir))
         elif isinstance(v, ChoiceVary):
-            vary.append(t.VarySpec(key, "choice", tuple(v.choice)))
+            vary.append(t.VarySpec(key, "choice", tuple(v.choice), where=where, base_dir=base_dir))
+        elif isinstance(v, CycleVary):
+            vary.append(t.VarySpec(key, "cycle", tuple(v.cycle), where=where, base_dir=base_dir))
+        elif isinstance(v, RelativeVary):
+            r = v.relative
+            (distance, d), (heading, h), (turn, u) = _span(r.distance), _span(r.heading), _span(r.turn)
+            relative = t.RelativeSpec(r.to, distance, heading, turn, (d, h, u))
+            vary.append(t.VarySpec(key, "relative", relative=relative, where=where, base_dir=base_dir))
         else:
-            vary.append(t.VarySpec(key, "uniform", low=v.uniform.low, high=v.uniform.high))
-    return t.SweepSpec(Path(c.base), c.trials, c.seed, tuple(vary), source)
+            vary.append(
+                t.VarySpec(key, "uniform", low=v.uniform.low, high=v.uniform.high, where=where, base_dir=base_dir)
+            )
+    resample = None
+    if isinstance(c.resample, ResampleConfig):
+        resample = t.ResampleSpec(c.resample.attempts, tuple(c.resample.reachable), resample_where)
+    elif c.resample:
+        resample = t.ResampleSpec(ResampleConfig().attempts, (), resample_where)
+    return t.SweepSpec(Path(c.base), c.trials, c.seed, tuple(vary), source, resample)
 
 
 def shape_config(shape: Shape) -> dict[str, Any]:

@@ -18,7 +18,7 @@ from pydantic import BaseModel, ValidationError
 from pushcli.config import build
 from pushcli.config.checks import check_estimates, check_object, check_robot, check_trial
 from pushcli.config.document import Document, Key, Origin, display_path, dump_yaml, parse_yaml, read_yaml, step
-from pushcli.config.overrides import Override, apply_override, make_override
+from pushcli.config.overrides import Override, apply_override
 from pushcli.config.schema import EstimatesConfig, ObjectConfig, RobotConfig, SweepConfig, TrialConfig
 from pushcli.config.types import ConfigSpec, Estimate, EstimatesSpec, ObjectSpec, RobotSpec, SweepSpec, TrialSpec
 from pushcli.errors import ConfigError, ConfigIssue
@@ -283,59 +283,11 @@ def _estimates_of(config: TrialConfig, doc: Document) -> EstimatesSpec | None:
 
 
 def _sweep(config: SweepConfig, doc: Document, source: Path | None) -> SweepSpec:
-    """Check that the base is a valid trial and that the varied values keep it valid.
+    """Check that the base is a valid trial and that the varied values keep it valid (see
+    :func:`pushcli.config.sweeps.checked_sweep`)."""
+    from pushcli.config.sweeps import checked_sweep  # it loads trials with this module
 
-    The trial with every key at its first value is checked, then each value of each key with
-    the other keys at their first values; an invalid combination is reported at its vary line.
-    """
-    base = Path(config.base)
-    try:
-        load_trial(base)
-    except ConfigError as exc:
-        raise ConfigError([doc.issue(("base",), "the trial this sweep varies is not valid:"), *exc.issues]) from None
-    spec = build.sweep_spec(config, source)
-    issues: list[ConfigIssue] = []
-    candidates: dict[str, tuple[Any, ...]] = {}
-    for vary in spec.vary:
-        if vary.kind != "uniform":
-            candidates[vary.key] = vary.values
-            continue
-        lows = vary.low if isinstance(vary.low, list) else [vary.low]
-        highs = vary.high if isinstance(vary.high, list) else [vary.high]
-        if isinstance(vary.low, list) != isinstance(vary.high, list) or len(lows) != len(highs):
-            issues.append(
-                doc.issue(("vary", vary.key, "uniform"), f"low {vary.low} and high {vary.high} differ in shape")
-            )
-        elif any(lo > hi for lo, hi in zip(lows, highs, strict=True)):
-            issues.append(doc.issue(("vary", vary.key, "uniform", "high"), f"low {vary.low} > high {vary.high}"))
-        else:
-            candidates[vary.key] = (vary.low, vary.high)
-    if issues:
-        raise ConfigError(issues)
-
-    def override(key: str, value: Any) -> Override:
-        origin = doc.origin(("vary", key))
-        return make_override(key, value, f"{origin.where} (vary {key} = {value!r})", origin.base_dir)
-
-    first = {key: values[0] for key, values in candidates.items()}
-    checked: set[str] = set()
-    reported: set[str] = set()
-    for key, values in candidates.items():
-        for value in values:
-            combination = {**first, key: value}
-            label = repr(sorted(combination.items()))
-            if label in checked:
-                continue
-            checked.add(label)
-            try:
-                load_trial(base, [override(k, v) for k, v in combination.items()])
-            except ConfigError as exc:
-                issues.append(doc.issue(("vary", key), f"{key} = {value!r} makes the trial invalid:"))
-                issues += [issue for issue in exc.issues if str(issue) not in reported]
-                reported.update(str(issue) for issue in exc.issues)
-    if issues:
-        raise ConfigError(issues)
-    return spec
+    return checked_sweep(config, doc, source)
 
 
 def load(path: Path | str, overrides: Iterable[Override] = (), expect: Kind | None = None) -> ConfigSpec:
@@ -396,6 +348,23 @@ def load_robot(path: Path | str, overrides: Iterable[Override] = ()) -> RobotSpe
 def load_trial(path: Path | str, overrides: Iterable[Override] = ()) -> TrialSpec:
     """Load a trial config with its object and robot (see :func:`load`)."""
     return typing.cast(TrialSpec, load(path, overrides, "trial"))
+
+
+def check_trial_keys(path: Path | str, overrides: Iterable[Override] = ()) -> None:
+    """Check a trial's keys and single values (the schema), without the checks that relate several
+    values (on the table, in reach): what a sweep can know of a value it will draw later.
+
+    Raises
+    ------
+    ConfigError
+        With one located issue per problem found.
+    """
+    kind, doc = load_document(path, overrides, "trial")
+    issues: list[ConfigIssue] = []
+    _resolve_paths(doc, kind, issues)
+    if issues:
+        raise ConfigError(issues)
+    _validate(doc, TrialConfig)
 
 
 ESTIMATED = ("mass", "table_static", "table_kinetic", "finger_static", "finger_kinetic")

@@ -263,22 +263,83 @@ class UniformVary(Strict):
     uniform: UniformRange
 
 
+class CycleVary(Strict):
+    cycle: Annotated[list[Any], Field(min_length=1, description="values in turn: sample i takes value i mod n")]
+
+
+Span = Annotated[
+    Annotated[Number, Tag("scalar")] | Annotated[list[Number], Field(min_length=2, max_length=2), Tag("vector")],
+    Discriminator(
+        _scalar_or_vector,
+        custom_error_type="span",
+        custom_error_message="expected a number (fixed) or [low, high] (drawn uniformly)",
+    ),
+]
+
+
+class RelativePose(Strict):
+    """A pose drawn around another: ``to`` plus ``distance`` along ``heading``, turned by ``turn``."""
+
+    to: Annotated[str, Field(min_length=1, description="the pose [x, y, theta] this one is drawn around")]
+    distance: Annotated[Span, Field(description="m from the other pose's position")]
+    heading: Annotated[Span, Field(description="direction of the offset, table frame (rad)")] = 0.0
+    turn: Annotated[Span, Field(description="this pose's theta minus the other's (rad)")] = 0.0
+
+
+class RelativeVary(Strict):
+    relative: RelativePose
+
+
+VARY_KINDS = ("grid", "choice", "uniform", "cycle", "relative")
+
+
 def _vary_tag(value: Any) -> str | None:
-    for kind, model in (("grid", GridVary), ("choice", ChoiceVary), ("uniform", UniformVary)):
+    models = (
+        ("grid", GridVary),
+        ("choice", ChoiceVary),
+        ("uniform", UniformVary),
+        ("cycle", CycleVary),
+        ("relative", RelativeVary),
+    )
+    for kind, model in models:
         if isinstance(value, model):
             return kind
     if isinstance(value, dict) and len(value) == 1:
         tag = next(iter(value))
-        return tag if tag in ("grid", "choice", "uniform") else None
+        return tag if tag in VARY_KINDS else None
     return None
 
 
 VaryConfig = Annotated[
-    Annotated[GridVary, Tag("grid")] | Annotated[ChoiceVary, Tag("choice")] | Annotated[UniformVary, Tag("uniform")],
+    Annotated[GridVary, Tag("grid")]
+    | Annotated[ChoiceVary, Tag("choice")]
+    | Annotated[UniformVary, Tag("uniform")]
+    | Annotated[CycleVary, Tag("cycle")]
+    | Annotated[RelativeVary, Tag("relative")],
     Discriminator(
-        _vary_tag, custom_error_type="vary_kind", custom_error_message="expected exactly one of grid, choice, uniform"
+        _vary_tag,
+        custom_error_type="vary_kind",
+        custom_error_message="expected exactly one of grid, choice, uniform, cycle, relative",
     ),
 ]
+
+
+class ResampleConfig(Strict):
+    """Redraw a sample whose trial the config checks refuse (bounded, deterministic)."""
+
+    attempts: Annotated[int, Field(strict=True, ge=1, description="draws per sample before the sweep is refused")] = (
+        1000
+    )
+    reachable: Annotated[
+        list[Literal["start", "goal"]],
+        Field(description="poses at which the arm must also reach every face of the object"),
+    ] = []
+
+
+def _resample_tag(value: Any) -> str | None:
+    if isinstance(value, bool):
+        return "flag"
+    return "settings" if isinstance(value, dict | ResampleConfig) else None
 
 
 class SweepConfig(Strict):
@@ -286,6 +347,14 @@ class SweepConfig(Strict):
     trials: Annotated[int, Field(strict=True, ge=1, description="sampled trials (grids multiply)")] = 1
     seed: Annotated[int, Field(strict=True, ge=0)] = 0
     vary: dict[str, VaryConfig] = {}
+    resample: Annotated[
+        Annotated[bool, Tag("flag")] | Annotated[ResampleConfig, Tag("settings")],
+        Discriminator(
+            _resample_tag,
+            custom_error_type="resample",
+            custom_error_message="expected true, false or a mapping {attempts, reachable}",
+        ),
+    ] = False
 
 
 # --- estimates (written by exploration; a trial's belief may point to one) --------------------

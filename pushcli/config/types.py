@@ -6,12 +6,14 @@ YAML. Units are SI; poses are ``(x, y, theta)`` in the table frame unless a name
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
 from pushcli.model.arm import ArmGeometry
 from pushcli.model.params import FrictionPair, ObjectModel
+from pushcli.model.se2 import wrap_angle
 from pushcli.model.shapes import Shape
 
 Vec2 = tuple[float, float]
@@ -230,24 +232,68 @@ class TrialSpec:
     resolved_yaml: str  # the whole config with includes inlined and paths absolute
 
 
+Span = tuple[float, float]  # [low, high]; low == high: fixed, not drawn
+
+
+@dataclass(frozen=True)
+class RelativeSpec:
+    """A pose drawn around another pose ``to`` (kind ``relative`` of a sweep's ``vary``).
+
+    The pose is ``to`` moved by ``distance`` along ``heading`` (table frame) and turned by ``turn``;
+    each is drawn uniformly from its span unless the span is a single number.
+    """
+
+    to: str  # dotted trial key of the other pose
+    distance: Span  # m
+    heading: Span  # rad, table frame
+    turn: Span  # rad
+    drawn: tuple[bool, bool, bool]  # distance, heading, turn: given as [low, high] (drawn) or a number
+    origin: Pose | None = None  # the base trial's value of ``to`` when ``to`` is not varied itself
+
+    @staticmethod
+    def pose(X_TA: Pose, distance: float, heading: float, turn: float) -> Pose:
+        """The pose ``distance`` from ``X_TA`` along ``heading`` (table frame), turned by ``turn``."""
+        theta = float(wrap_angle(X_TA[2] + turn))
+        return (X_TA[0] + distance * math.cos(heading), X_TA[1] + distance * math.sin(heading), theta)
+
+
 @dataclass(frozen=True)
 class VarySpec:
-    """One varied trial key of a sweep: ``kind`` is grid, choice or uniform."""
+    """One varied trial key of a sweep.
+
+    ``kind``: ``grid`` (values combined with the other grids as a product), ``choice`` (one drawn
+    per sample), ``uniform`` (a number or vector drawn between ``low`` and ``high``), ``cycle``
+    (sample i takes value i mod n) or ``relative`` (a pose drawn around another, see
+    :class:`RelativeSpec`).
+    """
 
     key: str  # dotted trial key, as for --set
-    kind: Literal["grid", "choice", "uniform"]
-    values: tuple[Any, ...] = ()  # grid and choice
+    kind: Literal["grid", "choice", "uniform", "cycle", "relative"]
+    values: tuple[Any, ...] = ()  # grid, choice and cycle
     low: Any = None  # uniform: number or list
     high: Any = None
+    relative: RelativeSpec | None = None
+    where: str = ""  # file:line:col of the key in the sweep file, for messages
+    base_dir: Path | None = None  # folder that relative paths in the values resolve against
+
+
+@dataclass(frozen=True)
+class ResampleSpec:
+    """Redraw a sample until every trial it makes passes the config checks (``resample:``)."""
+
+    attempts: int  # draws per sample before the sweep is refused
+    reachable: tuple[str, ...]  # trial poses (start, goal) at which the arm must reach every face
+    where: str = ""  # file:line:col of ``resample`` in the sweep file
 
 
 @dataclass(frozen=True)
 class SweepSpec:
     base: Path  # the trial file
-    trials: int
-    seed: int
+    trials: int  # samples (each run at every grid point)
+    seed: int  # of the sampling and of the trials' seeds
     vary: tuple[VarySpec, ...]
     source: Path | None
+    resample: ResampleSpec | None = None
 
 
 ConfigSpec = ObjectSpec | RobotSpec | TrialSpec | SweepSpec | EstimatesSpec

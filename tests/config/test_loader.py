@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import pytest
 
 from pushcli.config import load, load_sweep, load_trial, make_override, parse_override
-from pushcli.config.types import TrialSpec
+from pushcli.config.types import RelativeSpec, TrialSpec
 from pushcli.errors import ConfigError
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
@@ -248,3 +249,37 @@ def test_yaml_merge_keys_may_override(tmp_path: Path) -> None:
     path.write_text(text, encoding="utf-8")
     obj = load(path)
     assert (obj.finger.static, obj.finger.kinetic) == (0.5, 0.269)  # type: ignore[union-attr]
+
+
+def test_sweep_kinds_build_their_specs(tmp_path: Path) -> None:
+    vary = (
+        "  object: {cycle: [../objects/icetea.yaml, ../objects/coffee.yaml]}\n"
+        "  start: {uniform: {low: [0.5, 0.0, -0.1], high: [0.6, 0.1, 0.1]}}\n"
+        "  goal: {relative: {to: start, distance: [0.1, 0.2], turn: 0.3}}\n"
+    )
+    path = tmp_path / "sweeps" / "s.yaml"
+    path.parent.mkdir()
+    (tmp_path / "objects").symlink_to(CONFIGS / "objects")
+    path.write_text(f"base: {TRIAL}\ntrials: 3\nresample: {{reachable: [goal]}}\nvary:\n{vary}", encoding="utf-8")
+    sweep = load_sweep(path)
+    cycle, _, goal = sweep.vary
+    assert cycle.kind == "cycle" and cycle.values == ("../objects/icetea.yaml", "../objects/coffee.yaml")
+    assert cycle.base_dir == path.parent and cycle.where == f"{path}:5:3"
+    assert goal.kind == "relative" and goal.relative is not None
+    assert goal.relative.distance == (0.1, 0.2) and goal.relative.heading == (0.0, 0.0)
+    assert goal.relative.turn == (0.3, 0.3) and goal.relative.drawn == (True, False, False)
+    assert goal.relative.origin is None  # relative to a varied key
+    assert sweep.resample is not None and sweep.resample.reachable == ("goal",) and sweep.resample.attempts == 1000
+    assert sweep.resample.where == f"{path}:3:1"
+
+
+def test_a_relative_pose_around_the_base_trials_pose_takes_its_value() -> None:
+    sweep = load_sweep(CONFIGS / "sweeps" / "push-beliefs.yaml")
+    goal = sweep.vary[1]
+    assert goal.relative is not None and goal.relative.origin == (0.55, 0.05, 0.0)  # push-icetea's start
+
+
+def test_relative_pose_math_wraps_the_angle() -> None:
+    x, y, theta = RelativeSpec.pose((0.5, 0.1, 3.0), 0.2, math.pi / 2, 0.5)
+    assert (x, y) == pytest.approx((0.5, 0.3))
+    assert theta == pytest.approx(3.5 - 2 * math.pi)

@@ -1,0 +1,144 @@
+"""``pushcli report``: a sweep's success rates and error quantiles per varied value, and their figure.
+
+The numbers are :mod:`pushcli.analysis.sweeps`, the figure :mod:`pushcli.analysis.report`; this
+module reads the sweep's folder and puts them together.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from rich.table import Table
+
+from pushcli.analysis.sweeps import (
+    ERROR_METRICS,
+    Group,
+    Parameter,
+    group_data,
+    group_stats,
+    metric_label,
+    metric_scale,
+    parameters,
+    value_label,
+)
+from pushcli.errors import InputError
+from pushcli.runner.results import RESULTS, read_rows, read_sweep_info
+
+
+@dataclass(frozen=True)
+class Report:
+    """What a sweep's folder says: the whole sweep, and each varied key's groups."""
+
+    folder: Path
+    info: dict[str, Any]  # sweep.json
+    metrics: tuple[str, ...]
+    overall: Group
+    parameters: tuple[Parameter, ...]
+    by: str | None
+
+
+def _check_metrics(asked: Sequence[str], columns: Sequence[str]) -> None:
+    unknown = [m for m in asked if m not in columns]
+    if unknown:
+        numeric = ", ".join(c for c in columns if c.endswith(("_m", "_rad", "_s", "_n")))
+        raise InputError(f"--metric {unknown[0]}: not a column of the results table (it has {numeric})")
+
+
+def make_report(folder: Path, metrics: Sequence[str] = (), by: str | None = None, bins: int = 5) -> Report:
+    """Read a sweep's folder and summarize it per varied value (split by the values of ``by``).
+
+    Raises
+    ------
+    InputError
+        When the folder holds no sweep, ``by`` is not a grid, choice or cycle key, or a metric is
+        not in the table.
+    """
+    info = read_sweep_info(folder)
+    if not info:
+        raise InputError(f"{folder}: not a sweep's folder (no sweep.json; pushcli sweep -o DIR makes one)")
+    header, rows = read_rows(folder / RESULTS)
+    chosen = tuple(metrics) or tuple(m for m in ERROR_METRICS.get(info.get("task", ""), ()) if m in header)
+    _check_metrics(chosen, header)
+    vary = list(info.get("vary", []))
+    found: list[Parameter] = []
+    if by is None:
+        found = parameters(vary, rows, chosen, bins)
+    else:
+        split = next((v for v in vary if v["key"] == by), None)
+        if split is None or split["kind"] not in ("grid", "choice", "cycle"):
+            keys = ", ".join(v["key"] for v in vary if v["kind"] in ("grid", "choice", "cycle")) or "none"
+            raise InputError(f"--by {by}: not a grid, choice or cycle key of this sweep (those are: {keys})")
+        others = [v for v in vary if v["key"] != by]
+        for text in dict.fromkeys(split["cells"]):
+            mine = [r for r in rows if r.get(by) == text]
+            for p in parameters(others, mine, chosen, bins):
+                found.append(Parameter(p.name, p.label, p.numeric, p.groups, value_label(text), p.binned))
+    overall = group_stats("all", None, rows, chosen)
+    return Report(folder, info, chosen, overall, tuple(found), by)
+
+
+def plot_report_file(report: Report, out: Path | None = None) -> Path:
+    """Draw a report (see :func:`pushcli.analysis.report.plot_report`); default ``DIR/report.png``."""
+    from pushcli.analysis.report import plot_report  # matplotlib only when drawing
+
+    title = f"{report.info.get('name', '?')} sweep: {report.overall.trials} of {report.info.get('trials', '?')} trials"
+    return plot_report(report.parameters, report.metrics, title, out or report.folder / "report.png", report.by)
+
+
+def report_json(report: Report, png: Path | None) -> dict[str, Any]:
+    """The report as the ``--json`` object."""
+    return {
+        "command": "report",
+        "folder": str(report.folder),
+        "png": None if png is None else str(png),
+        "metrics": list(report.metrics),
+        "by": report.by,
+        "overall": group_data(report.overall),
+        "parameters": [
+            {"name": p.name, "label": p.label, "series": p.series, "groups": [group_data(g) for g in p.groups]}
+            for p in report.parameters
+        ],
+    }
+
+
+def _number(name: str, value: float) -> str:
+    return f"{metric_scale(name)[0] * value:.3g}" if math.isfinite(value) else "?"
+
+
+def _cells(report: Report, key: str, series: str | None, group: Group) -> list[str]:
+    cells = [key, *([series or ""] if report.by else []), group.label, str(group.trials), str(group.failed)]
+    if report.overall.rated:
+        rate = group.success_rate
+        lo, hi = group.success_interval
+        cells += ["-", ""] if rate is None else [f"{group.successes}/{group.rated}", f"{100 * lo:.0f}-{100 * hi:.0f} %"]
+    for name in report.metrics:
+        q = group.metrics.get(name)
+        if q is None:
+            cells += ["-", "-"]
+            continue
+        lo, hi = q.median_interval
+        cells += [f"{_number(name, q.median)} ({_number(name, lo)} to {_number(name, hi)})", _number(name, q.p90)]
+    return cells
+
+
+def report_table(report: Report) -> Table:
+    """The report as a table: the whole sweep, then each varied key's groups (m as mm, rad as deg)."""
+    table = Table(title=f"{report.info.get('name', '?')} sweep ({report.folder})", title_justify="left")
+    columns = ["key", *([report.by.rsplit(".", 1)[-1]] if report.by else []), "value", "trials", "failed"]
+    columns += ["success", "95 %"] if report.overall.rated else []
+    for column in columns:
+        table.add_column(column, justify="left" if column in ("key", "value") else "right")
+    for name in report.metrics:
+        table.add_column(f"{metric_label(name)}: median (95 %)", justify="right")
+        table.add_column("90th", justify="right")
+    table.add_row(*_cells(report, "all", None, report.overall))
+    for parameter in report.parameters:
+        table.add_section()
+        for i, group in enumerate(parameter.groups):
+            first = i == 0
+            table.add_row(*_cells(report, parameter.label if first else "", parameter.series if first else None, group))
+    return table
