@@ -89,8 +89,12 @@ def _encode(kind: int, t: int, payload: Any, renderer: scene.SceneRenderer | Non
     return renderer.render(t, *payload).encode()
 
 
-def _serve(conn: Connection, part: Path, meta: dict[str, str]) -> None:
-    """The writer process: take batches of messages until told to finish, or the run is gone."""
+def _serve(conn: Connection, other_end: Connection, part: Path, meta: dict[str, str]) -> None:
+    """The writer process: take batches of messages until told to finish, or the run is gone.
+
+    ``other_end`` is the run's end of the pipe, which a forked child inherits: closed here, so that
+    the pipe reports end-of-file as soon as the run's process is gone (even killed with -9)."""
+    other_end.close()
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the run's process handles Ctrl-C and SIGTERM
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
     try:
@@ -185,7 +189,7 @@ class LogWriter:
         methods = multiprocessing.get_all_start_methods()
         context: Any = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
         self._conn, child = context.Pipe()
-        self._process = context.Process(target=_serve, args=(child, self.part, meta), daemon=True)
+        self._process = context.Process(target=_serve, args=(child, self._conn, self.part, meta), daemon=True)
         self._process.start()
         child.close()
         self._expect("ready")

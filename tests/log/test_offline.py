@@ -91,6 +91,35 @@ def test_a_killed_run_loses_at_most_a_second(tmp_path: Path) -> None:
     assert last >= 1.0
 
 
+def test_the_writer_finishes_the_log_when_its_run_is_killed(tmp_path: Path) -> None:
+    """SIGKILL the run alone: its log writer sees the pipe close, finishes the ``.part`` and exits
+    (a forked writer that kept the run's end of the pipe open would wait for ever)."""
+    log = tmp_path / "killed.mcap"
+    cmd = [sys.executable, "-m", "pushcli", "simulate", str(PREDICT), "--set", "time_limit=600", "-o", str(log)]
+    cmd += ["--set", "finger_path=[{to: [0.449, -0.199], speed: 0.0002}]"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    part = tmp_path / "killed.mcap.part"
+    deadline = time.monotonic() + 30
+    while not part.exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(1.5)
+    proc.kill()  # the run only; its writer is left to notice
+    proc.wait(timeout=10)
+    deadline = time.monotonic() + 10
+    alive = True
+    while alive and time.monotonic() < deadline:
+        try:
+            os.killpg(proc.pid, 0)  # anyone left in the run's process group?
+            time.sleep(0.05)
+        except ProcessLookupError:
+            alive = False
+    if alive:
+        os.killpg(proc.pid, signal.SIGKILL)
+    assert not alive, "the log writer outlived its run"
+    found = read_info(part)
+    assert found.finished and found.counts.get("/truth/object", 0) > 120  # more than a second of truth
+
+
 def fuzz(run_log: tuple[Path, dict], tmp_path: Path, plot_every: int) -> None:  # type: ignore[type-arg]
     rng = np.random.default_rng(0)
     data = bytearray(run_log[0].read_bytes())
