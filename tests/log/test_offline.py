@@ -65,17 +65,24 @@ def test_recover_finishes_a_truncated_log(run_log: tuple[Path, dict], tmp_path: 
     assert "messages" in result.output and "s of log time" in result.output
 
 
-def test_a_killed_run_loses_at_most_a_second(tmp_path: Path) -> None:
-    """SIGKILL both the run and its log writer: chunks flushed each simulated second survive."""
-    log = tmp_path / "killed.mcap"
+def long_run(log: Path) -> tuple[subprocess.Popen[bytes], Path]:
+    """Start a slow 600 s simulate run writing ``log`` in its own process group; return it and its
+    ``.part`` once the log has been written for 1.5 s."""
     cmd = [sys.executable, "-m", "pushcli", "simulate", str(PREDICT), "--set", "time_limit=600", "-o", str(log)]
     cmd += ["--set", "finger_path=[{to: [0.449, -0.199], speed: 0.0002}]"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
-    part = tmp_path / "killed.mcap.part"
+    part = log.with_name(log.name + ".part")
     deadline = time.monotonic() + 30
     while not part.exists() and time.monotonic() < deadline:
         time.sleep(0.05)
     time.sleep(1.5)
+    return proc, part
+
+
+def test_a_killed_run_loses_at_most_a_second(tmp_path: Path) -> None:
+    """SIGKILL both the run and its log writer: chunks flushed each simulated second survive."""
+    log = tmp_path / "killed.mcap"
+    proc, part = long_run(log)
     os.killpg(proc.pid, signal.SIGKILL)  # the whole group: the run and its writer process
     proc.wait(timeout=10)
     assert part.exists()
@@ -95,14 +102,7 @@ def test_the_writer_finishes_the_log_when_its_run_is_killed(tmp_path: Path) -> N
     """SIGKILL the run alone: its log writer sees the pipe close, finishes the ``.part`` and exits
     (a forked writer that kept the run's end of the pipe open would wait for ever)."""
     log = tmp_path / "killed.mcap"
-    cmd = [sys.executable, "-m", "pushcli", "simulate", str(PREDICT), "--set", "time_limit=600", "-o", str(log)]
-    cmd += ["--set", "finger_path=[{to: [0.449, -0.199], speed: 0.0002}]"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
-    part = tmp_path / "killed.mcap.part"
-    deadline = time.monotonic() + 30
-    while not part.exists() and time.monotonic() < deadline:
-        time.sleep(0.05)
-    time.sleep(1.5)
+    proc, part = long_run(log)
     proc.kill()  # the run only; its writer is left to notice
     proc.wait(timeout=10)
     deadline = time.monotonic() + 10
