@@ -719,7 +719,8 @@ def analyze(
     log: Annotated[Path, typer.Argument(metavar="LOG", help="A pushcli log (.mcap, or an unfinished .mcap.part).")],
     json_out: JsonOption = False,
 ) -> None:
-    """Recompute a run's metrics from its log alone (the same code that made its summary)."""
+    """Recompute a run's metrics from its log alone (the same code that made its summary); for an
+    exploration, its estimates, by feeding the recorded streams to the exploration program again."""
     with _errors():
         from pushcli.runner.offline import analyze_log
 
@@ -728,7 +729,11 @@ def analyze(
             _say(f"warning: {log}: {found.data.problem}; analysed what could be read")
         _say(f"log      {log} ({found.command}, seed {found.data.metadata.get('seed', '?')})")
         for name, value in found.metrics.items():
-            _say(f"  {name:22s} {value:.6g}")
+            if isinstance(value, dict):  # an exploration's estimate
+                text = f"{value['value']:.6g} +- {value['std']:.2g} (n = {value['n']})"
+            else:
+                text = "none" if value is None else f"{value:.6g}"
+            _say(f"  {name:22s} {text}")
         if json_out:
             payload = {"command": "analyze", "log": str(log), "run_command": found.command}
             print(json.dumps({**payload, "complete": found.data.complete, "metrics": found.metrics}, indent=2))

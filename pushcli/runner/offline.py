@@ -30,7 +30,7 @@ def analyze_log(log: Path) -> Analysis:
     Raises
     ------
     InputError
-        For logs of commands whose analysis does not exist yet.
+        For logs of other commands, or without the streams the analysis needs.
     """
     data = read_log(log)
     command = data.metadata.get("command", "")
@@ -50,11 +50,33 @@ def analyze_log(log: Path) -> Analysis:
         finger = _timed(data, "/truth/finger")[:, :3]
         phases = [(m["t"] / 1e9, str(m.get("phase", ""))) for m in data.messages.get("/control/command", [])]
         metrics = push_metrics(_timed(data, "/truth/object"), finger, phases, trial.goal, gap_function(trial))
+    elif command == "explore":
+        metrics = _explore_estimates(log, data)
     else:
         raise InputError(
-            f"{log}: analysis of '{command}' runs is not available yet (simulate, predict, replay and push runs only)"
+            f"{log}: cannot analyse a '{command or 'unknown'}' run (simulate, predict, replay, push and explore runs)"
         )
     return Analysis(data, command, metrics)
+
+
+def _explore_estimates(log: Path, data: LogData) -> dict[str, Any]:
+    """An exploration's estimates again: the recorded streams fed to a new exploration program as the
+    run fed them (it is deterministic, so it takes the same decisions and measures the same samples);
+    ``{name: {value, std, n}}`` for the parameters measured, as in the run's summary."""
+    from pushcli.runner.explore import estimates_of, explorer_for
+    from pushcli.runner.replay import arrivals, feed
+
+    trial = load_trial_text(data.metadata.get("config", ""), f"{log} (its config)")
+    streams = {
+        "joints": data.messages.get("/arm/joints", []),
+        "tip": data.messages.get("/sensors/fingertip", []),
+        "camera": data.messages.get("/sensors/camera", []),
+    }
+    if not streams["tip"] or not streams["joints"]:
+        raise InputError(f"{log}: no fingertip or joint stream to explore from")
+    robot = explorer_for(trial)
+    feed(robot, arrivals(trial, streams))
+    return {name: {"value": e.value, "std": e.std, "n": e.n} for name, e in estimates_of(robot.record).items()}
 
 
 def _timed(data: LogData, topic: str) -> np.ndarray:

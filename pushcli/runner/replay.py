@@ -14,12 +14,14 @@ from typing import Any
 
 from pushcli.analysis.metrics import predict_metrics
 from pushcli.config import load_trial_text, make_override
+from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.log.reader import read_log
 from pushcli.log.writer import LogWriter
+from pushcli.robot.base import RobotStack
 from pushcli.robot.predict.fused import FusedPredictor
 from pushcli.runner.predict import predictor_for
-from pushcli.streams import NS, Clock, Fingertip, Pose2D
+from pushcli.streams import NS, Clock, Fingertip, JointState, Pose2D
 
 
 def thin(poses: list[dict[str, Any]], rate: float) -> list[dict[str, Any]]:
@@ -30,6 +32,43 @@ def thin(poses: list[dict[str, Any]], rate: float) -> list[dict[str, Any]]:
         if not kept or pose["t"] - kept[-1]["t"] >= period - period // 100:
             kept.append(pose)
     return kept
+
+
+#: Within one simulator step, the order in which the run handed its messages to the robot.
+ORDER = ("joints", "tip", "camera", "truth")
+
+
+def arrivals(trial: TrialSpec, streams: dict[str, list[dict[str, Any]]]) -> list[tuple[int, str, dict[str, Any]]]:
+    """A log's messages as the run fed them to its robot: (time ns, kind, message) in time order.
+
+    ``streams`` maps a kind of :data:`ORDER` to its recorded messages. A camera pose arrives at the
+    first simulator step at or after its capture time plus the camera's latency; within a step the
+    joint state comes first, then the fingertip sample, then the poses arriving.
+    """
+    clock = Clock(trial.sim.rate)
+    latency = round(trial.robot.sensors.camera.latency * NS)
+    events = []
+    for kind, messages in streams.items():
+        rank = ORDER.index(kind)
+        for m in messages:
+            t = clock.ns(clock.step_at(m["t"] + latency)) if kind == "camera" else m["t"]
+            events.append((t, rank, kind, m))
+    events.sort(key=lambda e: (e[0], e[1]))
+    return [(t, kind, m) for t, _, kind, m in events]
+
+
+def feed(robot: RobotStack, events: list[tuple[int, str, dict[str, Any]]]) -> None:
+    """Hand a robot-side stack recorded messages (from :func:`arrivals`) as the run did, asking for
+    its command after each fingertip sample; the commands go nowhere (the log holds what they did)."""
+    for _, kind, m in events:
+        if kind == "joints":
+            robot.on_joints(JointState(m["t"], tuple(m["q"]), tuple(m["qd"])))
+        elif kind == "tip":
+            robot.on_fingertip(Fingertip(m["t"], m["x"], m["y"], m["fx"], m["fy"]))
+            robot.command(m["t"])
+            robot.pop_events()
+        elif kind == "camera":
+            robot.on_camera(Pose2D(m["t"], m["x"], m["y"], m["theta"]))
 
 
 def replay(
@@ -61,13 +100,7 @@ def replay(
         if not camera_rate > 0:
             raise InputError(f"--camera-rate must be > 0 Hz, got {camera_rate:g}")
         camera = thin(camera, camera_rate)
-    clock = Clock(trial.sim.rate)
-    latency = round(trial.robot.sensors.camera.latency * NS)
-    # (time ns, order, kind, message): a fingertip sample first, then poses arriving at that step.
-    events = [(m["t"], 0, "tip", m) for m in tips]
-    events += [(clock.ns(clock.step_at(m["t"] + latency)), 1, "camera", m) for m in camera]
-    events += [(m["t"], 2, "truth", m) for m in data.messages.get("/truth/object", [])]
-    events.sort(key=lambda e: (e[0], e[1]))
+    events = arrivals(trial, {"tip": tips, "camera": camera, "truth": data.messages.get("/truth/object", [])})
     model = predictor_for(trial)
     predictions: list[tuple[float, float, float, float]] = []
     summary: dict[str, Any] = {
@@ -81,7 +114,7 @@ def replay(
     }
     started = time.perf_counter()
     with LogWriter(out, "replay", summary["seed"], trial.resolved_yaml) as writer:
-        for _, _, kind, m in events:
+        for _, kind, m in events:
             if kind == "truth":
                 writer.write_pose("/truth/object", m["t"], m["x"], m["y"], m["theta"])
             elif kind == "camera":

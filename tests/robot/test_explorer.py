@@ -118,3 +118,24 @@ def test_explore_command_json_and_exit_codes(tmp_path: Path) -> None:
     assert failed.exit_code == 1
     assert "table friction (repetition 1)" in failed.output and "too heavy" in failed.output
     assert "Traceback" not in failed.output
+
+
+@pytest.mark.parametrize("mass", [None, 8.0], ids=["measured", "too-heavy"])
+def test_analyze_recomputes_an_explorations_estimates_from_its_log(tmp_path: Path, mass: float | None) -> None:
+    """The exploration program fed the log's recorded streams takes the same decisions and measures the
+    same samples: its estimates equal the run's own, to the last bit (also for a run that failed)."""
+    from pushcli.log.reader import read_log
+
+    runner = CliRunner()
+    out = tmp_path / "run.mcap"
+    extra = [] if mass is None else ["--set", f"object.mass={mass}"]
+    run = runner.invoke(app, ["explore", str(TRIAL), "-o", str(out), "--set", "repetitions=2", *extra])
+    assert run.exit_code == (0 if mass is None else 1), run.output
+    summary = read_log(out).summary()
+    assert summary is not None
+    analysed = runner.invoke(app, ["analyze", str(out), "--json"])
+    assert analysed.exit_code == 0, analysed.output
+    found = json.loads(analysed.stdout[analysed.stdout.index("{") :])
+    assert found["run_command"] == "explore"
+    assert found["metrics"] == summary["estimates"]
+    assert set(found["metrics"]) == (set(BARS) if mass is None else set())  # the heavy box: nothing measured
