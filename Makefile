@@ -7,7 +7,7 @@ RUNTIME := $(VENV)/.installed
 DEV     := $(VENV)/.installed-dev
 
 .DEFAULT_GOAL := help
-.PHONY: help demo test test-all lint format bench bench-explore bench-predict bench-push explore clean \
+.PHONY: help demo test test-all lint format bench bench-explore bench-predict bench-push bench-real explore clean \
 	sweep-push sweep-camera sweep-beliefs figures
 
 help:  ## List the targets
@@ -22,7 +22,7 @@ $(RUNTIME): pyproject.toml | $(BIN)/python
 	@touch $@
 
 $(DEV): pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install --quiet -e '.[dev,cluster]'
+	$(BIN)/python -m pip install --quiet -e '.[dev,cluster,data]'
 	@touch $@ $(RUNTIME)
 
 demo: $(RUNTIME)  ## Set up, check the configs, ask the model about a push, push the ice tea box to a goal
@@ -69,6 +69,12 @@ bench-explore: $(RUNTIME)  ## Exploration accuracy on 13 objects x 5 seeds, and 
 
 bench-predict: $(RUNTIME)  ## Fused and paper predictors against the raw camera; error vs camera rate
 	$(BIN)/python bench/predict.py --seeds 4 --rates
+
+# The MIT push dataset (README, Real pushes): a folder with plywood-rect1/{train,val}/ and abs/train/.
+DATA ?= ../shared/data/mit-push
+
+bench-real: $(DEV)  ## Real pushes: fit, then predict held-out pushes of the MIT push dataset (DATA=folder; ~15 min)
+	$(BIN)/python bench/real.py --data $(DATA) --figures figures
 
 bench-push: $(RUNTIME)  ## 200 random pushes of the paper's boxes (Control issue bars), ~10 min
 	$(BIN)/python bench/push.py --trials 200

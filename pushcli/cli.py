@@ -15,7 +15,7 @@ import sys
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any, NoReturn
+from typing import TYPE_CHECKING, Annotated, Any, Literal, NoReturn
 
 import typer
 
@@ -532,6 +532,13 @@ def replay(
     camera_rate: Annotated[
         float | None, typer.Option("--camera-rate", metavar="HZ", help="Thin the camera to this rate first.")
     ] = None,
+    open_loop: Annotated[
+        bool, typer.Option("--open-loop", help="Give the predictor only the first camera pose.")
+    ] = False,
+    contact: Annotated[
+        str | None,
+        typer.Option("--contact", metavar="HOW", help="force | geometry: what tells that the finger pushes."),
+    ] = None,
     out: Annotated[
         Path | None, typer.Option("--out", "-o", metavar="OUT", help="New log (default LOG.replay.mcap).")
     ] = None,
@@ -540,18 +547,20 @@ def replay(
     """Run a predictor again on a log's recorded sensor streams; write a new log; print its metrics.
 
     With the predictor and beliefs the log was recorded with, the prediction is reproduced exactly.
-    [b]--camera-rate[/b] keeps fewer camera poses (the paper's slowed-camera experiment, Fig. 6).
+    [b]--camera-rate[/b] keeps fewer camera poses (the paper's slowed-camera experiment, Fig. 6);
+    [b]--open-loop[/b] only the first, so the whole motion is predicted from the fingertip stream.
     """
     with _errors():
         from pushcli.runner.replay import replay as run_replay
 
         name = log.name[: -len(".mcap")] if log.name.endswith(".mcap") else log.name
         target = out or log.with_name(f"{name}.replay.mcap")
-        summary = run_replay(log, target, predictor, belief, camera_rate)
+        summary = run_replay(log, target, predictor, belief, camera_rate, open_loop, contact)
         m = summary["metrics"]
 
         _say(f"log        {summary['log']} (from {summary['source']}; {summary['camera_poses']} camera poses)")
-        _say(f"predictor  {summary['predictor']}")
+        loop = ", open loop (the first camera pose only)" if summary["open_loop"] else ""
+        _say(f"predictor  {summary['predictor']}, contact from {summary['contact']}{loop}")
         _say_prediction(m)
         if json_out:
             print(json.dumps(summary, indent=2))
@@ -561,34 +570,98 @@ import_app = typer.Typer(help="Convert recorded pushes from other formats to pus
 app.add_typer(import_app, name="import", rich_help_panel=PANEL_LOGS)
 
 
+def _say_import(summary: dict[str, Any]) -> None:
+    """One line per imported push: its name, force convention, repairs, outline fit and log."""
+    name = Path(summary["source"]).name
+    if "error" in summary:
+        _say(f"refused  {summary['error']}")
+        return
+    dropped = sum(summary["repairs"].values())
+    outline = summary["outline"]
+    median = outline["median_distance_m"]
+    distance = "-" if median is None else f"{1000 * median:.1f} mm"
+    _say(
+        f"ok       {name}: force {summary['force']}, {dropped} samples dropped (out of order or repeated), "
+        f"probe {distance} from the outline (deepest {1000 * outline['deepest_depth_m']:+.1f} mm) -> {summary['log']}"
+    )
+    for note in summary["notes"]:
+        _say(f"         note: {note}")
+
+
 @import_app.command("mcube")
 def import_mcube(
-    file: Annotated[Path, typer.Argument(metavar="FILE.json", help="One push of the MIT push dataset.")],
-    object_file: Annotated[Path, typer.Option("--object", metavar="OBJECT.yaml", help="The pushed object's config.")],
-    out: Annotated[Path | None, typer.Option("--out", "-o", metavar="LOG", help="Log (default FILE.mcap).")] = None,
+    paths: Annotated[
+        list[Path],
+        typer.Argument(
+            metavar="PATH...", help="Push files (JSON or HDF5), folders of them (searched recursively) or zip archives."
+        ),
+    ],
+    object_file: Annotated[
+        Path,
+        typer.Option(
+            "--object", metavar="OBJECT.yaml", help="The pushed object's config, in the dataset's object frame."
+        ),
+    ],
+    out: Annotated[
+        Path | None,
+        typer.Option(
+            "--out",
+            "-o",
+            metavar="OUT",
+            help="One file: the log (default FILE.mcap beside it). Several, a folder or a zip: the folder, one "
+            "<name>.mcap per push (default logs/mcube-<timestamp>/).",
+        ),
+    ] = None,
     probe_radius: Annotated[float, typer.Option("--probe-radius", metavar="M", help="Probe radius (m).")] = 0.00475,
     camera_rate: Annotated[
         float, typer.Option("--camera-rate", metavar="HZ", help="Object poses kept as camera poses (Hz).")
     ] = 15.0,
     json_out: JsonOption = False,
 ) -> None:
-    """Convert one push of the MIT push dataset (tip_pose, ft_wrench, object_pose) to a pushcli log.
+    """Convert pushes of the MIT push dataset (tip_pose, ft_wrench, object_pose) to pushcli logs.
 
+    Each file is checked first: samples out of time order or repeated are dropped (counted), the
+    force's sign is told from the data (the force on the object points along the probe's motion;
+    a reaction is negated; a force that follows neither is flagged "contradicts"), and the probe
+    centre must stay outside the object's outline grown by [b]--probe-radius[/b] (3 mm allowed).
     The object poses become /truth/object and, thinned to [b]--camera-rate[/b], /sensors/camera; the
-    tip and the force /sensors/fingertip; times start at 0. [b]pushcli replay[/b] then runs a predictor on it.
+    probe and the force /sensors/fingertip; times start at 0. [b]pushcli replay[/b] then runs a
+    predictor on it.
+
+    A file refused among several (malformed, foreign, or an outline the probe enters) is reported
+    and skipped; the others are converted, and the command then exits 2.
     """
     with _errors():
+        from pushcli.runner.importer import default_folder, single_file
         from pushcli.runner.importer import import_mcube as run_import
 
-        target = out or file.with_suffix(".mcap")
-        summary = run_import(file, object_file, target, probe_radius, camera_rate)
-        _say(f"log      {summary['log']}")
-        _say(
-            f"streams  {summary['fingertip_samples']} fingertip samples, {summary['object_poses']} object poses, "
-            f"{summary['camera_poses']} camera poses over {summary['sim_time_s']:.2f} s"
-        )
+        single = single_file(paths)
+        folder = None if single else (out or default_folder())
+        results = run_import(paths, object_file, out if single else folder, probe_radius, camera_rate)
+        for summary in results:
+            _say_import(summary)
+        refused = [r for r in results if "error" in r]
+        if single:
+            s = results[0]
+            _say(
+                f"streams  {s['fingertip_samples']} fingertip samples, {s['object_poses']} object poses, "
+                f"{s['camera_poses']} camera poses over {s['sim_time_s']:.2f} s"
+            )
+        else:
+            done = len(results) - len(refused)
+            _say(f"imported {done} of {len(results)} pushes into {folder}/, {len(refused)} refused")
         if json_out:
-            print(json.dumps(summary, indent=2))
+            total = {
+                "command": "import",
+                "log": str(folder),
+                "pushes": len(results),
+                "imported": len(results) - len(refused),
+                "refused": len(refused),
+                "results": results,
+            }
+            print(json.dumps(results[0] if single else total, indent=2))
+        if refused:
+            raise typer.Exit(2)
 
 
 PARAMETER_LABELS = {
@@ -671,6 +744,97 @@ def explore(
         if failure is not None:
             where = f" (repetition {failure['repetition']})" if failure["repetition"] else ""
             _fail(f"exploration failed: {failure['action']}{where}: {failure['reason']}; no estimates file written", 1)
+
+
+FIT_LABELS = {
+    "m_max_scale": ("m_max / f_max factor", ""),
+    "finger_static": ("finger mu", ""),
+    "cof_x": ("centre of friction x", "m"),
+    "cof_y": ("centre of friction y", "m"),
+    "finger_radius": ("probe radius", "m"),
+}
+FIT_NAMES = {"scale": ("m_max_scale",), "mu": ("finger_mu",), "cof": ("cof_x", "cof_y")}
+
+
+@app.command(rich_help_panel=PANEL_LOGS)
+def fit(
+    paths: Annotated[
+        list[Path],
+        typer.Argument(metavar="PATH...", help="pushcli logs, or MIT push dataset files, folders or zip archives."),
+    ],
+    object_file: Annotated[Path, typer.Option("--object", metavar="OBJECT.yaml", help="The pushed object's config.")],
+    out: Annotated[
+        Path | None, typer.Option("--out", "-o", metavar="BELIEF.yaml", help="Belief YAML (default: no file).")
+    ] = None,
+    what: Annotated[
+        str, typer.Option("--fit", metavar="LIST", help="What to fit, of scale, mu, cof (comma-separated).")
+    ] = "scale,mu",
+    probe_radius: Annotated[
+        float | None,
+        typer.Option("--probe-radius", metavar="M", help="Probe radius (m); default: measured from the data."),
+    ] = None,
+    contact: Annotated[
+        str, typer.Option("--contact", metavar="HOW", help="geometry (default) | force: the predictor's contact test.")
+    ] = "geometry",
+    json_out: JsonOption = False,
+) -> None:
+    """Fit the model to recorded pushes (the paper's fast adaptation, from pushes instead of probing).
+
+    Each push is predicted open loop from its first object pose through the fingertip stream; least
+    squares finds the [b]m_max / f_max[/b] factor (the pressure distribution), the finger friction
+    and, with [b]--fit scale,mu,cof[/b], the centre of friction; the probe radius is measured from the
+    data unless given. Each value comes with a standard deviation from the data (clustered by
+    push). [b]-o[/b] writes a belief YAML that a trial's belief: and [b]replay --belief[/b] accept.
+    """
+    with _errors():
+        from rich.console import Console
+        from rich.table import Table
+
+        from pushcli.errors import InputError
+        from pushcli.runner.fit import belief_text, run_fit
+
+        words = [w.strip() for w in what.split(",") if w.strip()]
+        unknown = [w for w in words if w not in FIT_NAMES]
+        if unknown or not words:
+            raise InputError(f"--fit {what}: choose from {', '.join(FIT_NAMES)}")
+        if contact not in ("geometry", "force"):
+            raise InputError(f"--contact {contact}: choose geometry or force")
+        names = tuple(n for w in words for n in FIT_NAMES[w])
+
+        def progress(calls: int, cost: float) -> None:
+            print(f"\rfit        evaluation {calls}, cost {cost:.3g}", end="", file=sys.stderr, flush=True)
+
+        live = sys.stderr.isatty()
+        how: Literal["force", "geometry"] = "force" if contact == "force" else "geometry"
+        summary, _, obj, _ = run_fit(paths, object_file, names, probe_radius, how, progress if live else None)
+        if live:
+            print(file=sys.stderr)
+        recorded, took = summary["sim_time_s"], summary["wall_time_s"]
+        _say(f"pushes     {summary['pushes']} ({recorded:.1f} s recorded), fit in {took:.1f} s")
+        table = Table(title=f"{obj.name}: fitted to {summary['pushes']} pushes (value +- std)")
+        for column in ("parameter", "value", "n", "object config"):
+            table.add_column(column, justify="left" if column == "parameter" else "right")
+        nominal = {"m_max_scale": "1", "finger_static": f"{obj.finger.static:.4g}", "cof_x": "0", "cof_y": "0"}
+        for name, (label, unit) in FIT_LABELS.items():
+            found = summary["estimates"].get(name)
+            if found is not None:
+                value = f"{found['value']:.4g} +- {found['std']:.2g} {unit}".strip()
+                table.add_row(label, value, str(found["n"]), nominal.get(name, "-"))
+        Console(stderr=True).print(table)
+        for label, key in (("nominal", "nominal"), ("fitted", "fit")):
+            q = summary["final_error"][key]
+            _say(
+                f"{label:<10} open-loop final error median {1000 * q['position_median_m']:.2f} mm, "
+                f"{math.degrees(q['angle_median_rad']):.2f} deg; 90th percentile {1000 * q['position_p90_m']:.2f} mm, "
+                f"{math.degrees(q['angle_p90_rad']):.2f} deg (on the fitted pushes)"
+            )
+        if out is not None:
+            out.parent.mkdir(parents=True, exist_ok=True)
+            out.write_text(belief_text(summary, obj, paths))
+            summary["belief"] = str(out)
+            _say(f"wrote      {out} (belief: for a trial, or replay --belief)")
+        if json_out:
+            print(json.dumps(summary, indent=2))
 
 
 @app.command(rich_help_panel=PANEL_LOGS)

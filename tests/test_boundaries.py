@@ -21,6 +21,8 @@ OWNERS = {
     "pymunk": "sim",
     "mcap": "log",
     "matplotlib": "analysis",
+    "h5py": "data",
+    "scipy": "robot",
 }
 # pushcli subpackage -> pushcli subpackages it must not import (dependency direction)
 FORBIDDEN = {
@@ -29,6 +31,7 @@ FORBIDDEN = {
     "sim": {"robot", "runner", "cli"},
     "analysis": {"runner", "cli", "sim"},
     "log": {"runner", "cli", "sim", "robot"},
+    "data": {"runner", "cli", "sim", "robot", "log", "config", "analysis"},
     "runner": {"cli"},
 }
 

@@ -81,18 +81,14 @@ def estimates_spec(c: EstimatesConfig, source: Path | None) -> t.EstimatesSpec:
     """Build an :class:`~pushcli.config.types.EstimatesSpec`."""
     e = c.estimates
 
-    def one(value: Estimate) -> t.Estimate:
-        return t.Estimate(value.value, value.std, value.n)
+    def one(value: Estimate | None) -> t.Estimate | None:
+        return None if value is None else t.Estimate(value.value, value.std, value.n)
 
     return t.EstimatesSpec(
         object=c.object,
         shape=shape_of(c.shape),
-        mass=one(e.mass),
-        table_static=one(e.table_static),
-        table_kinetic=one(e.table_kinetic),
-        finger_static=one(e.finger_static),
-        finger_kinetic=one(e.finger_kinetic),
         source=source,
+        **{name: one(getattr(e, name)) for name in t.ESTIMATE_NAMES},
     )
 
 
@@ -127,7 +123,8 @@ def trial_spec(
         finger_path=tuple(t.WaypointSpec(_vec2(w.to), w.speed) for w in c.finger_path),
         # A push runs on the fused filter's state unless the trial says otherwise (Control issue).
         predictor=t.PredictorSpec(
-            c.predictor.type if "predictor" in c.model_fields_set or c.task != "push" else "fused"
+            c.predictor.type if "predictor" in c.model_fields_set or c.task != "push" else "fused",
+            c.predictor.contact,
         ),
         repetitions=c.repetitions,
         source=source,

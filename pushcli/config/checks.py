@@ -197,14 +197,22 @@ def _reach(trial: TrialConfig) -> Problems:
 
 
 def check_estimates(estimates: EstimatesConfig) -> Problems:
-    """Estimated kinetic coefficients no larger than the static ones; a usable footprint."""
+    """Estimated kinetic coefficients no larger than the static ones; values in their ranges."""
     values = estimates.estimates
     problems: Problems = []
     for surface in ("table", "finger"):
-        static, kinetic = getattr(values, f"{surface}_static").value, getattr(values, f"{surface}_kinetic").value
-        if kinetic > static:
+        static, kinetic = getattr(values, f"{surface}_static"), getattr(values, f"{surface}_kinetic")
+        if static is not None and kinetic is not None and kinetic.value > static.value:
             key = ("estimates", f"{surface}_kinetic", "value")
-            problems.append((key, f"kinetic {kinetic} > static {static}; need kinetic <= static"))
-    if values.mass.value <= 0:
-        problems.append((("estimates", "mass", "value"), f"must be > 0 kg, got {values.mass.value}"))
+            problems.append((key, f"kinetic {kinetic.value} > static {static.value}; need kinetic <= static"))
+    for name in ("table_static", "table_kinetic", "finger_static", "finger_kinetic"):
+        value = getattr(values, name)
+        if value is not None and value.value < 0:
+            problems.append((("estimates", name, "value"), f"must be >= 0, got {value.value}"))
+    for name, unit in (("mass", " kg"), ("m_max_scale", ""), ("finger_radius", " m")):
+        value = getattr(values, name)
+        if value is not None and value.value <= 0:
+            problems.append((("estimates", name, "value"), f"must be > 0{unit}, got {value.value}"))
+    if (values.cof_x is None) != (values.cof_y is None):
+        problems.append((("estimates",), "cof_x and cof_y go together: give both or neither"))
     return problems

@@ -20,7 +20,16 @@ from pushcli.config.checks import check_estimates, check_object, check_robot, ch
 from pushcli.config.document import Document, Key, Origin, display_path, dump_yaml, parse_yaml, read_yaml, step
 from pushcli.config.overrides import Override, apply_override
 from pushcli.config.schema import EstimatesConfig, ObjectConfig, RobotConfig, SweepConfig, TrialConfig
-from pushcli.config.types import ConfigSpec, Estimate, EstimatesSpec, ObjectSpec, RobotSpec, SweepSpec, TrialSpec
+from pushcli.config.types import (
+    ESTIMATE_NAMES,
+    ConfigSpec,
+    Estimate,
+    EstimatesSpec,
+    ObjectSpec,
+    RobotSpec,
+    SweepSpec,
+    TrialSpec,
+)
 from pushcli.errors import ConfigError, ConfigIssue
 
 Kind = Literal["object", "robot", "trial", "sweep", "estimates"]
@@ -368,33 +377,52 @@ def check_trial_keys(path: Path | str, overrides: Iterable[Override] = ()) -> No
 
 
 ESTIMATED = ("mass", "table_static", "table_kinetic", "finger_static", "finger_kinetic")
+#: The header of an estimates file, by what wrote it.
+ESTIMATES_HEADER = {
+    "explore": "# What exploration measured (pushcli explore); a trial's `belief:` may point here.\n",
+    "fit": "# What a fit of recorded pushes found (pushcli fit); a trial's `belief:` and `replay --belief`\n"
+    "# may point here. The values it does not hold are the object config's.\n",
+}
 
 
-def estimates_text(obj: ObjectSpec, values: dict[str, Estimate], source: dict[str, str | int | float]) -> str:
-    """The estimates YAML a trial's ``belief:`` accepts, for what exploration measured of ``obj``.
+def estimates_text(
+    obj: ObjectSpec,
+    values: dict[str, Estimate],
+    source: dict[str, str | int | float],
+    by: Literal["explore", "fit"] = "explore",
+) -> str:
+    """The estimates YAML a trial's ``belief:`` accepts, for what was measured of ``obj``.
 
     Parameters
     ----------
     obj : ObjectSpec
         The explored object (its name and footprint go into the file).
     values : dict
-        An :class:`~pushcli.config.types.Estimate` for each of mass (kg), table_static,
-        table_kinetic, finger_static and finger_kinetic.
+        An :class:`~pushcli.config.types.Estimate` per measured parameter: exploration gives all
+        of mass (kg), table_static, table_kinetic, finger_static and finger_kinetic; a fit of
+        pushes some of :data:`~pushcli.config.types.ESTIMATE_NAMES`.
     source : dict
         Where the estimates came from (trial, log, seed, ...), for the reader.
+    by : {"explore", "fit"}
+        What measured them.
     """
-    missing = [name for name in ESTIMATED if name not in values]
-    if missing:
-        raise ConfigError([ConfigIssue("estimates", "", f"no value for {', '.join(missing)}")])
+    needed = ESTIMATED if by == "explore" else ()
+    missing = [name for name in needed if name not in values]
+    unknown = [name for name in values if name not in ESTIMATE_NAMES]
+    if missing or unknown or not values:
+        what = f"no value for {', '.join(missing)}" if missing else f"unknown estimates {', '.join(unknown) or 'none'}"
+        raise ConfigError([ConfigIssue("estimates", "", what)])
     data = {
         "object": obj.name,
         "shape": build.shape_config(obj.shape),
         "estimates": {
-            name: {"value": values[name].value, "std": values[name].std, "n": values[name].n} for name in ESTIMATED
+            name: {"value": values[name].value, "std": values[name].std, "n": values[name].n}
+            for name in ESTIMATE_NAMES
+            if name in values
         },
         "source": dict(source),
     }
-    return "# What exploration measured (pushcli explore); a trial's `belief:` may point here.\n" + dump_yaml(data)
+    return ESTIMATES_HEADER[by] + dump_yaml(data)
 
 
 def load_estimates(path: Path | str, overrides: Iterable[Override] = ()) -> EstimatesSpec:

@@ -17,6 +17,7 @@ from pushcli.model.shapes import check_polygon
 Number = Annotated[float, Field(strict=True, allow_inf_nan=False)]
 Positive = Annotated[float, Field(strict=True, gt=0, allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(strict=True, ge=0, allow_inf_nan=False)]
+FiniteFloat = Annotated[float, Field(strict=True, allow_inf_nan=False)]
 Vec2 = Annotated[list[Number], Field(min_length=2, max_length=2)]
 Pose = Annotated[list[Number], Field(min_length=3, max_length=3, description="x (m), y (m), theta (rad)")]
 
@@ -196,6 +197,13 @@ class Waypoint(Strict):
 
 class PredictorConfig(Strict):
     type: Literal["paper", "fused"] = "paper"
+    contact: Annotated[
+        Literal["force", "geometry"],
+        Field(
+            description="when the finger pushes: 'force' (touching a face with a force that moves the object, "
+            "eq. 8) or 'geometry' (touching a face and moving into it; for data whose force is not trusted)"
+        ),
+    ] = "force"
 
 
 def _belief_tag(value: Any) -> str | None:
@@ -361,17 +369,27 @@ class SweepConfig(Strict):
 
 
 class Estimate(Strict):
-    value: Annotated[NonNegative, Field(description="the estimate (kg for mass; coefficients are unitless)")]
-    std: Annotated[NonNegative, Field(description="standard deviation over the repetitions")]
-    n: Annotated[int, Field(strict=True, ge=1, description="number of measurements")]
+    value: Annotated[
+        FiniteFloat,
+        Field(description="the estimate (kg for mass, m for cof_x, cof_y and finger_radius; the rest unitless)"),
+    ]
+    std: Annotated[NonNegative, Field(description="its standard deviation")]
+    n: Annotated[int, Field(strict=True, ge=1, description="number of measurements (repetitions or pushes)")]
 
 
 class EstimateValues(Strict):
-    mass: Estimate
-    table_static: Estimate
-    table_kinetic: Estimate
-    finger_static: Estimate
-    finger_kinetic: Estimate
+    """Exploration measures the first five; a fit of pushes (``pushcli fit``) the finger friction and
+    the last four. What a file leaves out, the trial's object config gives."""
+
+    mass: Estimate | None = None
+    table_static: Estimate | None = None
+    table_kinetic: Estimate | None = None
+    finger_static: Estimate | None = None
+    finger_kinetic: Estimate | None = None
+    m_max_scale: Annotated[Estimate | None, Field(description="factor on the uniform-pressure m_max")] = None
+    cof_x: Annotated[Estimate | None, Field(description="centre of friction, object frame (m)")] = None
+    cof_y: Annotated[Estimate | None, Field(description="centre of friction, object frame (m)")] = None
+    finger_radius: Annotated[Estimate | None, Field(description="fingertip (probe) radius (m)")] = None
 
 
 class EstimatesConfig(Strict):

@@ -100,26 +100,54 @@ class Estimate:
     n: int
 
 
+#: What an estimates file may hold: exploration's five, and what a fit of pushes adds.
+ESTIMATE_NAMES = (
+    "mass",
+    "table_static",
+    "table_kinetic",
+    "finger_static",
+    "finger_kinetic",
+    "m_max_scale",
+    "cof_x",
+    "cof_y",
+    "finger_radius",
+)
+
+
 @dataclass(frozen=True)
 class EstimatesSpec:
-    """What exploration measured of an object (an estimates YAML)."""
+    """What exploration (or a fit of pushes) measured of an object (an estimates YAML).
+
+    A value it does not hold (None) is the object config's.
+    """
 
     object: str  # the explored object's name
     shape: Shape  # the footprint it was explored with (from its object config)
-    mass: Estimate  # kg
-    table_static: Estimate
-    table_kinetic: Estimate
-    finger_static: Estimate
-    finger_kinetic: Estimate
+    mass: Estimate | None = None  # kg
+    table_static: Estimate | None = None
+    table_kinetic: Estimate | None = None
+    finger_static: Estimate | None = None
+    finger_kinetic: Estimate | None = None
+    m_max_scale: Estimate | None = None  # factor on the uniform-pressure m_max
+    cof_x: Estimate | None = None  # m, centre of friction in the object frame
+    cof_y: Estimate | None = None
+    finger_radius: Estimate | None = None  # m
     source: Path | None = None
 
-    def model(self) -> ObjectModel:
-        """The model parameters these estimates give."""
+    def model(self, obj: ObjectSpec) -> ObjectModel:
+        """The model parameters these estimates give, with ``obj``'s where they hold none."""
+
+        def pick(value: Estimate | None, nominal: float) -> float:
+            return nominal if value is None else value.value
+
+        cof = (pick(self.cof_x, 0.0), pick(self.cof_y, 0.0))
         return ObjectModel(
             self.shape,
-            self.mass.value,
-            FrictionPair(self.table_static.value, self.table_kinetic.value),
-            FrictionPair(self.finger_static.value, self.finger_kinetic.value),
+            pick(self.mass, obj.mass),
+            FrictionPair(pick(self.table_static, obj.table.static), pick(self.table_kinetic, obj.table.kinetic)),
+            FrictionPair(pick(self.finger_static, obj.finger.static), pick(self.finger_kinetic, obj.finger.kinetic)),
+            pick(self.m_max_scale, 1.0),
+            cof,
         )
 
 
@@ -141,6 +169,12 @@ class BeliefSpec:
     m_max_scale: float = 1.0
     estimates: EstimatesSpec | None = None  # kind "file": the file's contents
 
+    def finger_radius(self, radius: float) -> float:
+        """The fingertip radius (m) the robot believes: a fitted one, else the robot config's."""
+        if self.kind == "file" and self.estimates is not None and self.estimates.finger_radius is not None:
+            return self.estimates.finger_radius.value
+        return radius
+
     def model(self, obj: ObjectSpec) -> ObjectModel:
         """The model parameters the robot believes for ``obj``.
 
@@ -149,7 +183,7 @@ class BeliefSpec:
         """
         if self.kind == "file":
             assert self.estimates is not None  # the loader reads the file
-            return self.estimates.model()
+            return self.estimates.model(obj)
         if self.kind == "nominal":
             return obj.nominal_model()
 
@@ -206,6 +240,7 @@ class WaypointSpec:
 @dataclass(frozen=True)
 class PredictorSpec:
     type: Literal["paper", "fused"]
+    contact: Literal["force", "geometry"] = "force"  # what decides that the finger pushes
 
 
 @dataclass(frozen=True)

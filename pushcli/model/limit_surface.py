@@ -98,19 +98,21 @@ def polygon_mean_distance(vertices: ArrayLike, about: ArrayLike = (0.0, 0.0)) ->
     return integral / area
 
 
-def mean_distance(shape: Shape) -> float:
-    """Return the mean distance of a support shape's points from the origin of frame O (m).
+def mean_distance(shape: Shape, about: ArrayLike = (0.0, 0.0)) -> float:
+    """Return the mean distance of a support shape's points from a point of frame O (m).
 
-    ``m_max = mu f_n * mean_distance(shape)`` for uniform pressure (eq. 2a and its polygon form).
+    ``m_max = mu f_n * mean_distance(shape, centre of friction)`` for uniform pressure (eq. 2a and
+    its polygon form). ``about`` defaults to the origin of O.
     """
-    if isinstance(shape, Rectangle):
+    centre = np.asarray(about, dtype=float)
+    if isinstance(shape, Rectangle) and not centre.any():
         return float(rectangle_mean_distance(shape.size))
-    if isinstance(shape, Polygon):
-        return polygon_mean_distance(shape.vertices)
+    if isinstance(shape, Rectangle | Polygon):
+        return polygon_mean_distance(shape.vertices, centre)
     raise GeometryError(f"unknown support shape {type(shape).__name__}")
 
 
-def m_max(mu: ArrayLike, f_n: ArrayLike, shape: Shape) -> Array:
+def m_max(mu: ArrayLike, f_n: ArrayLike, shape: Shape, about: ArrayLike = (0.0, 0.0)) -> Array:
     """Return the largest friction moment about the centre of friction (N m). Eq. (2a), corrected.
 
     Parameters
@@ -120,9 +122,11 @@ def m_max(mu: ArrayLike, f_n: ArrayLike, shape: Shape) -> Array:
     f_n : array_like
         Normal force (N), spread uniformly over the support.
     shape : Rectangle or Polygon
-        The support, in frame O (origin = centre of friction).
+        The support, in frame O.
+    about : array_like, shape (2,)
+        The centre of friction in frame O (m); by default its origin.
     """
-    return f_max(mu, f_n) * mean_distance(shape)
+    return f_max(mu, f_n) * mean_distance(shape, about)
 
 
 def ellipsoid(F_O: ArrayLike, f_max: ArrayLike, m_max: ArrayLike) -> Array:

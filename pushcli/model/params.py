@@ -59,6 +59,9 @@ class ObjectModel:
     m_max_scale : float
         Factor on ``m_max`` (1 for the physical value); lets a belief be deliberately wrong
         about the pressure distribution.
+    cof : tuple of float
+        Centre of friction in frame O (m); the footprint's centroid (0, 0) unless a fit of real
+        pushes says otherwise (an uneven pressure). ``m_max`` and ``rho`` are taken about it.
     """
 
     shape: Shape
@@ -66,12 +69,15 @@ class ObjectModel:
     table: FrictionPair
     finger: FrictionPair
     m_max_scale: float = 1.0
+    cof: tuple[float, float] = (0.0, 0.0)
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.mass) and self.mass > 0):
             raise GeometryError(f"mass must be > 0 kg, got {self.mass}")
         if not (math.isfinite(self.m_max_scale) and self.m_max_scale > 0):
             raise GeometryError(f"m_max_scale must be > 0, got {self.m_max_scale}")
+        if not (all(math.isfinite(v) for v in self.cof) and bool(self.shape.contains(self.cof))):
+            raise GeometryError(f"the centre of friction must lie in the footprint, got {self.cof}")
 
     @property
     def normal_force(self) -> float:
@@ -89,7 +95,7 @@ class ObjectModel:
     @cached_property
     def rho(self) -> float:
         """``m_max / f_max`` (m): the one length that shapes the motion (end of Sec. IV)."""
-        return mean_distance(self.shape) * self.m_max_scale
+        return mean_distance(self.shape, self.cof) * self.m_max_scale
 
     @cached_property
     def _limits(self) -> dict[bool, tuple[float, float]]:
@@ -98,7 +104,7 @@ class ObjectModel:
         return {
             kinetic: (
                 float(f_max(self.table.pick(kinetic), self.normal_force)),
-                float(m_max(self.table.pick(kinetic), self.normal_force, self.shape)) * self.m_max_scale,
+                float(m_max(self.table.pick(kinetic), self.normal_force, self.shape, self.cof)) * self.m_max_scale,
             )
             for kinetic in (False, True)
         }

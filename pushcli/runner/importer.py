@@ -1,132 +1,141 @@
-"""``pushcli import mcube``: one push of the MIT push dataset (NOTES §5) as a pushcli log.
+"""``pushcli import mcube``: pushes of the MIT push dataset (NOTES §5) as pushcli logs.
 
-The file holds ``tip_pose``, ``ft_wrench`` and ``object_pose``, each rows of ``[t, a, b, c]`` (Unix
-time s; m, m, rad or N, N, N m), about 250 Hz, all in one frame. The log gets, with times shifted
-to start at 0: ``/sensors/fingertip`` at the force samples (the tip's position interpolated there,
-the force as recorded: taken as the force the probe applies to the object), ``/truth/object``
-(every object pose) and ``/sensors/camera`` (the object poses thinned to the camera rate). Its
-config (for ``replay``) is a predict trial of the given object with the probe's radius, a perfect
-camera at that rate and no latency, and the shipped arm placed so that the object is in reach.
+Each push is read and checked by :func:`pushcli.data.read_push` (repairs, force convention) and
+:func:`pushcli.data.check_outline` (the object config's outline against the probe), then written
+with times shifted to start at 0: ``/sensors/fingertip`` at the force samples (the probe centre
+interpolated there; the force the probe applies to the object, or for a file whose force
+``contradicts`` the push, as recorded), ``/truth/object`` (every object pose), ``/sensors/camera``
+(the object poses thinned to the camera rate) and ``/summary``. Its config (for ``replay``) is
+built here, from no file but the object config: a predict trial with the geometric contact rule
+(the real force is not trusted), the probe's radius, a perfect camera at that rate with no
+latency, and :data:`ARM` placed so that the object is in reach. The file name's conditions go
+into the summary and, as comments, into the config text the log carries.
 """
 
 from __future__ import annotations
 
-import json
+import datetime
 import math
 import time
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from pushcli.config import load_trial, make_override
+from pushcli.config import load_object, load_trial_text, make_override
+from pushcli.config.types import TrialSpec
+from pushcli.data import OutlineFit, Push, Source, check_outline, find_pushes, fingertip_samples, read_push
+from pushcli.data.files import label, stem
 from pushcli.errors import InputError
 from pushcli.log.writer import LogWriter
 from pushcli.runner.replay import thin
 from pushcli.streams import NS
 
-STREAMS = ("tip_pose", "ft_wrench", "object_pose")
-TEMPLATE = Path(__file__).resolve().parents[2] / "configs" / "trials" / "predict-icetea.yaml"
+#: The shipped arm (configs/robots/rosie.yaml), as data: no file of the source tree is read.
+ARM: dict[str, Any] = {
+    "links": [0.45, 0.40, 0.15],
+    "joint_limits": [[-2.9, 2.9], [-2.6, 2.6], [-2.6, 2.6]],
+    "joint_speed_limits": [1.5, 1.5, 2.0],
+    "home": [-1.64, 1.70, 0.94],
+}
+REACH = 0.6  # m: the arm's base this far behind the object (it reaches 0.4-0.8 m ahead of it)
+FINGER = {"stiffness": 400.0, "damping": 15.0}  # N/m, N s/m: unused offline, required by the schema
+TOLERANCE = 0.003  # m: how far the probe centre may come inside the outline (check_outline)
 
 
-def _rows(data: dict[str, Any], key: str, source: Path) -> np.ndarray:
-    rows = data[key]
-    if not isinstance(rows, list) or len(rows) < 2:
-        raise InputError(f"{source}: {key} must be a list of at least two [t, a, b, c] rows")
-    for i, row in enumerate(rows):
-        if not (isinstance(row, list) and len(row) == 4 and all(isinstance(v, int | float) for v in row)):
-            raise InputError(f"{source}: {key}[{i}] must be four numbers [t, a, b, c], got {json.dumps(row)[:60]}")
-    values = np.asarray(rows, dtype=float)
-    if not np.isfinite(values).all():
-        bad = int(np.flatnonzero(~np.isfinite(values).all(axis=1))[0])
-        raise InputError(f"{source}: {key}[{bad}] is not a finite number")
-    if np.any(np.diff(values[:, 0]) < 0):
-        bad = int(np.flatnonzero(np.diff(values[:, 0]) < 0)[0]) + 1
-        raise InputError(f"{source}: {key}[{bad}] goes back in time")
-    return values
-
-
-def read_mcube(path: Path) -> dict[str, np.ndarray]:
-    """The three streams of one MCube push file, checked.
-
-    Raises
-    ------
-    InputError
-        For a file that is not JSON, not in this format (another dataset's), or malformed.
-    """
-    try:
-        data = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise InputError(f"{path}: no such file") from None
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise InputError(f"{path}: not a JSON file ({exc})") from None
-    if not isinstance(data, dict) or any(key not in data for key in STREAMS):
-        found = ", ".join(sorted(data)) if isinstance(data, dict) else type(data).__name__
-        raise InputError(f"{path}: not an MIT push dataset file: needs {', '.join(STREAMS)} (found {found})")
-    return {key: _rows(data, key, path) for key in STREAMS}
-
-
-def import_mcube(
-    path: Path, object_file: Path, out: Path, probe_radius: float = 0.00475, camera_rate: float = 15.0
-) -> dict[str, Any]:
-    """Convert one MCube push to a pushcli log; return its summary.
-
-    Raises
-    ------
-    InputError
-        For a malformed or foreign file, a bad object config, or bad settings.
-    """
-    if not (probe_radius > 0 and math.isfinite(probe_radius)):
-        raise InputError(f"--probe-radius must be > 0 m, got {probe_radius:g}")
-    if not (camera_rate > 0 and math.isfinite(camera_rate)):
-        raise InputError(f"--camera-rate must be > 0 Hz, got {camera_rate:g}")
-    streams = read_mcube(path)
-    tip, wrench, obj = streams["tip_pose"], streams["ft_wrench"], streams["object_pose"]
-    t0 = min(float(s[0, 0]) for s in streams.values())
-    x0, y0, th0 = (float(v) for v in obj[0, 1:])
-    duration = max(float(s[-1, 0]) for s in streams.values()) - t0
-    here = f"import of {path.name}"
-    sets = {
-        "name": path.stem,
-        "object": str(object_file.resolve()),
-        "start": [x0, y0, th0],
-        "robot.arm.base": [x0 - 0.6, y0, 0.0],  # the shipped arm reaches 0.4-0.8 m ahead of its base
-        "robot.finger.radius": probe_radius,
-        "robot.sensors.camera.rate": camera_rate,
-        "robot.sensors.camera.latency": 0.0,
-        "robot.sensors.camera.position_noise": 0.0,
-        "robot.sensors.camera.angle_noise": 0.0,
-        "table": {"min": [x0 - 1.0, y0 - 1.0], "max": [x0 + 1.0, y0 + 1.0]},
-        "finger_path": [{"to": [float(tip[-1, 1]), float(tip[-1, 2])], "speed": 0.02}],
-        "time_limit": max(duration, 0.1),
+def _trial(push: Push, name: str, object_file: Path, probe_radius: float, camera_rate: float) -> TrialSpec:
+    """The imported push's trial config, validated by the config loader."""
+    x0, y0, th0 = (float(v) for v in push.obj[0, 1:])
+    duration = float(max(push.tip[-1, 0], push.wrench[-1, 0], push.obj[-1, 0])) - push.start
+    speed = float(push.meta["v"]) / 1000.0 if isinstance(push.meta.get("v"), float) else 0.0
+    if not speed > 0.0:  # the name does not say: the probe's mean speed
+        speed = max(float(np.sum(np.hypot(*np.diff(push.tip[:, 1:3], axis=0).T))) / max(duration, 1e-9), 1e-3)
+    camera = {"rate": camera_rate, "position_noise": 0.0, "angle_noise": 0.0, "latency": 0.0, "dropout": 0.0}
+    robot = {
+        "name": "mcube-probe",
+        "arm": {**ARM, "base": [x0 - REACH, y0, 0.0]},
+        "finger": {"radius": probe_radius, **FINGER},
+        "sensors": {"fingertip": {"force_noise": 0.0, "position_noise": 0.0}, "camera": camera},
     }
-    trial = load_trial(TEMPLATE, [make_override(key, value, here, Path.cwd()) for key, value in sets.items()])
+    values: dict[str, Any] = {
+        "name": name,
+        "object": str(object_file.resolve()),
+        "robot": robot,
+        "belief": "nominal",
+        "start": [x0, y0, th0],
+        "table": {"min": [x0 - 1.0, y0 - 1.0], "max": [x0 + 1.0, y0 + 1.0]},
+        "time_limit": max(duration, 0.1),
+        "finger_path": [{"to": [float(push.tip[-1, 1]), float(push.tip[-1, 2])], "speed": speed}],
+        "predictor": {"type": "paper", "contact": "geometry"},
+    }
+    here = f"import of {push.source}"
+    overrides = [make_override(key, value, here, Path.cwd()) for key, value in values.items()]
+    trial: TrialSpec = load_trial_text("task: predict\n", here, overrides)
+    return trial
+
+
+def _plain(value: float) -> float | None:
+    return None if math.isnan(value) else value
+
+
+def _summary(push: Push, fit: OutlineFit, probe_radius: float, tolerance: float) -> dict[str, Any]:
+    outline = {
+        "deepest_depth_m": fit.deepest_depth,
+        "deepest_time_s": fit.deepest_time,
+        "median_distance_m": _plain(fit.median_distance),
+        "poses": fit.poses,
+        "pushing_poses": fit.pushing_poses,
+    }
+    notes = []
+    if not math.isnan(fit.median_distance) and abs(fit.median_distance - probe_radius) > tolerance:
+        notes.append(
+            f"the probe centre keeps a median {1000 * fit.median_distance:.1f} mm from the outline while pushing, "
+            f"not about the probe radius {1000 * probe_radius:.2f} mm: is the outline too small or the radius wrong?"
+        )
+    if push.force == "contradicts":
+        notes.append("the force does not follow the push (flat, or not along or against the motion): not to be trusted")
+    return {
+        "source": str(push.source),
+        "meta": push.meta,
+        "repairs": push.repairs,
+        "force": push.force,
+        "force_check": {key: _plain(value) for key, value in push.force_check.items()},
+        "outline": outline,
+        "notes": notes,
+    }
+
+
+def _config_text(trial: TrialSpec, summary: dict[str, Any]) -> str:
+    """The resolved config, headed by comments on where it came from (the log's metadata)."""
+    meta = " ".join(f"{key}={value}" for key, value in summary["meta"].items()) or "none in its name"
+    lines = [
+        f"# pushcli import mcube of {summary['source']}",
+        f"# conditions: {meta}",
+        f"# force: {summary['force']}; repairs: "
+        + (", ".join(f"{key} {n}" for key, n in summary["repairs"].items() if n) or "none"),
+    ]
+    return "\n".join(lines) + "\n" + trial.resolved_yaml
+
+
+def _write(push: Push, out: Path, config_text: str, summary: dict[str, Any], camera_rate: float) -> None:
+    """Write the log: the streams in time order (times from the push's first sample), then ``/summary``."""
 
     def ns(t: np.ndarray) -> np.ndarray:
-        return np.round((t - t0) * NS).astype(np.int64)
+        return np.round((t - push.start) * NS).astype(np.int64)
 
-    # Fingertip samples at the force samples inside the tip's time span.
-    inside = (wrench[:, 0] >= tip[0, 0]) & (wrench[:, 0] <= tip[-1, 0])
-    w = wrench[inside]
-    tx, ty = np.interp(w[:, 0], tip[:, 0], tip[:, 1]), np.interp(w[:, 0], tip[:, 0], tip[:, 2])
-    tip_t, obj_t = ns(w[:, 0]), ns(obj[:, 0])
+    tips, obj = fingertip_samples(push), push.obj
+    tip_t, obj_t = ns(tips[:, 0]), ns(obj[:, 0])
     camera = thin([{"t": int(t), "i": i} for i, t in enumerate(obj_t)], camera_rate)
-    summary: dict[str, Any] = {
-        "command": "import",
-        "trial": trial.name,
-        "seed": 0,
-        "log": str(out),
-        "source": str(path),
-    }
     events = [(int(t), 0, "tip", i) for i, t in enumerate(tip_t)]
     events += [(int(t), 1, "truth", i) for i, t in enumerate(obj_t)]
     events += [(c["t"], 2, "camera", c["i"]) for c in camera]
     events.sort()
     started = time.perf_counter()
-    with LogWriter(out, "import", 0, trial.resolved_yaml) as log:
+    with LogWriter(out, "import", 0, config_text) as log:
         for t, _, kind, i in events:
             if kind == "tip":
-                log.write_fingertip(t, float(tx[i]), float(ty[i]), float(w[i, 1]), float(w[i, 2]))
+                log.write_fingertip(t, *(float(v) for v in tips[i, 1:]))
             else:
                 pose = (float(obj[i, 1]), float(obj[i, 2]), float(obj[i, 3]))
                 log.write_pose("/truth/object" if kind == "truth" else "/sensors/camera", t, *pose)
@@ -140,4 +149,102 @@ def import_mcube(
             camera_poses=len(camera),
         )
         log.write("/summary", end, summary)
+
+
+def import_push(
+    source: Source, object_file: Path, out: Path, probe_radius: float = 0.00475, camera_rate: float = 15.0
+) -> dict[str, Any]:
+    """Convert one push to a pushcli log; return its summary (DESIGN §6, plus the checks' results).
+
+    Raises
+    ------
+    InputError
+        For a malformed or foreign file, an outline the probe enters, or a bad object config.
+    """
+    push = read_push(source)
+    spec = load_object(object_file)
+    try:
+        fit = check_outline(push, spec.shape, probe_radius, TOLERANCE)
+    except InputError as exc:
+        raise InputError(f"{exc} ({spec.name}, {object_file})") from None
+    trial = _trial(push, stem(source), object_file, probe_radius, camera_rate)
+    summary: dict[str, Any] = {"command": "import", "trial": trial.name, "seed": 0, "log": str(out)}
+    summary.update(_summary(push, fit, probe_radius, TOLERANCE))
+    _write(push, out, _config_text(trial, summary), summary, camera_rate)
     return summary
+
+
+def default_folder() -> Path:
+    """``logs/mcube-<timestamp>/``: where several pushes go without ``-o``."""
+    return Path("logs") / f"mcube-{datetime.datetime.now().strftime('%Y%m%d-%H%M%S')}"
+
+
+def _targets(sources: list[Source], folder: Path) -> list[Path]:
+    """``FOLDER/<name>.mcap`` per push; a name met again gets ``-2``, ``-3``, ..."""
+    seen: dict[str, int] = {}
+    targets = []
+    for source in sources:
+        name = stem(source)
+        seen[name] = seen.get(name, 0) + 1
+        targets.append(folder / (f"{name}.mcap" if seen[name] == 1 else f"{name}-{seen[name]}.mcap"))
+    return targets
+
+
+def import_mcube(
+    paths: Sequence[Path],
+    object_file: Path,
+    out: Path | None = None,
+    probe_radius: float = 0.00475,
+    camera_rate: float = 15.0,
+) -> list[dict[str, Any]]:
+    """Convert the pushes in files, folders and zip archives to pushcli logs.
+
+    Parameters
+    ----------
+    paths : sequence of Path
+        Push files, folders of them (searched recursively) and zip archives of them.
+    object_file : Path
+        The pushed object's config (its outline in the dataset's object frame).
+    out : Path, optional
+        With a single file in ``paths``: the log (default ``FILE.mcap`` beside it). Otherwise a
+        folder, one ``<name>.mcap`` per push (default ``logs/mcube-<timestamp>/``).
+    probe_radius : float
+        m.
+    camera_rate : float
+        Hz at which object poses are kept as camera poses.
+
+    Returns
+    -------
+    list of dict
+        Per push, in order: its summary, or ``{"source", "error"}`` for a push refused (a bad
+        file, or an outline the probe enters); the others are converted all the same.
+
+    Raises
+    ------
+    InputError
+        For bad settings, a path that does not exist, a bad object config; with a single file,
+        for that file's refusal.
+    """
+    if not (probe_radius > 0 and math.isfinite(probe_radius)):
+        raise InputError(f"--probe-radius must be > 0 m, got {probe_radius:g}")
+    if not (camera_rate > 0 and math.isfinite(camera_rate)):
+        raise InputError(f"--camera-rate must be > 0 Hz, got {camera_rate:g}")
+    load_object(object_file)  # a bad object config stops everything, before any push is read
+    if single_file(paths):
+        return [import_push(paths[0], object_file, out or paths[0].with_suffix(".mcap"), probe_radius, camera_rate)]
+    sources = find_pushes(paths)
+    folder = out or default_folder()
+    if folder.suffix == ".mcap":
+        raise InputError(f"-o {folder}: with several pushes -o is a folder, not a log file")
+    results: list[dict[str, Any]] = []
+    for source, target in zip(sources, _targets(sources, folder), strict=True):
+        try:
+            results.append(import_push(source, object_file, target, probe_radius, camera_rate))
+        except InputError as exc:
+            results.append({"source": label(source), "error": str(exc)})
+    return results
+
+
+def single_file(paths: Sequence[Path]) -> bool:
+    """Whether ``paths`` name one push file (not a folder or a zip archive): then ``-o`` is its log."""
+    return len(paths) == 1 and paths[0].is_file() and paths[0].suffix.lower() != ".zip"

@@ -87,11 +87,12 @@ def record_prediction(
 
 def predictor_for(trial: TrialSpec) -> PaperPredictor | FusedPredictor:
     """The trial's predictor, with its belief about the object (and the camera's specification)."""
-    model, radius = trial.belief.model(trial.object), trial.robot.finger.radius
+    model, radius = trial.belief.model(trial.object), trial.belief.finger_radius(trial.robot.finger.radius)
+    contact = trial.predictor.contact
     if trial.predictor.type == "fused":
         camera = trial.robot.sensors.camera
-        return FusedPredictor(model, radius, (camera.position_noise, camera.angle_noise))
-    return PaperPredictor(model, radius)
+        return FusedPredictor(model, radius, (camera.position_noise, camera.angle_noise), contact)
+    return PaperPredictor(model, radius, contact)
 
 
 def predict(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:

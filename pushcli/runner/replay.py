@@ -77,8 +77,13 @@ def replay(
     predictor: str | None = None,
     belief: Path | None = None,
     camera_rate: float | None = None,
+    open_loop: bool = False,
+    contact: str | None = None,
 ) -> dict[str, Any]:
     """Rerun a predictor on ``log``'s sensor streams; write ``out``; return the summary (DESIGN §6).
+
+    With ``open_loop`` only the first camera pose is given: the whole motion is predicted from the
+    fingertip stream. ``contact`` (force | geometry) replaces the predictor's contact test.
 
     Raises
     ------
@@ -90,6 +95,8 @@ def replay(
     overrides = []
     if predictor is not None:
         overrides.append(make_override("predictor.type", predictor, f"--predictor {predictor}", Path.cwd()))
+    if contact is not None:
+        overrides.append(make_override("predictor.contact", contact, f"--contact {contact}", Path.cwd()))
     if belief is not None:
         overrides.append(make_override("belief", str(belief.resolve()), f"--belief {belief}", Path.cwd()))
     trial = load_trial_text(data.metadata.get("config", ""), source, overrides)
@@ -100,6 +107,8 @@ def replay(
         if not camera_rate > 0:
             raise InputError(f"--camera-rate must be > 0 Hz, got {camera_rate:g}")
         camera = thin(camera, camera_rate)
+    if open_loop:
+        camera = camera[:1]
     events = arrivals(trial, {"tip": tips, "camera": camera, "truth": data.messages.get("/truth/object", [])})
     model = predictor_for(trial)
     predictions: list[tuple[float, float, float, float]] = []
@@ -111,6 +120,8 @@ def replay(
         "source": str(log),
         "predictor": trial.predictor.type,
         "camera_rate_hz": camera_rate,
+        "open_loop": open_loop,
+        "contact": trial.predictor.contact,
     }
     started = time.perf_counter()
     with LogWriter(out, "replay", summary["seed"], trial.resolved_yaml) as writer:

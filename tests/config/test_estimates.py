@@ -74,3 +74,54 @@ def test_missing_values_are_refused() -> None:
     obj = load_object(CONFIGS / "objects" / "icetea.yaml")
     with pytest.raises(ConfigError, match="no value for mass"):
         estimates_text(obj, {k: v for k, v in VALUES.items() if k != "mass"}, {})
+
+
+FITTED = {
+    "finger_static": Estimate(0.21, 0.05, 20),
+    "finger_kinetic": Estimate(0.21, 0.05, 20),
+    "m_max_scale": Estimate(1.24, 0.05, 20),
+    "cof_x": Estimate(0.004, 0.001, 20),
+    "cof_y": Estimate(-0.002, 0.001, 20),
+    "finger_radius": Estimate(0.0046, 0.0001, 20),
+}
+
+
+def test_a_fit_belief_holds_some_values_and_the_object_config_gives_the_rest(tmp_path: Path) -> None:
+    obj = load_object(CONFIGS / "objects" / "icetea.yaml")
+    path = tmp_path / "fit.yaml"
+    path.write_text(estimates_text(obj, FITTED, {"command": "fit"}, by="fit"), encoding="utf-8")
+    assert "pushcli fit" in path.read_text()
+    trial = load_trial(TRIAL, [parse_override(f"belief={path}")])
+    model = trial.belief.model(trial.object)
+    assert (model.mass, model.table.static) == (obj.mass, obj.table.static)  # not in the file
+    assert (model.finger.static, model.m_max_scale, model.cof) == (0.21, 1.24, (0.004, -0.002))
+    assert trial.belief.finger_radius(trial.robot.finger.radius) == 0.0046
+    assert load_trial(TRIAL).belief.finger_radius(0.008) == 0.008
+
+
+@pytest.mark.parametrize(
+    ("values", "message"),
+    [
+        ({"cof_x": Estimate(0.004, 0.001, 3)}, "cof_x and cof_y go together"),
+        ({"finger_radius": Estimate(-0.001, 0.001, 3)}, "estimates.finger_radius.value: must be > 0 m"),
+        ({"m_max_scale": Estimate(0.0, 0.1, 3)}, "estimates.m_max_scale.value: must be > 0"),
+        ({"finger_static": Estimate(-0.1, 0.1, 3)}, "estimates.finger_static.value: must be >= 0"),
+    ],
+)
+def test_bad_fit_values_are_refused_with_their_key(tmp_path: Path, values: dict[str, Estimate], message: str) -> None:
+    obj = load_object(CONFIGS / "objects" / "icetea.yaml")
+    path = tmp_path / "fit.yaml"
+    path.write_text(estimates_text(obj, values, {"command": "fit"}, by="fit"), encoding="utf-8")
+    with pytest.raises(ConfigError) as info:
+        load_estimates(path)
+    assert any(message in str(issue) for issue in info.value.issues), info.value.issues
+
+
+def test_a_centre_of_friction_outside_the_footprint_is_refused(tmp_path: Path) -> None:
+    obj = load_object(CONFIGS / "objects" / "icetea.yaml")
+    path = tmp_path / "fit.yaml"
+    far = {"cof_x": Estimate(0.2, 0.001, 3), "cof_y": Estimate(0.0, 0.001, 3)}
+    path.write_text(estimates_text(obj, far, {"command": "fit"}, by="fit"), encoding="utf-8")
+    trial = load_trial(TRIAL, [parse_override(f"belief={path}")])
+    with pytest.raises(ValueError, match="centre of friction must lie in the footprint"):
+        trial.belief.model(trial.object)

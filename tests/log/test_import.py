@@ -1,9 +1,16 @@
 """``pushcli import mcube``: a push in the MIT push dataset format (NOTES §5), made by the test from a
-simulated push, converts to a log whose streams are the file's; malformed or foreign files exit 2."""
+simulated push, converts to a log whose streams are the file's; repairs are counted; malformed or
+foreign files and outlines the probe enters exit 2, among several after the others are converted;
+the importer reads no file of the source tree."""
 
 from __future__ import annotations
 
 import json
+import re
+import shutil
+import subprocess
+import sys
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -11,15 +18,19 @@ import pytest
 from typer.testing import CliRunner
 
 from pushcli.cli import app
-from pushcli.config import load_trial
+from pushcli.config import load_trial, load_trial_text
 from pushcli.log.reader import read_log
 from pushcli.runner.importer import import_mcube
 from pushcli.runner.replay import replay
 from pushcli.runner.simulate import simulate
 
-CONFIGS = Path(__file__).resolve().parents[2] / "configs"
+ROOT = Path(__file__).resolve().parents[2]
+CONFIGS = ROOT / "configs"
 OBJECT = CONFIGS / "objects" / "icetea.yaml"
 UNIX = 1_460_000_000.25  # the dataset's times are Unix seconds
+NAME = "motion_surface=abs_shape=icetea_a=0_v=20_i=3.000_s=0.389_t=0.000"  # the dataset's naming
+SHARED = ROOT.parent / "shared" / "data" / "mit-push"
+runner = CliRunner()
 
 
 @pytest.fixture(scope="module")
@@ -36,14 +47,29 @@ def mcube_file(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:  
         "ft_wrench": [[UNIX + t / 1e9, fx, fy, 0.0] for t, fx, fy in force],
         "object_pose": [[UNIX + t / 1e9, x, y, th] for t, x, y, th in obj],
     }
-    path = folder / "push.json"
+    path = folder / f"{NAME}.json"
     path.write_text(json.dumps(content))
     return path, content
 
 
+def invoke(*args: str | Path) -> tuple[int, str]:
+    """Exit code and output (stderr and stdout) of ``pushcli import mcube ARGS``; the last stdout in ``printed``."""
+    result = runner.invoke(app, ["import", "mcube", *map(str, args)])
+    printed.append(result.stdout)
+    return result.exit_code, result.output
+
+
+printed: list[str] = []
+
+
+def last_json() -> dict:  # type: ignore[type-arg]
+    """The JSON object the last command printed on stdout."""
+    return json.loads(printed[-1])
+
+
 def test_round_trip_of_an_mcube_file(tmp_path: Path, mcube_file: tuple[Path, dict]) -> None:  # type: ignore[type-arg]
     path, content = mcube_file
-    summary = import_mcube(path, OBJECT, tmp_path / "push.mcap", probe_radius=0.008)
+    (summary,) = import_mcube([path], OBJECT, tmp_path / "push.mcap", probe_radius=0.008)
     log = read_log(tmp_path / "push.mcap")
     assert log.metadata["command"] == "import"
     truth = log.column("/truth/object", "t", "x", "y", "theta")
@@ -53,13 +79,58 @@ def test_round_trip_of_an_mcube_file(tmp_path: Path, mcube_file: tuple[Path, dic
     tips = log.column("/sensors/fingertip", "t", "x", "y", "fx", "fy")
     wrench = np.asarray(content["ft_wrench"])
     assert len(tips) == len(wrench) == summary["fingertip_samples"]
+    # The simulator records the force the finger applies, with no rest to tare by: taken as is.
+    assert summary["force"] == "applied" and summary["force_check"]["tare_samples"] == 0
+    assert summary["force_check"]["agree_share"] == 1.0
     assert tips[:, 3:] == pytest.approx(wrench[:, 1:3], abs=1e-12)
+    assert set(summary["repairs"].values()) == {0}
+    # The finger touches the box: its centre stays about its radius from the outline.
+    assert summary["outline"]["median_distance_m"] == pytest.approx(0.008, abs=3e-4)
+    assert summary["outline"]["deepest_depth_m"] < 5e-4
     # The object poses thinned to the 15 Hz camera: 15.7 s of them.
     camera = log.column("/sensors/camera", "t")
     assert len(camera) == summary["camera_poses"] and 230 <= len(camera) <= 240
     # A predictor runs on it, and is scored against the file's object poses.
     again = replay(tmp_path / "push.mcap", tmp_path / "replay.mcap", predictor="fused")
     assert again["metrics"]["position_rmse_m"] < 2e-3
+
+
+def test_the_imported_config_is_built_from_the_push(tmp_path: Path, mcube_file: tuple[Path, dict]) -> None:  # type: ignore[type-arg]
+    path, content = mcube_file
+    (summary,) = import_mcube([path], OBJECT, tmp_path / "push.mcap", probe_radius=0.008, camera_rate=5.0)
+    log = read_log(tmp_path / "push.mcap")
+    trial = load_trial_text(log.metadata["config"], "the log")
+    assert trial.name == NAME and trial.task == "predict" and trial.object.name == "icetea"
+    assert (trial.predictor.type, trial.predictor.contact) == ("paper", "geometry")  # force not trusted
+    assert trial.robot.finger.radius == 0.008
+    camera = trial.robot.sensors.camera
+    assert (camera.rate, camera.latency, camera.position_noise, camera.angle_noise, camera.dropout) == (5.0, 0, 0, 0, 0)
+    assert trial.start == pytest.approx(tuple(content["object_pose"][0][1:]))
+    assert trial.finger_path[-1].speed == pytest.approx(0.020)  # v=20 mm/s in the name
+    # The name's conditions: in the summary, and as comments heading the config the log carries.
+    assert summary["meta"] == {"surface": "abs", "shape": "icetea", "a": 0.0, "v": 20.0, "i": 3.0, "s": 0.389, "t": 0.0}
+    assert "# conditions: surface=abs shape=icetea a=0.0 v=20.0 i=3.0 s=0.389 t=0.0" in log.metadata["config"]
+    assert log.messages["/summary"][0]["meta"] == summary["meta"]
+
+
+def test_repairs_are_made_counted_and_said(tmp_path: Path, mcube_file: tuple[Path, dict]) -> None:  # type: ignore[type-arg]
+    _, content = mcube_file
+    poses = [list(row) for row in content["object_pose"]]
+    for i in (100, 400, 401):
+        poses[i][0] += 0.020  # stamped 20 ms late (2.4 periods): the next poses step back
+    tips = [list(row) for row in content["tip_pose"]]
+    tips.insert(51, [tips[50][0], 9.0, 9.0, 0.0])  # a repeated timestamp
+    path = tmp_path / "jittered.json"
+    path.write_text(json.dumps({**content, "object_pose": poses, "tip_pose": tips}))
+    code, output = invoke(path, "--object", OBJECT, "--probe-radius", "0.008", "-o", tmp_path / "j.mcap", "--json")
+    assert code == 0, output
+    summary = last_json()
+    assert summary["repairs"]["object_pose_out_of_order"] == 3 and summary["repairs"]["tip_pose_duplicates"] == 1
+    assert "4 samples dropped (out of order or repeated)" in output
+    assert (
+        "repairs: tip_pose_duplicates 1, object_pose_out_of_order 3" in read_log(tmp_path / "j.mcap").metadata["config"]
+    )
+    assert summary["object_poses"] == len(poses) - 3
 
 
 GOOD = [[0, 0, 0, 0], [1, 0, 0, 0]]
@@ -73,20 +144,138 @@ def push(tip: list) -> str:  # type: ignore[type-arg]
 @pytest.mark.parametrize(
     ("text", "words"),
     [
-        ("not json at all", "not a JSON file"),
+        ("not json at all", "not a JSON or HDF5 file"),
         (json.dumps({"poses": []}), "not an MIT push dataset file"),
         (json.dumps([1, 2, 3]), "not an MIT push dataset file"),
         (push([[0, 0, 0, 0]]), "at least two"),
         (push([[0, 0, 0], [1, 0, 0]]), "tip_pose[0] must be four numbers"),
-        (push([[1, 0, 0, 0], [0, 0, 0, 0]]), "goes back in time"),
+        (push([[1, 0, 0, 0], [0, 0, 0, 0]]), "tip_pose has 1 of 2 samples out of time order"),
         (push([[0, 0, 0, 0], [1, float("nan"), 0, 0]]), "not a finite number"),
     ],
 )
 def test_malformed_and_foreign_files_exit_2(tmp_path: Path, text: str, words: str) -> None:
     path = tmp_path / "bad.json"
     path.write_text(text)
-    result = CliRunner().invoke(
-        app, ["import", "mcube", str(path), "--object", str(OBJECT), "-o", str(tmp_path / "b.mcap")]
+    code, output = invoke(path, "--object", OBJECT, "-o", tmp_path / "b.mcap")
+    assert code == 2, output
+    assert words in output and "Traceback" not in output
+    assert output.startswith(f"{path}: ") and len(output.strip().splitlines()) == 1
+    assert not (tmp_path / "b.mcap").exists()
+
+
+def moved_into_the_probe(content: dict, shift: float) -> str:  # type: ignore[type-arg]
+    """The file with its object poses moved ``shift`` m along -x: onto the probe pushing its -x face."""
+    poses = [[t, x - shift, y, th] for t, x, y, th in content["object_pose"]]
+    return json.dumps({**content, "object_pose": poses})
+
+
+def test_an_outline_the_probe_enters_exits_2_with_the_depth(tmp_path: Path, mcube_file: tuple[Path, dict]) -> None:  # type: ignore[type-arg]
+    _, content = mcube_file
+    path = tmp_path / "inside.json"
+    path.write_text(moved_into_the_probe(content, 0.01))
+    code, output = invoke(path, "--object", OBJECT, "--probe-radius", "0.008", "-o", tmp_path / "x.mcap")
+    assert code == 2, output
+    assert re.search(re.escape(f"{path}: the probe centre goes ") + r"10\.\d mm inside the object's outline", output)
+    assert "(icetea, " in output and not (tmp_path / "x.mcap").exists()
+
+
+def test_of_several_pushes_a_refused_one_is_reported_the_others_written(
+    tmp_path: Path,
+    mcube_file: tuple[Path, dict],  # type: ignore[type-arg]
+) -> None:
+    path, content = mcube_file
+    pushes = tmp_path / "pushes"
+    (pushes / "more").mkdir(parents=True)
+    shutil.copy(path, pushes / "a.json")
+    (pushes / "b.json").write_text(moved_into_the_probe(content, 0.01))
+    (pushes / "c.json").write_text("not a push")
+    shutil.copy(path, pushes / "more" / "a.json")  # the same name again
+    out = tmp_path / "logs"
+    code, output = invoke(pushes, "--object", OBJECT, "--probe-radius", "0.008", "-o", out, "--json")
+    assert code == 2, output
+    assert sorted(p.name for p in out.iterdir()) == ["a-2.mcap", "a.mcap"]  # nothing lost, nothing overwritten
+    assert read_log(out / "a-2.mcap").column("/truth/object", "x").shape == (len(content["object_pose"]), 1)
+    assert re.search(re.escape(f"refused  {pushes / 'b.json'}: the probe centre goes ") + r"10\.\d mm inside", output)
+    assert f"refused  {pushes / 'c.json'}: not a JSON or HDF5 file" in output
+    assert f"imported 2 of 4 pushes into {out}/, 2 refused" in output
+    total = last_json()
+    assert (total["pushes"], total["imported"], total["refused"]) == (4, 2, 2)
+    assert [r.get("error", "") == "" for r in total["results"]] == [True, False, False, True]
+
+
+def test_members_of_a_zip_archive_import(tmp_path: Path, mcube_file: tuple[Path, dict]) -> None:  # type: ignore[type-arg]
+    path, _ = mcube_file
+    archive = tmp_path / "icetea.zip"
+    with zipfile.ZipFile(archive, "w") as zf:
+        zf.write(path, f"icetea/{path.name}")
+    code, output = invoke(archive, "--object", OBJECT, "--probe-radius", "0.008", "-o", tmp_path / "out")
+    assert code == 0, output
+    log = read_log(tmp_path / "out" / f"{NAME}.mcap")
+    assert log.messages["/summary"][0]["source"] == f"{archive}:icetea/{path.name}"
+    assert log.messages["/summary"][0]["meta"]["v"] == 20.0
+
+
+def test_several_pushes_go_to_a_timestamped_folder_by_default(
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    mcube_file: tuple[Path, dict],  # type: ignore[type-arg]
+) -> None:
+    path, _ = mcube_file
+    monkeypatch.chdir(tmp_path)
+    code, output = invoke(path, path, "--object", OBJECT, "--probe-radius", "0.008")
+    assert code == 0, output
+    (folder,) = (tmp_path / "logs").glob("mcube-*")
+    assert [p.name for p in folder.iterdir()] == [f"{NAME}.mcap"]  # the same file twice is one push
+    code, output = invoke(path, path.parent, "--object", OBJECT, "-o", tmp_path / "one.mcap")
+    assert code == 2 and "with several pushes -o is a folder" in output
+
+
+def test_bad_settings_and_a_bad_object_config_exit_2(tmp_path: Path, mcube_file: tuple[Path, dict]) -> None:  # type: ignore[type-arg]
+    path, _ = mcube_file
+    assert invoke(path, "--object", OBJECT, "--probe-radius", "0")[0] == 2
+    code, output = invoke(path, "--object", CONFIGS / "trials" / "predict-icetea.yaml")
+    assert code == 2 and "expected an object config" in output
+    code, output = invoke(tmp_path / "nowhere", tmp_path / "elsewhere", "--object", OBJECT)
+    assert code == 2 and "nowhere: no such file or folder" in output
+
+
+def test_the_import_reads_no_file_of_the_source_tree(tmp_path: Path, mcube_file: tuple[Path, dict]) -> None:  # type: ignore[type-arg]
+    """Run from elsewhere with the object config copied out: no path under the repository's configs/
+    is opened (a wheel install has none)."""
+    path, _ = mcube_file
+    shutil.copy(OBJECT, tmp_path / "object.yaml")
+    code = f"""
+import sys
+opened = []
+sys.addaudithook(lambda event, args: opened.append(str(args[0])) if event == "open" else None)
+from pathlib import Path
+from pushcli.runner.importer import import_mcube
+import_mcube([Path({str(path)!r})], Path("object.yaml"), Path("push.mcap"), probe_radius=0.008)
+print("\\n".join(opened))
+"""
+    result = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, check=True)
+    opened = [(tmp_path / p).resolve() for p in result.stdout.splitlines() if p and not p.isdigit()]
+    assert (tmp_path / "object.yaml").resolve() in opened and (tmp_path / "push.mcap").exists()
+    assert not [p for p in opened if p.is_relative_to(CONFIGS) or (p.is_relative_to(ROOT) and p.suffix == ".yaml")]
+
+
+# --- the shared copies of the dataset -------------------------------------------------------------
+
+CONFIG_OF = {"rect1": "mcube-rect1", "ellip1": "mcube-ellip1", "ellip3": "mcube-ellip3", "hex": "mcube-hex"}
+
+
+@pytest.mark.skipif(not SHARED.is_dir(), reason=f"no shared copy of the dataset at {SHARED}")
+def test_every_shared_push_imports(tmp_path: Path) -> None:
+    """All 82: the 32 plywood JSON with mcube-rect1, the 50 ABS HDF5 with their shape's config."""
+    pytest.importorskip("h5py")
+    code, output = invoke(
+        SHARED / "plywood-rect1", "--object", CONFIGS / "objects" / "mcube-rect1.yaml", "-o", tmp_path
     )
-    assert result.exit_code == 2, result.output
-    assert words in result.output and "Traceback" not in result.output
+    assert code == 0 and "imported 32 of 32 pushes" in output, output
+    abs_files = sorted((SHARED / "abs").rglob("*.h5"))
+    for shape, config in CONFIG_OF.items():
+        files = [p for p in abs_files if f"_shape={shape}_" in p.name]
+        results = import_mcube(files, CONFIGS / "objects" / f"{config}.yaml", tmp_path / shape)
+        assert [r.get("error") for r in results] == [None] * len(files)
+        assert all(r["outline"]["deepest_depth_m"] < 0.003 and r["force"] != "applied" for r in results)
+    assert len(list(tmp_path.rglob("*.mcap"))) == 82

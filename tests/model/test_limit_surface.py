@@ -354,3 +354,18 @@ def test_start_stop_ratio_with_static_and_kinetic_coefficients() -> None:
         1.0
     )
     assert start_stop_ratio(np.ones((4, 2)), np.zeros((4, 2)), 1.0, 1.0).shape == (4,)
+
+
+@pytest.mark.parametrize("about", [(0.01, -0.004), (-0.02, 0.015)])
+def test_mean_distance_about_a_centre_of_friction_off_the_centroid(about: tuple[float, float]) -> None:
+    # A rectangle about an offset point: the grid integration about that point (independent numerics).
+    l1, l2 = 0.09, 0.07
+    n = 1200
+    x = (np.arange(n) + 0.5) / n * l1 - l1 / 2
+    y = (np.arange(n) + 0.5) / n * l2 - l2 / 2
+    X, Y = np.meshgrid(x, y)
+    grid = float(np.mean(np.hypot(X - about[0], Y - about[1])))
+    assert mean_distance(Rectangle((l1, l2)), about) == pytest.approx(grid, rel=1e-5)
+    # Off the centroid the mean distance only grows (the centroid minimises the mean squared one,
+    # and for these shapes the mean one too).
+    assert mean_distance(Rectangle((l1, l2)), about) > mean_distance(Rectangle((l1, l2)))

@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 
 from pushcli.model.params import ObjectModel
 from pushcli.model.se2 import wrap_angle
-from pushcli.robot.predict.paper import SMOOTHING, Tip, model_steps
+from pushcli.robot.predict.paper import SMOOTHING, Contact, Tip, model_steps
 from pushcli.streams import NS, Fingertip, Pose2D
 
 Array = NDArray[np.float64]
@@ -61,10 +61,14 @@ class FusedPredictor:
         Fingertip radius (m).
     camera_noise : tuple of float
         The camera's position (m) and angle (rad) noise, standard deviations (its specification).
+    contact : {"force", "geometry"}
+        What decides that the finger pushes (:class:`~pushcli.robot.predict.paper.PaperPredictor`).
     """
 
-    def __init__(self, model: ObjectModel, radius: float, camera_noise: tuple[float, float]) -> None:
-        self._model, self._radius = model, radius
+    def __init__(
+        self, model: ObjectModel, radius: float, camera_noise: tuple[float, float], contact: Contact = "force"
+    ) -> None:
+        self._model, self._radius, self._contact = model, radius, contact
         sp, sa = camera_noise
         self._R = np.diag([max(sp, 1e-5) ** 2, max(sp, 1e-5) ** 2, max(sa, 1e-5) ** 2])
         self.pose: Array | None = None  # x, y, theta, log of the m_max / f_max correction
@@ -88,7 +92,7 @@ class FusedPredictor:
         nudge = np.diag(STATE_STEP)
         starts = np.vstack([pose, pose + nudge[:, :3]])
         scales = np.exp(log_scale + np.concatenate([[0.0], nudge[:, 3]]))
-        poses, pushing, slipping, dt = model_steps(self._model, self._radius, starts, scales, tips)
+        poses, pushing, slipping, dt = model_steps(self._model, self._radius, starts, scales, tips, self._contact)
         if not pushing[0]:
             return np.append(poses[0], log_scale), cov, False, False
         new = poses[0]

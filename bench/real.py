@@ -1,0 +1,282 @@
+"""Real pushes: the MIT push dataset predicted by pushcli. Prints figures; asserts nothing.
+
+Run with ``make bench-real`` (``DATA=...`` for another copy of the data). For each set:
+
+* plywood rect1: ``pushcli fit`` on ``train/``, scored on ``val/`` (and on ``train/`` itself);
+* ABS rect1, hex, ellip1 and ellip3: leave one out (fit on the other pushes of the shape, score the
+  one left out, for each push).
+
+A push is scored as a user would run it: imported (``pushcli import mcube``), then ``pushcli replay
+--predictor paper`` with the fitted belief, open loop (only the first object pose) and with the
+camera at 5 Hz (the object poses thinned). The final pose error (median and 90th percentile, mm and
+deg, and as a share of the object's own motion) is compared with two baselines: no motion (the
+object believed where it was first seen, or at its last camera pose) and the nominal parameters
+(uniform pressure, the object config's finger friction). Then how the fit converges with the number
+of pushes (1, 2, 5, 10, 20 of plywood train, several draws each, scored on val), and one figure per
+set of the predicted against the recorded paths (``--figures DIR``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+OBJECTS = ROOT / "configs" / "objects"
+SHAPES = {
+    "rect1": "mcube-rect1.yaml",
+    "hex": "mcube-hex.yaml",
+    "ellip1": "mcube-ellip1.yaml",
+    "ellip3": "mcube-ellip3.yaml",
+}
+
+
+def sets(data: Path) -> list[dict[str, Any]]:
+    """The benchmark's sets: name, object config, and (fit files, scored files) splits."""
+    out = []
+    ply = data / "plywood-rect1"
+    if ply.is_dir():
+        train, val = sorted((ply / "train").glob("*.json")), sorted((ply / "val").glob("*.json"))
+        out.append(
+            {"name": "plywood rect1 (fit train, score val)", "object": SHAPES["rect1"], "splits": [(train, val)]}
+        )
+        out.append(
+            {"name": "plywood rect1 (fit train, score train)", "object": SHAPES["rect1"], "splits": [(train, train)]}
+        )
+    for shape in ("rect1", "hex", "ellip1", "ellip3"):
+        files = sorted((data / "abs" / "train").glob(f"*shape={shape}_*.h5"))
+        if len(files) >= 3:
+            loo = [([f for f in files if f != left], [left]) for left in files]
+            out.append({"name": f"abs {shape} (leave one out)", "object": SHAPES[shape], "splits": loo})
+    return out
+
+
+def fit_belief(files: list[Path], obj: Path, folder: Path, fitted: tuple[str, ...]) -> tuple[Path, dict[str, Any]]:
+    from pushcli.runner.fit import belief_text, run_fit
+
+    summary, _, spec, _ = run_fit(files, obj, fitted)
+    path = folder / f"belief-{len(list(folder.glob('belief-*')))}.yaml"
+    path.write_text(belief_text(summary, spec, files))
+    return path, summary
+
+
+def imported(file: Path, obj: Path, folder: Path) -> Path:
+    from pushcli.runner.importer import import_push
+
+    out = folder / (file.stem + ".mcap")
+    if not out.exists():
+        import_push(file, obj, out)
+    return out
+
+
+def score(log: Path, belief: Path | None, folder: Path, open_loop: bool) -> dict[str, float]:
+    """One replay's error, and the no-motion baseline's on the same push.
+
+    Open loop: the final pose error; the baseline is the first pose. Camera at 5 Hz: the RMSE over
+    the push (at the prediction's times; the final pose is the camera's own once the object rests);
+    the baseline holds the last camera pose (the camera alone).
+    """
+    from pushcli.log.reader import read_log
+    from pushcli.model.se2 import wrap_angle
+    from pushcli.runner.replay import replay, thin
+
+    out = folder / f"replay-{time.monotonic_ns()}.mcap"
+    summary = replay(log, out, "paper", belief, None if open_loop else 5.0, open_loop)
+    replayed = read_log(out)
+    out.unlink()
+    truth = np.array([[m["t"], m["x"], m["y"], m["theta"]] for m in replayed.messages["/truth/object"]])
+    first, last = truth[0], truth[-1]
+    m = summary["metrics"]
+    motion = {
+        "motion_pos": math.hypot(*(last[1:3] - first[1:3])),
+        "motion_ang": abs(float(wrap_angle(last[3] - first[3]))),
+    }
+    if open_loop:
+        still = {"still_pos": motion["motion_pos"], "still_ang": motion["motion_ang"]}
+        return {"pos": m["final_position_error_m"], "ang": m["final_angle_error_rad"], **still, **motion}
+    camera = thin(read_log(log).messages["/sensors/camera"], 5.0)
+    seen = np.array([[c["t"], c["x"], c["y"], c["theta"]] for c in camera])
+    times = np.array([p["t"] for p in replayed.messages["/predict/object"]])
+    held = seen[np.clip(np.searchsorted(seen[:, 0], times, side="right") - 1, 0, None)]
+    true = np.column_stack([np.interp(times, truth[:, 0], truth[:, c]) for c in (1, 2)])
+    true_th = np.interp(times, truth[:, 0], np.unwrap(truth[:, 3]))
+    still_pos = float(np.sqrt(np.mean(np.sum((held[:, 1:3] - true) ** 2, axis=1))))
+    still_ang = float(np.sqrt(np.mean(wrap_angle(held[:, 3] - true_th) ** 2)))
+    return {
+        "pos": m["position_rmse_m"],
+        "ang": m["angle_rmse_rad"],
+        "still_pos": still_pos,
+        "still_ang": still_ang,
+        **motion,
+    }
+
+
+def quantiles(values: list[float]) -> tuple[float, float]:
+    return float(np.median(values)), float(np.percentile(values, 90))
+
+
+def row(label: str, pos: list[float], ang: list[float], motion: tuple[list[float], list[float]]) -> str:
+    (pm, p9), (am, a9) = quantiles(pos), quantiles(ang)
+    share_p = np.median(np.array(pos) / np.maximum(motion[0], 1e-3))
+    share_a = np.median(np.array(ang) / np.maximum(motion[1], math.radians(1.0)))
+    return (
+        f"  {label:<24} {pm * 1e3:6.2f} {p9 * 1e3:6.2f} mm  {math.degrees(am):6.2f} {math.degrees(a9):6.2f} deg"
+        f"  share of motion {share_p:5.2f} / {share_a:5.2f}"
+    )
+
+
+def run_set(spec: dict[str, Any], folder: Path, fitted: tuple[str, ...], figures: Path | None) -> None:
+    obj = OBJECTS / spec["object"]
+    results: dict[str, list[dict[str, float]]] = {"fit": [], "nominal": [], "fit5": [], "nominal5": []}
+    logs: list[Path] = []
+    beliefs: list[Path] = []
+    started = time.perf_counter()
+    for fit_files, scored in spec["splits"]:
+        belief, _ = fit_belief(fit_files, obj, folder, fitted)
+        for file in scored:
+            log = imported(file, obj, folder)
+            logs.append(log)
+            beliefs.append(belief)
+            results["fit"].append(score(log, belief, folder, True))
+            results["nominal"].append(score(log, None, folder, True))
+            results["fit5"].append(score(log, belief, folder, False))
+            results["nominal5"].append(score(log, None, folder, False))
+    fit = results["fit"]
+    motion = ([r["motion_pos"] for r in fit], [r["motion_ang"] for r in fit])
+    print(
+        f"\n{spec['name']}: {len(fit)} pushes scored, object motion median "
+        f"{np.median(motion[0]) * 1e3:.1f} mm, {math.degrees(float(np.median(motion[1]))):.1f} deg "
+        f"({time.perf_counter() - started:.0f} s)"
+    )
+    print(f"  {'open loop: final error':<24} {'median':>6} {'p90':>6}     {'median':>6} {'p90':>6}")
+    for label, key in (("fit", "fit"), ("nominal", "nominal")):
+        print(row(label, [r["pos"] for r in results[key]], [r["ang"] for r in results[key]], motion))
+    print(row("no motion", [r["still_pos"] for r in fit], [r["still_ang"] for r in fit], motion))
+    print(f"  {'camera 5 Hz: RMSE':<24} {'median':>6} {'p90':>6}     {'median':>6} {'p90':>6}")
+    for label, key in (("fit", "fit5"), ("nominal", "nominal5")):
+        print(row(label, [r["pos"] for r in results[key]], [r["ang"] for r in results[key]], motion))
+    cam = results["fit5"]
+    print(row("camera alone (held)", [r["still_pos"] for r in cam], [r["still_ang"] for r in cam], motion))
+    if figures is not None:
+        figure(spec["name"], logs, beliefs, obj, figures, folder)
+
+
+def figure(name: str, logs: list[Path], beliefs: list[Path], obj: Path, out: Path, folder: Path) -> None:
+    """Predicted (open loop, fitted) against recorded paths of the object's centre, one panel per push."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from pushcli.config import load_object
+    from pushcli.log.reader import read_log
+    from pushcli.model.se2 import transform_points
+    from pushcli.runner.replay import replay
+
+    shape = load_object(obj).shape
+    closed = np.vstack([shape.vertices, shape.vertices[:1]])
+    n = len(logs)
+    cols = min(n, 6)
+    rows = math.ceil(n / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(2.4 * cols, 2.4 * rows), squeeze=False)
+    for ax, log, belief in zip(axes.flat, logs, beliefs, strict=False):
+        target = folder / "figure.mcap"
+        replay(log, target, "paper", belief, None, True)
+        data = read_log(target)
+        truth = np.array([[m["x"], m["y"], m["theta"]] for m in data.messages["/truth/object"]])
+        pred = np.array([[m["x"], m["y"], m["theta"]] for m in data.messages["/predict/object"]])
+        tips = np.array([[m["x"], m["y"]] for m in data.messages["/sensors/fingertip"]])
+        for pose, style in ((truth[0], "0.6"), (truth[-1], "k"), (pred[-1], "tab:red")):
+            ring = transform_points(pose, closed)
+            ax.plot(ring[:, 0] * 1e3, ring[:, 1] * 1e3, color=style, lw=0.8)
+        ax.plot(truth[:, 0] * 1e3, truth[:, 1] * 1e3, "k-", lw=1.2, label="recorded")
+        ax.plot(pred[:, 0] * 1e3, pred[:, 1] * 1e3, "--", color="tab:red", lw=1.2, label="predicted (open loop)")
+        ax.plot(tips[:, 0] * 1e3, tips[:, 1] * 1e3, color="tab:blue", lw=0.8, label="probe")
+        ax.set_aspect("equal")
+        ax.tick_params(labelsize=6)
+        ax.set_title(log.stem.split("_i=")[-1][:22], fontsize=6)
+        target.unlink()
+    for ax in list(axes.flat)[n:]:
+        ax.axis("off")
+    axes.flat[0].legend(fontsize=5, loc="best")
+    fig.suptitle(f"{name}: recorded (black) and predicted open-loop (red) paths, mm", fontsize=9)
+    fig.tight_layout()
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / ("real-" + name.split(" (")[0].replace(" ", "-") + ".png")
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    print(f"  figure {path}")
+
+
+def convergence(data: Path, fitted: tuple[str, ...], draws: int) -> None:
+    """The fit against the number of plywood train pushes it sees, scored open loop on val."""
+    from pushcli.config import load_object
+    from pushcli.runner.fit import final_errors, read_pushes, run_fit
+
+    ply = data / "plywood-rect1"
+    if not ply.is_dir():
+        return
+    train = sorted((ply / "train").glob("*.json"))
+    obj_file = OBJECTS / SHAPES["rect1"]
+    obj = load_object(obj_file)
+    val = read_pushes([ply / "val"])
+    rng = np.random.default_rng(0)
+    print("\nconvergence (plywood rect1: fit on n train pushes, several draws; open loop on val, batched model)")
+    print(f"  {'n':>3} {'draws':>5}  {'m_max_scale':>18}  {'finger mu':>18}  val median mm / deg")
+    for n in (1, 2, 5, 10, 20):
+        picks = [train] if n >= len(train) else [list(rng.choice(train, n, replace=False)) for _ in range(draws)]
+        scale, mu, pos, ang = [], [], [], []
+        for files in picks:
+            _, result, _, _ = run_fit(files, obj_file, fitted)
+            p = result.parameters
+            scale.append((p.m_max_scale, result.std["m_max_scale"]))
+            mu.append((p.finger_mu, result.std["finger_mu"]))
+            e = final_errors(val, obj, p)
+            pos.append(float(np.median(e[:, 0])))
+            ang.append(float(np.median(e[:, 1])))
+
+        def cell(v: list[tuple[float, float]]) -> str:
+            values = [a for a, _ in v]
+            stds = [b for _, b in v]
+            spread = statistics.stdev(values) if len(values) > 1 else float("nan")
+            return f"{statistics.mean(values):.3f} +- {statistics.mean(stds):.3f} ({spread:.3f})"
+
+        print(
+            f"  {n:>3} {len(picks):>5}  {cell(scale):>18}  {cell(mu):>18}  "
+            f"{np.mean(pos) * 1e3:.2f} / {math.degrees(float(np.mean(ang))):.2f}"
+        )
+    print("  (value: mean over draws +- the mean reported std (the spread of the values over draws))")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--data", type=Path, default=ROOT.parent / "shared" / "data" / "mit-push")
+    parser.add_argument("--figures", type=Path, default=None, help="write one figure per set here")
+    parser.add_argument("--fit", default="m_max_scale,finger_mu", help="what pushcli fit fits")
+    parser.add_argument("--only", default=None, help="run only the sets whose name contains this")
+    parser.add_argument("--draws", type=int, default=5, help="random subsets per size in the convergence table")
+    parser.add_argument("--no-convergence", action="store_true")
+    args = parser.parse_args()
+    if not args.data.is_dir():
+        sys.exit(f"no data at {args.data}: get the MIT push dataset (README, Real pushes) and pass --data DIR")
+    fitted = tuple(args.fit.split(","))
+    print(f"data {args.data}; fitted: {', '.join(fitted)}; replay --predictor paper, contact from geometry")
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        for spec in sets(args.data):
+            if args.only is None or args.only in spec["name"]:
+                run_set(spec, folder, fitted, args.figures)
+    if not args.no_convergence:
+        convergence(args.data, fitted, args.draws)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,346 @@
+"""Fast adaptation from pushes: the model's parameters that make it predict recorded pushes.
+
+The paper adapts its model by probing the object (Sec. V); on recorded pushes (real ones, or the
+simulator's) the same parameters show in how the object moved. Each push is predicted open loop
+from its first object pose through the fingertip stream, by the predictor's own model step
+(:func:`~pushcli.robot.predict.paper.push_steps`, all pushes and parameter variants in one batch),
+and the parameters that bring the predicted poses closest to the recorded ones are found by
+least squares:
+
+* ``m_max_scale``: the factor on the uniform-pressure ``m_max / f_max`` (the limit surface's
+  shape: how the pressure is spread, the one length that shapes the motion);
+* the finger-object friction coefficient (one value: the fit cannot tell static from kinetic);
+* the centre of friction's offset from the footprint's centroid (an uneven pressure), optional;
+* the probe radius, when it is not known: measured directly, as the median distance of the
+  fingertip's centre from the outline while the object moves.
+
+Each value's standard deviation comes from the data: the parameter covariance of the least-squares
+fit, clustered by push (residuals of one push are not independent), so it shrinks with the number
+of pushes, not with their sampling rate.
+
+It sees only sensor streams (fingertip positions, object poses) and the object's footprint.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from pushcli.errors import InputError
+from pushcli.model.limit_surface import mean_distance
+from pushcli.model.se2 import invert, transform_points, wrap_angle
+from pushcli.model.shapes import Shape
+from pushcli.robot.predict.paper import SMOOTHING, Contact, Rows, push_steps
+
+Array = NDArray[np.float64]
+
+#: Object poses per push that the fit compares (evenly spaced in time, the last one included).
+POINTS_PER_PUSH = 10
+#: The object moves (m/s) while the probe pushes it: what the radius measurement looks at.
+MOVING = 0.005
+#: Finite-difference steps of the parameters (log m_max_scale, mu, cof x, cof y in m).
+STEPS = {"m_max_scale": 1e-3, "finger_mu": 1e-3, "cof_x": 1e-4, "cof_y": 1e-4}
+PARAMETERS = tuple(STEPS)
+
+
+@dataclass(frozen=True)
+class RecordedPush:
+    """One recorded push, as the robot saw it.
+
+    ``tips`` (n, 5): fingertip samples t (s), x, y (m), fx, fy (N) in the table frame;
+    ``poses`` (k, 4): object poses t (s), x, y (m), theta (rad), sorted by time.
+    """
+
+    name: str
+    tips: Array
+    poses: Array
+
+    def __post_init__(self) -> None:
+        if self.tips.ndim != 2 or self.tips.shape[1] != 5 or len(self.tips) < 2:
+            raise InputError(f"{self.name}: needs at least 2 fingertip samples (t, x, y, fx, fy)")
+        if self.poses.ndim != 2 or self.poses.shape[1] != 4 or len(self.poses) < 2:
+            raise InputError(f"{self.name}: needs at least 2 object poses (t, x, y, theta)")
+
+    @property
+    def motion(self) -> tuple[float, float]:
+        """How far the object moved (m) and turned (rad), first pose to last."""
+        d = self.poses[-1] - self.poses[0]
+        return float(math.hypot(d[1], d[2])), float(abs(wrap_angle(d[3])))
+
+
+@dataclass(frozen=True)
+class Parameters:
+    """The model parameters a fit adjusts (the rest of the model is the object config's)."""
+
+    m_max_scale: float = 1.0
+    finger_mu: float = 0.3
+    cof_x: float = 0.0  # m, object frame
+    cof_y: float = 0.0
+    radius: float = 0.00475  # m
+
+    def vector(self, names: Sequence[str]) -> Array:
+        return np.array([math.log(self.m_max_scale) if n == "m_max_scale" else getattr(self, n) for n in names])
+
+    def with_vector(self, names: Sequence[str], x: Array) -> Parameters:
+        values = {n: math.exp(v) if n == "m_max_scale" else float(v) for n, v in zip(names, x, strict=True)}
+        return Parameters(**{**self.__dict__, **values})
+
+
+@dataclass(frozen=True)
+class Fit:
+    """A fit's result: the values, their standard deviations, and how well it predicts."""
+
+    parameters: Parameters
+    std: dict[str, float]  # of each fitted parameter (m_max_scale: of the factor, not its log)
+    fitted: tuple[str, ...]
+    pushes: int
+    rms_position: float  # m, over the compared poses
+    rms_angle: float  # rad
+    iterations: int
+    radius_std: float | None = None  # when the radius was measured
+    notes: list[str] = field(default_factory=list)
+
+
+class Batch:
+    """Pushes laid out for the batched open-loop prediction: the fingertip streams padded to one
+    length, with the predictor's smoothing (``SMOOTHING`` samples) applied per push."""
+
+    def __init__(self, pushes: Sequence[RecordedPush]) -> None:
+        if not pushes:
+            raise InputError("no pushes to fit")
+        self.pushes = list(pushes)
+        n = max(len(p.tips) for p in pushes)
+        k = len(pushes)
+        self.length = n
+        self.finger = np.zeros((n, k, 2))
+        self.velocity = np.zeros((n, k, 2))
+        self.force = np.zeros((n, k, 2))
+        self.dt = np.zeros((n, k))
+        self.time = np.zeros((n, k))
+        self.active = np.zeros((n, k), dtype=bool)
+        self.start = np.array([p.poses[0, 1:] for p in pushes])
+        for j, p in enumerate(pushes):
+            t, xy, f = p.tips[:, 0], p.tips[:, 1:3], p.tips[:, 3:5]
+            m = len(t)
+            self.finger[:m, j], self.finger[m:, j] = xy, xy[-1]
+            self.time[:m, j], self.time[m:, j] = t, t[-1]
+            for i in range(1, m):
+                first = max(0, i - SMOOTHING)
+                span = t[i] - t[first]
+                self.velocity[i, j] = (xy[i] - xy[first]) / span if span > 0 else 0.0
+                self.force[i, j] = f[first + 1 : i + 1].mean(axis=0)
+                self.dt[i, j] = t[i] - t[i - 1]
+            # The predictor steps at every sample after the first object pose (its start).
+            self.active[1:m, j] = (t[1:] > p.poses[0, 0]) & (self.dt[1:m, j] > 0)
+
+    def predict(self, shape: Shape, variants: Sequence[Parameters], f_k: float, contact: Contact = "geometry") -> Array:
+        """Open-loop poses (n, v, k, 3) of every push under each parameter variant (v of them)."""
+        v, k = len(variants), len(self.pushes)
+        rows = _rows(shape, variants, f_k, k)
+        pose = np.tile(self.start, (v, 1))
+        out = np.empty((self.length, v, k, 3))
+        out[0] = pose.reshape(v, k, 3)
+        force = (f_k, np.tile(self.force[0], (v, 1)))
+        for i in range(1, self.length):
+            active = np.tile(self.active[i], v)
+            if active.any():
+                if contact == "force":
+                    force = (f_k, np.tile(self.force[i], (v, 1)))
+                moved, _, _ = push_steps(
+                    shape,
+                    rows,
+                    pose,
+                    np.tile(self.finger[i], (v, 1)),
+                    np.tile(self.velocity[i], (v, 1)),
+                    np.tile(self.dt[i], v),
+                    force if contact == "force" else None,
+                )
+                pose = np.where(active[:, None], moved, pose)
+            out[i] = pose.reshape(v, k, 3)
+        return out
+
+    def at_poses(self, predicted: Array, points: int = POINTS_PER_PUSH) -> tuple[Array, Array]:
+        """Predicted (v, k, points, 3) and recorded (k, points, 3) poses at each push's comparison
+        times: evenly spaced over its object poses, the last one included."""
+        v, k = predicted.shape[1], predicted.shape[2]
+        predicted = predicted.copy()
+        predicted[..., 2] = np.unwrap(predicted[..., 2], axis=0)
+        mine = np.empty((v, k, points, 3))
+        theirs = np.empty((k, points, 3))
+        for j, p in enumerate(self.pushes):
+            times = np.linspace(p.poses[0, 0], p.poses[-1, 0], points + 1)[1:]
+            theirs[j] = np.column_stack(
+                [np.interp(times, p.poses[:, 0], p.poses[:, c]) for c in (1, 2)]
+                + [np.interp(times, p.poses[:, 0], np.unwrap(p.poses[:, 3]))]
+            )
+            t = self.time[:, j]
+            for c in range(3):
+                mine[:, j, :, c] = np.stack([np.interp(times, t, predicted[:, q, j, c]) for q in range(v)])
+        return mine, theirs
+
+
+def _rows(shape: Shape, variants: Sequence[Parameters], f_k: float, k: int) -> Rows:
+    """The model-step rows of ``k`` pushes under each variant (variant-major)."""
+    rho = np.repeat([mean_distance(shape, (p.cof_x, p.cof_y)) * p.m_max_scale for p in variants], k)
+    return Rows(
+        rho=rho,
+        m_k=f_k * rho,
+        cof=np.repeat([[p.cof_x, p.cof_y] for p in variants], k, axis=0),
+        mu_s=np.repeat([p.finger_mu for p in variants], k),
+        mu_k=np.repeat([p.finger_mu for p in variants], k),
+        radius=np.repeat([p.radius for p in variants], k),
+    )
+
+
+def residuals(mine: Array, theirs: Array, length: float) -> Array:
+    """Pose errors (..., k, points, 3): position (m) and angle times ``length`` (m)."""
+    d = mine - theirs
+    d[..., 2] = wrap_angle(d[..., 2]) * length
+    return d
+
+
+def measure_radius(pushes: Sequence[RecordedPush], shape: Shape) -> tuple[float, float, int]:
+    """The fingertip's radius from the data: per push, the median distance of its centre from the
+    outline while the object moves; their mean, its standard error, and how many pushes gave one."""
+    per_push: list[Array] = []
+    for p in pushes:
+        t = p.tips[:, 0]
+        inside = (t >= p.poses[0, 0]) & (t <= p.poses[-1, 0])
+        if inside.sum() < 3:
+            continue
+        t = t[inside]
+        pose = np.column_stack(
+            [np.interp(t, p.poses[:, 0], p.poses[:, c]) for c in (1, 2)]
+            + [np.interp(t, p.poses[:, 0], np.unwrap(p.poses[:, 3]))]
+        )
+        speed = np.hypot(*np.gradient(pose[:, :2], t, axis=0).T)
+        finger_O = transform_points(invert(pose), p.tips[inside, 1:3])
+        distance = shape.closest_boundary_point(finger_O).distance
+        moving = speed > MOVING
+        if moving.sum() >= 3:
+            per_push.append(distance[moving])
+    if not per_push:
+        raise InputError("no push moved the object: cannot measure the probe radius (give it)")
+    medians = np.array([float(np.median(d)) for d in per_push])
+    # One push: the spread of its own samples (they are not independent: no square root).
+    several = len(medians) > 1
+    std = float(medians.std(ddof=1) / math.sqrt(len(medians))) if several else float(per_push[0].std(ddof=1))
+    return float(medians.mean()), std, len(medians)
+
+
+def require_scipy() -> None:
+    """Raise :class:`InputError` saying what to install when scipy (the ``data`` extra) is missing."""
+    try:
+        import scipy.optimize  # noqa: F401
+    except ImportError:
+        raise InputError("pushcli fit needs scipy: pip install 'pushcli[data]'") from None
+
+
+def fit(
+    pushes: Sequence[RecordedPush],
+    shape: Shape,
+    f_k: float,
+    start: Parameters,
+    names: Sequence[str] = ("m_max_scale", "finger_mu"),
+    contact: Contact = "geometry",
+    progress: Callable[[int, float], None] | None = None,
+) -> Fit:
+    """Fit ``names`` (of :data:`PARAMETERS`) to ``pushes`` by least squares, from ``start``.
+
+    Parameters
+    ----------
+    pushes : sequence of RecordedPush
+        The recorded pushes.
+    shape : Rectangle or Polygon
+        The object's footprint, in the frame of its recorded poses.
+    f_k : float
+        Kinetic ``f_max`` (N), only for ``contact="force"``.
+    start : Parameters
+        Initial values (and the values of what is not fitted).
+    names : sequence of str
+        What to fit.
+    contact : {"geometry", "force"}
+        The predictor's contact test (:func:`~pushcli.robot.predict.paper.push_steps`).
+    progress : callable, optional
+        Called with (iteration, cost) after each evaluation.
+    """
+    from scipy.optimize import least_squares  # the data extra; imported by the runner's check
+
+    batch = Batch(pushes)
+    names = tuple(names)
+    unknown = [n for n in names if n not in PARAMETERS]
+    if unknown:
+        raise InputError(f"cannot fit {', '.join(unknown)}; choose from {', '.join(PARAMETERS)}")
+    length = shape.radius
+    steps = np.array([STEPS[n] for n in names])
+    cache: dict[bytes, tuple[Array, Array]] = {}
+    calls = [0]
+
+    def evaluate(x: Array) -> tuple[Array, Array]:
+        key = x.tobytes()
+        if key not in cache:
+            variants = [start.with_vector(names, x)] + [start.with_vector(names, x + dx) for dx in np.diag(steps)]
+            mine, theirs = batch.at_poses(batch.predict(shape, variants, f_k, contact))
+            r = residuals(mine, theirs[None], length).reshape(len(variants), -1)
+            jac = ((r[1:] - r[0]) / steps[:, None]).T
+            cache.clear()
+            cache[key] = (r[0], jac)
+            calls[0] += 1
+            if progress is not None:
+                progress(calls[0], float(0.5 * r[0] @ r[0]))
+        return cache[key]
+
+    lower, upper = _bounds(names, shape)
+    x0 = np.clip(start.vector(names), lower + 1e-9, upper - 1e-9)
+    solution = least_squares(
+        lambda x: evaluate(x)[0], x0, jac=lambda x: evaluate(x)[1], bounds=(lower, upper), x_scale=steps * 100
+    )
+    r, jac = evaluate(solution.x)
+    best = start.with_vector(names, solution.x)
+    std = _stds(names, best, r, jac, len(pushes))
+    per = r.reshape(len(pushes), -1, 3)
+    return Fit(
+        parameters=best,
+        std=std,
+        fitted=names,
+        pushes=len(pushes),
+        rms_position=float(np.sqrt(np.mean(per[..., :2] ** 2))),
+        rms_angle=float(np.sqrt(np.mean(per[..., 2] ** 2)) / length),
+        iterations=calls[0],
+    )
+
+
+def _bounds(names: Sequence[str], shape: Shape) -> tuple[Array, Array]:
+    reach = 0.3 * shape.radius  # the centre of friction stays well inside the footprint
+    table = {
+        "m_max_scale": (math.log(0.2), math.log(5.0)),
+        "finger_mu": (0.01, 2.0),
+        "cof_x": (-reach, reach),
+        "cof_y": (-reach, reach),
+    }
+    return np.array([table[n][0] for n in names]), np.array([table[n][1] for n in names])
+
+
+def _stds(names: Sequence[str], best: Parameters, r: Array, jac: Array, pushes: int) -> dict[str, float]:
+    """Standard deviations of the fitted values: the least-squares covariance, clustered by push
+    (sandwich) when there are at least two pushes, else from the residuals' own spread."""
+    p = len(names)
+    bread = np.linalg.pinv(jac.T @ jac)
+    if pushes >= 2:
+        per_r = r.reshape(pushes, -1)
+        per_j = jac.reshape(pushes, -1, p)
+        scores = np.einsum("kn,knp->kp", per_r, per_j)
+        meat = scores.T @ scores * pushes / (pushes - 1)
+        cov = bread @ meat @ bread
+    else:
+        dof = max(len(r) - p, 1)
+        cov = bread * float(r @ r) / dof
+    sd = np.sqrt(np.maximum(np.diag(cov), 0.0))
+    out = {}
+    for n, s in zip(names, sd, strict=True):
+        out[n] = float(s * best.m_max_scale) if n == "m_max_scale" else float(s)
+    return out

@@ -1,0 +1,182 @@
+"""``pushcli fit``: the model's parameters from recorded pushes, written as a belief YAML.
+
+Pushes come from pushcli logs (a simulated or imported run: its fingertip stream and its object
+poses, the truth where the log has it, else the camera) or straight from files of the MIT push
+dataset (read as ``pushcli import mcube`` reads them). The fit itself is
+:func:`pushcli.robot.fit.fit`; this module reads, reports and writes.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pushcli.config import load_object
+from pushcli.config.loader import estimates_text
+from pushcli.config.types import Estimate, ObjectSpec
+from pushcli.errors import InputError
+from pushcli.log.reader import read_log
+from pushcli.model.se2 import wrap_angle
+from pushcli.robot.fit import Batch, Fit, Parameters, RecordedPush, fit, measure_radius, require_scipy
+from pushcli.robot.predict.paper import Contact
+from pushcli.streams import NS
+
+LOG_SUFFIXES = (".mcap", ".mcap.part")
+
+
+def _is_log(path: Path) -> bool:
+    return path.name.endswith(LOG_SUFFIXES)
+
+
+def push_from_log(path: Path) -> RecordedPush:
+    """A recorded push from a pushcli log: its fingertip stream and its object poses (the truth
+    where the log has it, else the camera's)."""
+    data = read_log(path)
+    tips = data.messages.get("/sensors/fingertip", [])
+    poses = data.messages.get("/truth/object") or data.messages.get("/sensors/camera", [])
+    if len(tips) < 2 or len(poses) < 2:
+        raise InputError(f"{path}: a push to fit needs a fingertip stream and object poses; this log has neither")
+    tip = np.array([[m["t"] / NS, m["x"], m["y"], m["fx"], m["fy"]] for m in tips])
+    pose = np.array([[m["t"] / NS, m["x"], m["y"], m["theta"]] for m in poses])
+    return RecordedPush(str(path), tip, pose)
+
+
+def push_from_dataset(source: Any) -> RecordedPush:
+    """A recorded push from a file of the MIT push dataset, laid out as ``import mcube`` writes it:
+    fingertip samples at the force samples (the probe's position interpolated there), times from
+    the earliest sample of the three streams."""
+    from pushcli.data.mcube import fingertip_samples, read_push
+
+    push = read_push(source)
+    tips = fingertip_samples(push)
+    tips[:, 0] -= push.start
+    poses = push.obj.copy()
+    poses[:, 0] -= push.start
+    return RecordedPush(str(push.source), tips, poses)
+
+
+def read_pushes(paths: Sequence[Path]) -> list[RecordedPush]:
+    """Every push under ``paths``: pushcli logs (files, or folders holding them) and MIT push
+    dataset files, folders or archives."""
+    pushes: list[RecordedPush] = []
+    for path in paths:
+        if not path.exists():
+            raise InputError(f"{path}: no such file or folder")
+        logs = sorted(p for p in path.rglob("*") if _is_log(p)) if path.is_dir() else []
+        if _is_log(path):
+            pushes.append(push_from_log(path))
+        elif logs:
+            pushes += [push_from_log(p) for p in logs]
+        else:
+            from pushcli.data.mcube import find_pushes
+
+            pushes += [push_from_dataset(source) for source in find_pushes([path])]
+    if not pushes:
+        raise InputError(f"no pushes found in {', '.join(map(str, paths))}")
+    return pushes
+
+
+def final_errors(pushes: Sequence[RecordedPush], obj: ObjectSpec, parameters: Parameters) -> np.ndarray:
+    """Open-loop final errors (k, 2) of ``pushes`` under ``parameters``: position (m), angle (rad)."""
+    batch = Batch(pushes)
+    out = batch.predict(obj.shape, [parameters], obj.nominal_model().f_max(kinetic=True))[:, 0]
+    errors = []
+    for j, p in enumerate(pushes):
+        t = p.poses[-1, 0]
+        q = [float(np.interp(t, batch.time[:, j], out[:, j, c])) for c in range(3)]
+        errors.append(
+            (math.hypot(q[0] - p.poses[-1, 1], q[1] - p.poses[-1, 2]), abs(wrap_angle(q[2] - p.poses[-1, 3])))
+        )
+    return np.array(errors)
+
+
+def run_fit(
+    paths: Sequence[Path],
+    object_file: Path,
+    names: Sequence[str] = ("m_max_scale", "finger_mu"),
+    probe_radius: float | None = None,
+    contact: Contact = "geometry",
+    progress: Callable[[int, float], None] | None = None,
+) -> tuple[dict[str, Any], Fit, ObjectSpec, list[RecordedPush]]:
+    """Fit ``names`` to the pushes under ``paths``; return the summary, the fit, the object and the
+    pushes. ``probe_radius`` None: measured from the data."""
+    require_scipy()
+    obj = load_object(object_file)
+    pushes = read_pushes(paths)
+    started = time.perf_counter()
+    radius_std, radius_n = None, 0
+    if probe_radius is None:
+        radius, radius_std, radius_n = measure_radius(pushes, obj.shape)
+    else:
+        if not (probe_radius > 0 and math.isfinite(probe_radius)):
+            raise InputError(f"--probe-radius must be > 0 m, got {probe_radius:g}")
+        radius = probe_radius
+    nominal = Parameters(1.0, obj.finger.static, 0.0, 0.0, radius)
+    f_k = obj.nominal_model().f_max(kinetic=True)
+    result = fit(pushes, obj.shape, f_k, nominal, names, contact, progress)
+    before, after = final_errors(pushes, obj, nominal), final_errors(pushes, obj, result.parameters)
+    estimates = _estimates(result, len(pushes), radius_std, radius_n)
+    summary: dict[str, Any] = {
+        "command": "fit",
+        "trial": obj.name,
+        "seed": 0,
+        "log": None,
+        "sim_time_s": float(sum(p.poses[-1, 0] - p.poses[0, 0] for p in pushes)),
+        "wall_time_s": time.perf_counter() - started,
+        "success": None,
+        "pushes": len(pushes),
+        "fitted": list(result.fitted),
+        "contact": contact,
+        "estimates": {k: {"value": e.value, "std": e.std, "n": e.n} for k, e in estimates.items()},
+        "rms_position_m": result.rms_position,
+        "rms_angle_rad": result.rms_angle,
+        "evaluations": result.iterations,
+        "final_error": {
+            "nominal": _quantiles(before),
+            "fit": _quantiles(after),
+        },
+    }
+    return summary, result, obj, pushes
+
+
+def _estimates(result: Fit, pushes: int, radius_std: float | None, radius_n: int) -> dict[str, Estimate]:
+    p, std = result.parameters, result.std
+    out: dict[str, Estimate] = {}
+    if "finger_mu" in result.fitted:
+        out["finger_static"] = Estimate(p.finger_mu, std["finger_mu"], pushes)
+        out["finger_kinetic"] = Estimate(p.finger_mu, std["finger_mu"], pushes)
+    if "m_max_scale" in result.fitted:
+        out["m_max_scale"] = Estimate(p.m_max_scale, std["m_max_scale"], pushes)
+    if "cof_x" in result.fitted or "cof_y" in result.fitted:
+        out["cof_x"] = Estimate(p.cof_x, std.get("cof_x", 0.0), pushes)
+        out["cof_y"] = Estimate(p.cof_y, std.get("cof_y", 0.0), pushes)
+    if radius_std is not None:
+        out["finger_radius"] = Estimate(p.radius, radius_std if math.isfinite(radius_std) else 0.0, radius_n)
+    return out
+
+
+def _quantiles(errors: np.ndarray) -> dict[str, float]:
+    return {
+        "position_median_m": float(np.median(errors[:, 0])),
+        "angle_median_rad": float(np.median(errors[:, 1])),
+        "position_p90_m": float(np.percentile(errors[:, 0], 90)),
+        "angle_p90_rad": float(np.percentile(errors[:, 1], 90)),
+    }
+
+
+def belief_text(summary: dict[str, Any], obj: ObjectSpec, paths: Sequence[Path]) -> str:
+    """The belief YAML of a fit's summary."""
+    values = {k: Estimate(v["value"], v["std"], v["n"]) for k, v in summary["estimates"].items()}
+    source: dict[str, str | int | float] = {
+        "command": "fit",
+        "pushes": summary["pushes"],
+        "from": ", ".join(str(p) for p in paths),
+        "fitted": ", ".join(summary["fitted"]),
+        "contact": summary["contact"],
+    }
+    return estimates_text(obj, values, source, by="fit")
