@@ -124,6 +124,10 @@ class OutlineFit:
         Object poses checked (those inside the probe's time span).
     pushing_poses : int
         Of those, the poses while the probe pushes.
+    closest_gap : float
+        While the probe pushes, the least distance (m) of its centre outside the outline grown by
+        its radius (smoothed like the depth): about 0 when the probe touches; nan when the object
+        never moves.
     """
 
     deepest_depth: float
@@ -131,6 +135,7 @@ class OutlineFit:
     median_distance: float
     poses: int
     pushing_poses: int
+    closest_gap: float = math.nan  # m: the least the probe centre keeps outside the grown outline while pushing
 
 
 def parse_name(name: str) -> dict[str, str | float]:
@@ -256,18 +261,22 @@ def check_outline(push: Push, shape: Shape, probe_radius: float, tolerance: floa
     ------
     InputError
         When the probe centre goes deeper than ``tolerance``, naming the file, the depth (mm)
-        and when; or when the probe's and the object's streams do not overlap in time.
+        and when; when, while the object moves, it never comes within ``tolerance`` of the grown
+        outline (the object cannot be pushed by a probe that does not touch it); or when the
+        probe's and the object's streams do not overlap in time.
     """
     t, depth, distance, push_mask = checks.outline_depths(push.tip, push.obj, shape, probe_radius)
     if not len(t):
         raise InputError(f"{push.source}: no object pose falls in the probe's time span: nothing to check")
     k = int(np.argmax(depth))
+    closest = float(np.min(-depth[push_mask])) if push_mask.any() else math.nan
     fit = OutlineFit(
         deepest_depth=float(depth[k]),
         deepest_time=float(t[k] - push.start),
         median_distance=float(np.median(distance[push_mask])) if push_mask.any() else math.nan,
         poses=len(t),
         pushing_poses=int(push_mask.sum()),
+        closest_gap=closest,
     )
     if fit.deepest_depth > tolerance:
         raise InputError(
@@ -275,6 +284,13 @@ def check_outline(push: Push, shape: Shape, probe_radius: float, tolerance: floa
             f"grown by the probe radius ({1000 * probe_radius:.2f} mm) at t = {fit.deepest_time:.3f} s, more than "
             f"the {1000 * tolerance:.1f} mm allowed: the object config's shape does not fit this push "
             f"(another object, or its outline in another frame)"
+        )
+    if fit.closest_gap > tolerance:
+        raise InputError(
+            f"{push.source}: while the object moves, the probe centre never comes within "
+            f"{1000 * fit.closest_gap:.1f} mm of the object's outline grown by the probe radius "
+            f"({1000 * probe_radius:.2f} mm), more than the {1000 * tolerance:.1f} mm allowed: the object config's "
+            f"shape does not fit this push (too small, another object, or its outline in another frame)"
         )
     return fit
 

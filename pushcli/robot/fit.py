@@ -327,7 +327,10 @@ def _bounds(names: Sequence[str], shape: Shape) -> tuple[Array, Array]:
 
 def _stds(names: Sequence[str], best: Parameters, r: Array, jac: Array, pushes: int) -> dict[str, float]:
     """Standard deviations of the fitted values: the least-squares covariance, clustered by push
-    (sandwich) when there are at least two pushes, else from the residuals' own spread."""
+    (sandwich) when there are at least two pushes, else from the residuals' own spread with the
+    push counted as one pose (its poses are not independent). Neither knows how differently the
+    model errs from one push to the next: with fewer than about five pushes that spread is larger
+    than the std says (README, Real pushes)."""
     p = len(names)
     bread = np.linalg.pinv(jac.T @ jac)
     if pushes >= 2:
@@ -337,8 +340,10 @@ def _stds(names: Sequence[str], best: Parameters, r: Array, jac: Array, pushes: 
         meat = scores.T @ scores * pushes / (pushes - 1)
         cov = bread @ meat @ bread
     else:
+        # One push: its compared poses follow one another along one path, so they are not
+        # independent measurements; count the push as one pose's worth (x, y, theta).
         dof = max(len(r) - p, 1)
-        cov = bread * float(r @ r) / dof
+        cov = bread * float(r @ r) / dof * (len(r) // 3)
     sd = np.sqrt(np.maximum(np.diag(cov), 0.0))
     out = {}
     for n, s in zip(names, sd, strict=True):

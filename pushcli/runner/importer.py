@@ -84,6 +84,7 @@ def _summary(push: Push, fit: OutlineFit, probe_radius: float, tolerance: float)
         "deepest_depth_m": fit.deepest_depth,
         "deepest_time_s": fit.deepest_time,
         "median_distance_m": _plain(fit.median_distance),
+        "closest_gap_m": _plain(fit.closest_gap),
         "poses": fit.poses,
         "pushing_poses": fit.pushing_poses,
     }

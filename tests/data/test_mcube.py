@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from mcube_files import FORCE, NAME, OFFSET, RADIUS, UNIX, direction, streams, write_h5, write_json
 
-from pushcli.config import load_object
+from pushcli.config import load_object, parse_override
 from pushcli.data import check_outline, find_pushes, parse_name, read_push
 from pushcli.data.checks import PUSH_SPEED, running_median
 from pushcli.errors import InputError
@@ -292,6 +292,18 @@ def test_an_outline_the_probe_enters_is_refused_with_the_depth(json_push: Path) 
     with pytest.raises(InputError, match=r"goes 4\.0 mm inside"):
         check_outline(read_push(json_push), RECT1, RADIUS + 0.004)
     assert check_outline(read_push(json_push), RECT1, RADIUS + 0.002).deepest_depth == pytest.approx(0.002)
+
+
+def test_an_outline_the_probe_never_touches_is_refused_with_the_gap(json_push: Path) -> None:
+    # A 70 mm square where the push moves the 90 mm rect1: the probe centre, one radius off the
+    # pushed face at 45 mm, stays 10 mm outside the smaller outline grown by the radius.
+    small = load_object(CONFIGS / "mcube-rect1.yaml", [parse_override("shape.size=[0.07, 0.07]")]).shape
+    with pytest.raises(InputError, match=r"never comes within 10\.0 mm of the object's outline"):
+        check_outline(read_push(json_push), small, RADIUS)
+    # 2 mm smaller passes within the 3 mm allowed, and says how close it came.
+    near = load_object(CONFIGS / "mcube-rect1.yaml", [parse_override("shape.size=[0.086, 0.086]")]).shape
+    assert check_outline(read_push(json_push), near, RADIUS).closest_gap == pytest.approx(0.002, abs=1e-6)
+    assert check_outline(read_push(json_push), RECT1, RADIUS).closest_gap == pytest.approx(0.0, abs=1e-6)
 
 
 def test_a_pose_or_two_off_does_not_refuse_but_a_run_of_them_does(tmp_path: Path) -> None:
