@@ -8,26 +8,7 @@ h5py is imported when an HDF5 file is read (``pip install 'pushcli[data]'``).
 
 from __future__ import annotations
 
-from pushcli.data.mcube import (
-    Force,
-    OutlineFit,
-    Push,
-    Source,
-    check_outline,
-    find_pushes,
-    fingertip_samples,
-    parse_name,
-    read_push,
-)
+from pushcli.data import mcube
+from pushcli.data.mcube import *  # noqa: F403  (the package's API is mcube's)
 
-__all__ = [
-    "Force",
-    "OutlineFit",
-    "Push",
-    "Source",
-    "check_outline",
-    "find_pushes",
-    "fingertip_samples",
-    "parse_name",
-    "read_push",
-]
+__all__ = mcube.__all__

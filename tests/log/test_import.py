@@ -279,3 +279,35 @@ def test_every_shared_push_imports(tmp_path: Path) -> None:
         assert [r.get("error") for r in results] == [None] * len(files)
         assert all(r["outline"]["deepest_depth_m"] < 0.003 and r["force"] != "applied" for r in results)
     assert len(list(tmp_path.rglob("*.mcap"))) == 82
+
+
+def test_an_imported_push_is_predicted_open_loop_and_fits_the_same_from_file_and_log(
+    tmp_path: Path,
+    mcube_file: tuple[Path, dict],  # type: ignore[type-arg]
+) -> None:
+    pytest.importorskip("scipy")
+    from pushcli.runner.fit import read_pushes, run_fit
+
+    path, content = mcube_file
+    log = tmp_path / "push.mcap"
+    assert invoke(path, "--object", OBJECT, "-o", log, "--probe-radius", "0.008")[0] == 0
+    truth = np.array(content["object_pose"])[:, 1:4]
+    moved = float(np.hypot(*(truth[-1, :2] - truth[0, :2])))
+    assert moved > 0.05  # the simulated push moves the box (predict-icetea: 9 cm of finger travel)
+    for kind in ("paper", "fused"):
+        summary = replay(log, tmp_path / f"{kind}.mcap", kind, None, None, open_loop=True)
+        assert summary["camera_poses"] == 1 and summary["contact"] == "geometry"
+        m = summary["metrics"]
+        # Predicted from the probe alone through the nominal model: the whole 9 cm followed to
+        # within a fifth of it (the ellipsoid's known turning error, README Prediction), far from
+        # the no-motion answer.
+        assert m["final_position_error_m"] < 0.2 * moved, (kind, m)
+    # The fit reads the dataset file as the importer does: the same pushes, the same result.
+    from_file, from_log = read_pushes([path]), read_pushes([log])
+    np.testing.assert_allclose(from_file[0].tips, from_log[0].tips, atol=1e-8)
+    np.testing.assert_allclose(from_file[0].poses, from_log[0].poses, atol=1e-8)
+    a = run_fit([path], OBJECT, probe_radius=0.008)[1].parameters
+    b = run_fit([log], OBJECT, probe_radius=0.008)[1].parameters
+    assert a.m_max_scale == pytest.approx(b.m_max_scale, rel=1e-5) and a.finger_mu == pytest.approx(
+        b.finger_mu, rel=1e-4
+    )
