@@ -170,7 +170,7 @@ def sweep_spec(
         resample = t.ResampleSpec(c.resample.attempts, tuple(c.resample.reachable), resample_where)
     elif c.resample:
         resample = t.ResampleSpec(ResampleConfig().attempts, (), resample_where)
-    return t.SweepSpec(Path(c.base), c.trials, c.seed, tuple(vary), source, resample)
+    return t.SweepSpec(Path(c.base), c.trials, c.seed, tuple(vary), source, resample, c.log)
 
 
 def shape_config(shape: Shape) -> dict[str, Any]:

@@ -363,6 +363,13 @@ class SweepConfig(Strict):
             custom_error_message="expected true, false or a mapping {attempts, reachable}",
         ),
     ] = False
+    log: Annotated[
+        Literal["full", "lean", "summary"],
+        Field(
+            description="what each trial's log keeps: full; lean (without the visualisation topics /scene and "
+            "/tf); summary (only /summary)"
+        ),
+    ] = "full"
 
 
 # --- estimates (written by exploration; a trial's belief may point to one) --------------------

@@ -329,6 +329,7 @@ class SweepSpec:
     vary: tuple[VarySpec, ...]
     source: Path | None
     resample: ResampleSpec | None = None
+    log: Literal["full", "lean", "summary"] = "full"  # what each trial's log keeps
 
 
 ConfigSpec = ObjectSpec | RobotSpec | TrialSpec | SweepSpec | EstimatesSpec

@@ -20,7 +20,7 @@ import signal
 from multiprocessing.connection import Connection
 from pathlib import Path
 from types import TracebackType
-from typing import Any
+from typing import Any, Literal
 
 from mcap.writer import CompressionType, Writer
 
@@ -29,6 +29,15 @@ from pushcli.errors import LogWriteError
 from pushcli.log import encode, scene
 from pushcli.log.schemas import LOG_FORMAT, PROFILE, TOPICS, schema
 from pushcli.streams import NS
+
+Keep = Literal["full", "lean", "summary"]
+#: What a log leaves out, by what it keeps: ``full`` everything; ``lean`` all but the visualisation
+#: topics (``/scene`` and ``/tf``, half of a push's log); ``summary`` all but ``/summary``.
+KEEPS: dict[str, frozenset[str]] = {
+    "full": frozenset(),
+    "lean": frozenset({"/scene", "/tf"}),
+    "summary": frozenset(TOPICS) - {"/summary"},
+}
 
 
 def part_path(path: Path) -> Path:
@@ -156,15 +165,21 @@ class LogWriter:
         config_yaml: str,
         flush_every: int = NS,
         background: bool | None = None,
+        keep: Keep = "full",
     ) -> None:
+        if keep not in KEEPS:
+            raise LogWriteError(f"a log keeps one of {', '.join(KEEPS)}, not {keep!r}")
         self.path = path
         self.part = part_path(path)
+        self.keep: Keep = keep
+        self._dropped = KEEPS[keep]
         meta = {
             "version": __version__,
             "format": str(LOG_FORMAT),
             "command": command,
             "seed": str(seed),
             "config": config_yaml,
+            "keep": keep,
         }
         self._index = {topic: i for i, topic in enumerate(TOPICS)}
         self._flush_every = flush_every
@@ -252,7 +267,13 @@ class LogWriter:
         """Add a ``foxglove.SceneUpdate`` on ``/scene``, drawn by the renderer of :meth:`set_scene`."""
         self._add(SCENE, "/scene", t, (pose, finger, force, arm_points))
 
+    def keeps(self, topic: str) -> bool:
+        """Whether this log records ``topic`` (a sweep may keep less than everything)."""
+        return topic not in self._dropped
+
     def _add(self, kind: int, topic: str, t: int, payload: Any) -> None:
+        if topic in self._dropped:
+            return
         if self._file is not None:
             self._file.add(self._index[topic], t, _encode(kind, t, payload, self._renderer))
         else:

@@ -9,7 +9,7 @@ from typing import Any
 from pushcli.config import estimates_text
 from pushcli.config.types import Estimate, TrialSpec
 from pushcli.errors import LogWriteError
-from pushcli.log.writer import LogWriter
+from pushcli.log.writer import Keep, LogWriter
 from pushcli.robot.explore.estimators import combine
 from pushcli.robot.explore.explorer import PARAMETERS, Explorer, ExploreRecord
 from pushcli.runner.trial import TrialLoop
@@ -62,7 +62,9 @@ def default_estimates_path(log: Path) -> Path:
     return log.with_name(f"{name}.estimates.yaml")
 
 
-def explore(trial: TrialSpec, out: Path, seed: int, estimates_out: Path | None = None) -> dict[str, Any]:
+def explore(
+    trial: TrialSpec, out: Path, seed: int, estimates_out: Path | None = None, keep: Keep = "full"
+) -> dict[str, Any]:
     """Run exploration on the trial's object, write the log and (if every action worked) the estimates.
 
     Returns
@@ -79,7 +81,7 @@ def explore(trial: TrialSpec, out: Path, seed: int, estimates_out: Path | None =
     """
     robot = explorer_for(trial)
     summary: dict[str, Any] = {"command": "explore", "trial": trial.name, "seed": seed, "log": str(out)}
-    with LogWriter(out, "explore", seed, trial.resolved_yaml) as log:
+    with LogWriter(out, "explore", seed, trial.resolved_yaml, keep=keep) as log:
         loop = TrialLoop(trial, robot, log, seed)
         loop.event(0, f"exploration: {trial.repetitions} repetitions of touch, push, speed-up, finger slide")
         stats = loop.run_recorded(summary)

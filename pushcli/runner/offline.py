@@ -24,6 +24,12 @@ class Analysis:
     metrics: dict[str, Any]
 
 
+def _has_streams(log: Path, data: LogData, what: str) -> None:
+    """Refuse a log that kept only its summary (a sweep's ``log: summary``): nothing to ``what``."""
+    if data.metadata.get("keep") == "summary":
+        raise InputError(f"{log}: the log keeps only its /summary (a sweep's log: summary): nothing to {what}")
+
+
 def analyze_log(log: Path) -> Analysis:
     """Recompute a run's metrics from its log, with the function that wrote its summary.
 
@@ -33,6 +39,7 @@ def analyze_log(log: Path) -> Analysis:
         For logs of other commands, or without the streams the analysis needs.
     """
     data = read_log(log)
+    _has_streams(log, data, "recompute")
     command = data.metadata.get("command", "")
     if command == "simulate":
         metrics = simulate_metrics(
@@ -106,6 +113,7 @@ def plot_log(log: Path, out: Path | None = None) -> tuple[Path, LogData]:
     from pushcli.analysis.plots import Scene, Streams, plot_run  # matplotlib only when drawing
 
     data = read_log(log)
+    _has_streams(log, data, "draw")
     # The figure needs the world, not the beliefs (whose file may not be on this machine).
     nominal = make_override("belief", "nominal", f"{log} (plot)", Path.cwd())
     trial = load_trial_text(data.metadata.get("config", ""), f"{log} (its config)", [nominal])

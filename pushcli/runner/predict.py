@@ -10,7 +10,7 @@ import numpy as np
 from pushcli.analysis.metrics import predict_metrics
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
-from pushcli.log.writer import LogWriter
+from pushcli.log.writer import Keep, LogWriter
 from pushcli.robot.predict.fused import FusedPredictor
 from pushcli.robot.predict.paper import PaperPredictor
 from pushcli.robot.script import ScriptedPath
@@ -95,7 +95,7 @@ def predictor_for(trial: TrialSpec) -> PaperPredictor | FusedPredictor:
     return PaperPredictor(model, radius, contact)
 
 
-def predict(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
+def predict(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict[str, Any]:
     """Run the trial's ``finger_path`` with its predictor online; write the log; score the prediction.
 
     Returns
@@ -125,7 +125,7 @@ def predict(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
         "log": str(out),
         "predictor": kind,
     }
-    with LogWriter(out, "predict", seed, trial.resolved_yaml) as log:
+    with LogWriter(out, "predict", seed, trial.resolved_yaml, keep=keep) as log:
         robot = Predicting(path, predictor, log)
         loop = TrialLoop(trial, robot, log, seed)
         loop.event(0, f"prediction: the {kind} predictor, belief {trial.belief.kind}")

@@ -12,7 +12,7 @@ import numpy as np
 from pushcli.analysis.metrics import push_metrics
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
-from pushcli.log.writer import LogWriter
+from pushcli.log.writer import Keep, LogWriter
 from pushcli.robot.control.law import Gains
 from pushcli.robot.control.pusher import Pusher, Tolerance
 from pushcli.robot.control.pushing_point import faces_reachable
@@ -125,7 +125,7 @@ def pusher_for(trial: TrialSpec) -> Pusher:
     )
 
 
-def push(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
+def push(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict[str, Any]:
     """Approach and push the trial's object to its goal; write the log; score the outcome.
 
     Returns
@@ -146,7 +146,7 @@ def push(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
     assert trial.goal is not None
     pusher = pusher_for(trial)
     summary: dict[str, Any] = {"command": "push", "trial": trial.name, "seed": seed, "log": str(out)}
-    with LogWriter(out, "push", seed, trial.resolved_yaml) as log:
+    with LogWriter(out, "push", seed, trial.resolved_yaml, keep=keep) as log:
         robot = Pushing(pusher, log)
         loop = TrialLoop(trial, robot, log, seed)
         goal = trial.goal

@@ -10,6 +10,7 @@ and runs the trials the table does not hold.
 from __future__ import annotations
 
 import datetime
+import functools
 import os
 import time
 from collections.abc import Iterable
@@ -23,6 +24,7 @@ from pushcli.config import load_sweep
 from pushcli.config.overrides import Override
 from pushcli.config.types import SweepSpec, TrialSpec, VarySpec
 from pushcli.errors import InputError
+from pushcli.log.writer import Keep
 from pushcli.runner.executors import Backend, DaskBackend, Job, Outcome, ProcessBackend, TrialFunction, run_jobs
 from pushcli.runner.explore import explore
 from pushcli.runner.plan import Plan, PlannedTrial, plan_sweep
@@ -41,8 +43,9 @@ from pushcli.runner.results import (
 LOGS = "logs"
 
 
-def run_trial(trial: TrialSpec, seed: int, out_dir: Path) -> dict[str, Any]:
-    """Run one trial of a sweep with the command of its task; its log is ``out_dir/<trial name>.mcap``.
+def run_trial(trial: TrialSpec, seed: int, out_dir: Path, keep: Keep = "full") -> dict[str, Any]:
+    """Run one trial of a sweep with the command of its task; its log is ``out_dir/<trial name>.mcap``,
+    keeping what ``keep`` says (the sweep's ``log``).
 
     Returns
     -------
@@ -51,10 +54,10 @@ def run_trial(trial: TrialSpec, seed: int, out_dir: Path) -> dict[str, Any]:
     """
     log = out_dir / f"{trial.name}.mcap"
     if trial.task == "push":
-        return push(trial, log, seed)
+        return push(trial, log, seed, keep)
     if trial.task == "predict":
-        return predict(trial, log, seed)
-    return explore(trial, log, seed)
+        return predict(trial, log, seed, keep)
+    return explore(trial, log, seed, keep=keep)
 
 
 class Progress(Protocol):
@@ -254,6 +257,8 @@ def sweep(
     if seed is not None:
         spec = replace(spec, seed=seed)
     plan = plan_sweep(spec)
+    if run is run_trial and spec.log != "full":  # a run of one's own writes its own logs
+        run = functools.partial(run_trial, keep=spec.log)
     folder = folder if folder is not None else default_folder(spec)
     existing = _check_folder(folder, plan, resume)
     backend = _backend(workers, scheduler)  # an unreachable scheduler leaves no folder behind

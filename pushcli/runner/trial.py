@@ -189,7 +189,12 @@ class TrialLoop:
             self.stats.camera.append((seen.t / NS, seen.x, seen.y, seen.theta))
             self.robot.on_camera(seen)
         if self._scene_due.due(step):
-            self._record_scene(t)
+            if self.log.keeps("/scene"):
+                self._record_scene(t)
+            else:
+                # The scene brings the arm's joint angles up to date; a log that keeps no scene
+                # does the same, so that its run is the full log's to the last bit.
+                self.world.arm.sync()
         schedules = (self._truth_due, self._tip_due, self._camera_due, self._scene_due)
         self._next_sense = min(s.next for s in schedules)
         arrival = self.camera.next_delivery

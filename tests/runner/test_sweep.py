@@ -453,3 +453,45 @@ def test_the_table_appends_rows_and_grows_columns_atomically(tmp_path: Path) -> 
     assert sorted(ResultsTable(path, ["id", "x", "seed", "status", "error"]).rows) == [0, 1, 2]
     assert path.read_text(encoding="utf-8").endswith("\n")
     assert not (tmp_path / "results.csv.tmp").exists()
+
+
+# --- what each trial's log keeps --------------------------------------------------------------
+
+
+def test_a_sweep_keeps_full_lean_or_summary_logs_of_the_same_runs(tmp_path: Path) -> None:
+    from pushcli.log.reader import read_log
+
+    text = f"base: {PUSH}\ntrials: 1\nseed: 0\nvary:\n  time_limit: {{grid: [6.0]}}\n"
+    rows, messages = {}, {}
+    for keep in ("full", "lean", "summary"):
+        folder = tmp_path / keep
+        sweep(write(tmp_path, text + f"log: {keep}\n", f"{keep}.yaml"), folder=folder, workers=1)
+        rows[keep] = without_times(table(folder))
+        data = read_log(folder / rows[keep][0]["log"])
+        assert data.metadata["keep"] == keep
+        messages[keep] = data.messages
+    # The same runs: one table (but for where the logs are) ...
+    assert [dict(r, log="") for r in rows["lean"]] == [dict(r, log="") for r in rows["full"]]
+    assert [dict(r, log="") for r in rows["summary"]] == [dict(r, log="") for r in rows["full"]]
+    # ... a lean log is the full one without the visualisation topics, message for message ...
+    assert {"/scene", "/tf"} <= set(messages["full"])
+    assert set(messages["lean"]) == set(messages["full"]) - {"/scene", "/tf"}
+    for topic, kept in messages["lean"].items():
+        full = messages["full"][topic]
+        if topic == "/summary":
+            kept, full = (
+                [{**m, "log": "", "wall_time_s": 0} for m in kept],
+                [{**m, "log": "", "wall_time_s": 0} for m in full],
+            )
+        assert kept == full, topic
+    # ... and a summary log holds its summary alone: analyze and plot say there is nothing to use.
+    assert set(messages["summary"]) == {"/summary"}
+    summary_log = tmp_path / "summary" / rows["summary"][0]["log"]
+    for command in ("analyze", "plot"):
+        result = runner.invoke(app, [command, str(summary_log)])
+        assert result.exit_code == 2 and "keeps only its /summary" in result.output, result.output
+
+
+def test_a_sweep_refuses_an_unknown_log_choice(tmp_path: Path) -> None:
+    with pytest.raises(ConfigError, match="log"):
+        load_sweep(write(tmp_path, f"base: {PREDICT}\nlog: some\n"))
