@@ -51,8 +51,16 @@ format: $(DEV)  ## Apply ruff's fixes and formatting
 	$(BIN)/ruff check --fix .
 	$(BIN)/ruff format .
 
-bench: $(DEV)  ## Print start-up time and model throughput figures
+# The Push-T peer (gym-pusht) in a virtualenv of its own: it pins pymunk 6, pushcli needs 7.
+PEER := .venv-pusht/bin/python
+
+$(PEER):
+	$(PYTHON) -m venv .venv-pusht
+	$(PEER) -m pip install --quiet gym-pusht
+
+bench: $(DEV) $(PEER)  ## Start-up, model throughput, and real-time factors side by side with the Push-T peer
 	$(BIN)/python bench/run.py
+	$(BIN)/python bench/side.py --peer $(PEER)
 
 explore: $(RUNTIME)  ## Explore the three paper objects; logs and estimate files in logs/explore/
 	@mkdir -p logs/explore
@@ -123,6 +131,6 @@ figures: $(RUNTIME)  ## Fig. 4, 6 and 11 analogues into figures/: single runs an
 	@echo "and error per box, with and without a poke)."
 
 clean:  ## Remove the virtualenv, caches and run outputs
-	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache .hypothesis build dist *.egg-info
+	rm -rf $(VENV) .venv-pusht .pytest_cache .mypy_cache .ruff_cache .hypothesis build dist *.egg-info
 	find . -name __pycache__ -type d -prune -exec rm -rf {} +
 	find logs -mindepth 1 ! -name .gitkeep -delete 2>/dev/null || true

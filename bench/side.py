@@ -1,0 +1,96 @@
+"""pushcli's speed side by side with the Push-T peer, as ratios measured in one run. Asserts nothing.
+
+Run with ``make bench`` (which makes the peer's virtualenv ``.venv-pusht``), or
+``python bench/side.py --peer .venv-pusht/bin/python``. This machine's speed drifts 2-3x from run
+to run, so only ratios measured together mean anything: rounds interleave the peer (gym-pusht, in
+its own process and virtualenv: it pins pymunk 6) with pushcli's runs, and each figure is the best
+of the rounds. pushcli's runs are timed around the run itself (``wall_time_s`` of its summary, as
+``pushcli push`` reports it; no process start-up), the peer's around its step loop.
+
+Figures: the real-time factor of a push trial (the demo, and the coffee box to the same goal), and
+of the simulator alone on a scripted push (``pushcli simulate configs/trials/predict-icetea.yaml``:
+the world, sensors and log, no robot side) with its physics steps per second (``sim.rate`` times
+simulated seconds). The Fast core issue's bars: a push trial at >= 0.12x the peer's real-time
+factor (goal 0.25x); the simulator at >= 2.3x the peer's physics steps per second (goal 3x).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parents[1]
+TRIALS = ROOT / "configs" / "trials"
+
+
+def peer(python: str, steps: int) -> dict[str, Any]:
+    out = subprocess.run(
+        [python, str(ROOT / "bench" / "peer.py"), "--steps", str(steps), "--rounds", "1"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    result: dict[str, Any] = json.loads(out.stdout)
+    return result
+
+
+def ours() -> dict[str, Callable[[Path], dict[str, Any]]]:
+    from pushcli.config import load_trial, parse_override
+    from pushcli.runner.push import push
+    from pushcli.runner.simulate import simulate
+
+    demo = load_trial(TRIALS / "push-icetea.yaml")
+    coffee = load_trial(TRIALS / "push-icetea.yaml", [parse_override(f"object={ROOT}/configs/objects/coffee.yaml")])
+    scripted = load_trial(TRIALS / "predict-icetea.yaml")
+    return {
+        "push demo (icetea)": lambda out: push(demo, out, demo.seed) | {"rate": demo.sim.rate},
+        "push coffee": lambda out: push(coffee, out, coffee.seed) | {"rate": coffee.sim.rate},
+        "simulator alone": lambda out: simulate(scripted, out, scripted.seed) | {"rate": scripted.sim.rate},
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--peer", default=str(ROOT / ".venv-pusht" / "bin" / "python"), help="the peer's python")
+    parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--peer-steps", type=int, default=1000)
+    args = parser.parse_args()
+    if not Path(args.peer).exists():
+        sys.exit(f"no peer at {args.peer}: make bench creates it (.venv-pusht with gym-pusht)")
+    runs = ours()
+    best: dict[str, dict[str, Any]] = {}
+    with tempfile.TemporaryDirectory() as folder:
+        for r in range(args.rounds):
+            found = peer(args.peer, args.peer_steps)
+            if "peer" not in best or found["wall_s"] < best["peer"]["wall_s"]:
+                best["peer"] = found
+            for name, run in runs.items():
+                summary = run(Path(folder) / f"{r}.mcap")
+                if name not in best or summary["wall_time_s"] < best[name]["wall_time_s"]:
+                    best[name] = summary
+            print(f"round {r + 1} of {args.rounds} done", file=sys.stderr)
+    p = best.pop("peer")
+    print(f"side by side with the Push-T peer (best of {args.rounds} interleaved rounds)")
+    print(
+        f"  {'peer: gym-pusht PushT-v0':28s} {p['realtime_factor']:7.1f}x real time, "
+        f"{p['physics_steps_per_s'] / 1e3:6.1f}k physics steps/s (no table friction, sensors or log)"
+    )
+    for name, s in best.items():
+        factor = s["sim_time_s"] / s["wall_time_s"]
+        steps = s["sim_time_s"] * s["rate"] / s["wall_time_s"]
+        line = f"  {name:28s} {factor:7.1f}x real time, {steps / 1e3:6.1f}k physics steps/s"
+        if name.startswith("push"):
+            line += f"  = {factor / p['realtime_factor']:.3f}x the peer's real-time factor (bar 0.12x, goal 0.25x)"
+        else:
+            line += f"  = {steps / p['physics_steps_per_s']:.2f}x the peer's physics steps/s (bar 2.3x, goal 3x)"
+        print(line)
+
+
+if __name__ == "__main__":
+    main()
