@@ -12,6 +12,8 @@ of the simulator alone on a scripted push (``pushcli simulate configs/trials/pre
 the world, sensors and log, no robot side) with its physics steps per second (``sim.rate`` times
 simulated seconds). The Fast core issue's bars: a push trial at >= 0.12x the peer's real-time
 factor (goal 0.25x); the simulator at >= 2.3x the peer's physics steps per second (goal 3x).
+Then where a push's wall time goes, in microseconds per fingertip sample: the fused filter, the
+controller and push program, the world's steps, the sensors and the log.
 """
 
 from __future__ import annotations
@@ -55,6 +57,58 @@ def ours() -> dict[str, Callable[[Path], dict[str, Any]]]:
     }
 
 
+def breakdown() -> None:
+    """Where a push's wall time goes, per fingertip sample: each part timed around its calls in one
+    run of the demo push (timers patched onto the classes, removed after; they add a little)."""
+    import time
+
+    from pushcli.config import load_trial
+    from pushcli.log.writer import LogWriter
+    from pushcli.robot.predict.fused import FusedPredictor
+    from pushcli.robot.program import ArmProgram
+    from pushcli.runner.push import push
+    from pushcli.sim.sensors import Camera, FingertipSensor
+    from pushcli.sim.world import World
+
+    parts = {
+        "filter, per fingertip sample": [(FusedPredictor, "on_fingertip")],
+        "filter, camera poses": [(FusedPredictor, "on_camera")],
+        "controller and push program": [(ArmProgram, "command")],
+        "world step (600 Hz)": [(World, "step")],
+        "sensors and log (this process)": [(FingertipSensor, "measure"), (Camera, "capture"), (LogWriter, "_add")],
+    }
+    spent = dict.fromkeys(parts, 0.0)
+    saved = []
+
+    def timed(name: str, method: Callable[..., Any]) -> Callable[..., Any]:
+        def wrapper(*args: Any, **kwargs: Any) -> Any:
+            start = time.perf_counter()
+            try:
+                return method(*args, **kwargs)
+            finally:
+                spent[name] += time.perf_counter() - start
+
+        return wrapper
+
+    for name, targets in parts.items():
+        for cls, attr in targets:
+            saved.append((cls, attr, getattr(cls, attr)))
+            setattr(cls, attr, timed(name, getattr(cls, attr)))
+    trial = load_trial(TRIALS / "push-icetea.yaml")
+    try:
+        with tempfile.TemporaryDirectory() as folder:
+            summary = push(trial, Path(folder) / "run.mcap", trial.seed)
+    finally:
+        for cls, attr, method in saved:
+            setattr(cls, attr, method)
+    samples = summary["sim_time_s"] * trial.robot.sensors.fingertip.rate
+    print(
+        f"where a push's time goes (the demo, {summary['sim_time_s']:.1f} s simulated, {summary['wall_time_s']:.2f} s)"
+    )
+    for name, seconds in spent.items():
+        print(f"  {name:32s} {1e6 * seconds / samples:7.0f} us per fingertip sample  ({seconds:.2f} s)")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--peer", default=str(ROOT / ".venv-pusht" / "bin" / "python"), help="the peer's python")
@@ -90,6 +144,7 @@ def main() -> None:
         else:
             line += f"  = {steps / p['physics_steps_per_s']:.2f}x the peer's physics steps/s (bar 2.3x, goal 3x)"
         print(line)
+    breakdown()
 
 
 if __name__ == "__main__":
