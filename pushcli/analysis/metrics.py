@@ -13,6 +13,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from pushcli.model.se2 import wrap_angle
+
 
 def simulate_metrics(truth_object: ArrayLike, fingertip_force: ArrayLike) -> dict[str, Any]:
     """The metrics of ``pushcli simulate``.
@@ -55,7 +57,7 @@ def _errors(truth: np.ndarray, poses: np.ndarray) -> tuple[np.ndarray, np.ndarra
     """Position (m) and wrapped angle (rad) errors of timed poses (t, x, y, theta) against truth."""
     true = _truth_at(truth, poses[:, 0])
     position = np.hypot(poses[:, 1] - true[:, 0], poses[:, 2] - true[:, 1])
-    angle = np.abs((poses[:, 3] - true[:, 2] + np.pi) % (2.0 * np.pi) - np.pi)
+    angle = np.abs(wrap_angle(poses[:, 3] - true[:, 2]))
     return position, angle
 
 
@@ -163,7 +165,7 @@ def push_metrics(
         return out
     last = truth[-1]
     out["final_position_error_m"] = math.hypot(float(last[1] - g[0]), float(last[2] - g[1]))
-    out["final_angle_error_rad"] = abs(float((last[3] - g[2] + np.pi) % (2.0 * np.pi) - np.pi))
+    out["final_angle_error_rad"] = abs(float(wrap_angle(last[3] - g[2])))
     out["path_length_m"] = float(np.sum(np.hypot(np.diff(truth[:, 1]), np.diff(truth[:, 2]))))
     n = min(len(truth), len(finger))
     if n == 0:

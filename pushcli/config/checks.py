@@ -20,7 +20,7 @@ from pushcli.config.schema import (
     TrialConfig,
 )
 from pushcli.model.arm import ArmGeometry, fingertip, reachable
-from pushcli.model.se2 import invert, transform_points
+from pushcli.model.se2 import to_frame, transform_points
 from pushcli.model.shapes import Polygon, Rectangle, Shape
 
 Problems = list[tuple[Key, str]]
@@ -184,7 +184,7 @@ def _reach(trial: TrialConfig) -> Problems:
         home = fingertip(geometry, np.asarray(arm.home, dtype=float))
         shape = shape_of(trial.object.shape)
         start = np.asarray(trial.start, dtype=float)
-        gap = float(shape.closest_boundary_point(transform_points(invert(start), home)).distance)
+        gap = float(shape.closest_boundary_point(to_frame(start, home)).distance)
         if gap < trial.robot.finger.radius + 0.002:
             problems.append(
                 (

@@ -31,7 +31,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from pushcli.model.se2 import invert, transform_points
+from pushcli.model.se2 import to_frame
 from pushcli.model.shapes import Shape
 
 Array = NDArray[np.float64]
@@ -227,6 +227,6 @@ def outline_depths(tip: Array, obj: Array, shape: Shape, radius: float) -> tuple
     poses = obj[inside]
     t = poses[:, 0]
     p_T = np.stack([np.interp(t, tip[:, 0], tip[:, c]) for c in (1, 2)], axis=-1)
-    p_O = transform_points(invert(poses[:, 1:4]), p_T)
+    p_O = to_frame(poses[:, 1:4], p_T)
     distance = np.asarray(shape.closest_boundary_point(p_O).distance, dtype=float)
     return t, running_median(radius - distance), distance, pushing(tip, obj, t)

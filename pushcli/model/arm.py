@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pushcli.errors import GeometryError
-from pushcli.model.se2 import invert, transform_points, wrap_angle
+from pushcli.model.se2 import to_frame, wrap_angle
 
 Array = NDArray[np.float64]
 
@@ -186,7 +186,7 @@ def reachable(arm: ArmGeometry, p_T: ArrayLike, angle_steps: int = 360) -> NDArr
     p = np.asarray(p_T, dtype=float)
     if p.ndim == 0 or p.shape[-1] != 2:
         raise GeometryError(f"points must have shape (..., 2), got {p.shape}")
-    p_B = transform_points(invert(np.asarray(arm.base, dtype=float)), p).reshape(-1, 2)
+    p_B = to_frame(np.asarray(arm.base, dtype=float), p).reshape(-1, 2)
     l1, l2 = arm.links[0], arm.links[1]
     extra = np.asarray(arm.links[2:])
     grid = np.linspace(-np.pi, np.pi, angle_steps, endpoint=False)

@@ -158,3 +158,21 @@ def rotate_twist(theta: ArrayLike, V_B: ArrayLike) -> Array:
     """
     V_B = _last_dim("V_B", V_B, 3)
     return np.concatenate([rotate(theta, V_B[..., :2]), V_B[..., 2:3]], axis=-1)
+
+
+def to_frame(X_AB: ArrayLike, p_A: ArrayLike) -> Array:
+    """Express points given in frame A in frame B, whose pose in A is ``X_AB``: ``p_B = X_AB^-1 p_A``.
+
+    Parameters
+    ----------
+    X_AB : array_like, shape (..., 3)
+        Pose of frame B in frame A (e.g. ``X_TO``, the object in the table frame).
+    p_A : array_like, shape (..., 2)
+        Points in frame A (m).
+
+    Returns
+    -------
+    ndarray, shape (..., 2)
+        The points in frame B (e.g. a fingertip in the object frame).
+    """
+    return transform_points(invert(X_AB), p_A)

@@ -54,9 +54,31 @@ def _faces_of(vertices: Array) -> Faces:
     return Faces(start, end, normal, length)
 
 
+def area_centroid(vertices: ArrayLike) -> tuple[float, Array]:
+    """Signed area (m^2, > 0 counter-clockwise) and area centroid (m) of a polygon, by the shoelace
+    formula.
+
+    Parameters
+    ----------
+    vertices : array_like, shape (n, 2)
+        Corners in order (m).
+
+    Returns
+    -------
+    tuple
+        The signed area and the centroid, shape (2,) (nan for a polygon of no area).
+    """
+    v = np.asarray(vertices, dtype=float)
+    w = np.roll(v, -1, axis=0)
+    cross = v[:, 0] * w[:, 1] - w[:, 0] * v[:, 1]
+    area = 0.5 * float(cross.sum())
+    with np.errstate(divide="ignore", invalid="ignore"):
+        centroid = ((v + w) * cross[:, None]).sum(axis=0) / (6.0 * area)
+    return area, np.asarray(centroid)
+
+
 def _signed_area(vertices: Array) -> float:
-    x, y = vertices[:, 0], vertices[:, 1]
-    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+    return area_centroid(vertices)[0]
 
 
 def _cross(a: Array, b: Array) -> Array:
@@ -159,10 +181,7 @@ class _Shape:
     @property
     def centroid(self) -> Array:
         """Area centroid (m, frame O), shape (2,)."""
-        v = self.vertices
-        w = np.roll(v, -1, axis=0)
-        cross = v[:, 0] * w[:, 1] - w[:, 0] * v[:, 1]
-        return np.asarray(((v + w) * cross[:, None]).sum(axis=0) / (6.0 * self.area))
+        return area_centroid(self.vertices)[1]
 
     @property
     def radius(self) -> float:

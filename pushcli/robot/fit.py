@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 
 from pushcli.errors import InputError
 from pushcli.model.limit_surface import mean_distance
-from pushcli.model.se2 import invert, transform_points, wrap_angle
+from pushcli.model.se2 import to_frame, wrap_angle
 from pushcli.model.shapes import Shape
 from pushcli.robot.predict.paper import SMOOTHING, Contact, Rows, push_steps
 
@@ -218,7 +218,7 @@ def measure_radius(pushes: Sequence[RecordedPush], shape: Shape) -> tuple[float,
             + [np.interp(t, p.poses[:, 0], np.unwrap(p.poses[:, 3]))]
         )
         speed = np.hypot(*np.gradient(pose[:, :2], t, axis=0).T)
-        finger_O = transform_points(invert(pose), p.tips[inside, 1:3])
+        finger_O = to_frame(pose, p.tips[inside, 1:3])
         distance = shape.closest_boundary_point(finger_O).distance
         moving = speed > MOVING
         if moving.sum() >= 3:

@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from pushcli.model.arm import ArmGeometry, fingertip, reachable
-from pushcli.model.se2 import invert, transform_points, wrap_angle
+from pushcli.model.se2 import to_frame, wrap_angle
 from pushcli.model.shapes import Shape
 from pushcli.streams import NS, FingerCommand, Fingertip, JointState, Pose2D
 
@@ -213,7 +213,7 @@ class ArmProgram:
         # clearance from every face, checked every 2 mm).
         steps = max(2, math.ceil(float(np.hypot(*(goal - start))) / 0.002))
         way = start + (goal - start) * np.linspace(0.0, 1.0, steps)[:, None]
-        clear = self._shape.closest_boundary_point(transform_points(invert(pose), way)).distance
+        clear = self._shape.closest_boundary_point(to_frame(pose, way)).distance
         if bool(np.all(clear > self._radius + 0.5 * CLEARANCE)):
             return np.asarray([goal])
         a0 = math.atan2(*(start - centre)[::-1])

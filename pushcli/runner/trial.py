@@ -21,7 +21,7 @@ from pushcli.errors import SimulationError
 from pushcli.log import scene
 from pushcli.log.writer import LogWriter
 from pushcli.model.arm import link_angles, link_points
-from pushcli.model.se2 import invert, transform_points
+from pushcli.model.se2 import to_frame
 from pushcli.model.shapes import Rectangle
 from pushcli.robot.base import RobotStack
 from pushcli.sim.sensors import Camera, FingertipSensor
@@ -235,7 +235,7 @@ class TrialLoop:
         self._penetration_check += 1
         if self._penetration_check % PENETRATION_EVERY:
             return
-        finger_O = transform_points(invert(np.asarray(pose)), np.asarray(finger))
+        finger_O = to_frame(np.asarray(pose), np.asarray(finger))
         gap = float(self.trial.object.shape.closest_boundary_point(finger_O).distance)
         radius = self.trial.robot.finger.radius
         if gap < 0.5 * radius:

@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pushcli.errors import GeometryError
-from pushcli.model.shapes import Shape
+from pushcli.model.shapes import Shape, area_centroid
 
 Array = NDArray[np.float64]
 
@@ -98,13 +98,9 @@ def _clip(cell: list[tuple[float, float]], vertices: Array) -> list[tuple[float,
 def _area_centroid(poly: list[tuple[float, float]]) -> tuple[float, float, float]:
     if len(poly) < 3:
         return 0.0, 0.0, 0.0
-    v = np.asarray(poly)
-    w = np.roll(v, -1, axis=0)
-    cross = v[:, 0] * w[:, 1] - w[:, 0] * v[:, 1]
-    area = 0.5 * float(cross.sum())
+    area, c = area_centroid(poly)
     if area <= 0.0:
         return 0.0, 0.0, 0.0
-    c = ((v + w) * cross[:, None]).sum(axis=0) / (6.0 * area)
     return area, float(c[0]), float(c[1])
 
 

@@ -12,7 +12,16 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from pushcli.errors import GeometryError
-from pushcli.model.se2 import compose, invert, rotate, rotate_twist, rotation, transform_points, wrap_angle
+from pushcli.model.se2 import (
+    compose,
+    invert,
+    rotate,
+    rotate_twist,
+    rotation,
+    to_frame,
+    transform_points,
+    wrap_angle,
+)
 
 coord = st.floats(-10.0, 10.0, allow_nan=False)
 angle = st.floats(-20.0, 20.0, allow_nan=False)  # several turns: inputs need not be wrapped
@@ -172,3 +181,14 @@ def test_bad_shapes_raise_geometry_error_quoting_the_shape(call: Callable[[], ob
     with pytest.raises(GeometryError, match=re.escape(f"got {shape}")):
         call()
     assert issubclass(GeometryError, ValueError)
+
+
+def test_to_frame_is_the_inverse_of_transform_points() -> None:
+    rng = np.random.default_rng(4)
+    X_AB = np.column_stack([rng.uniform(-1, 1, (50, 2)), rng.uniform(-np.pi, np.pi, 50)])
+    p_A = rng.uniform(-1, 1, (50, 2))
+    p_B = to_frame(X_AB, p_A)
+    np.testing.assert_allclose(transform_points(X_AB, p_B), p_A, atol=1e-12)
+    # A point one unit along B's x axis, seen from A, is (1, 0) in B.
+    X = np.array([0.3, -0.2, np.pi / 2])
+    np.testing.assert_allclose(to_frame(X, [0.3, 0.8]), [1.0, 0.0], atol=1e-12)

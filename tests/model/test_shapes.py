@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pushcli.errors import GeometryError, InputError
-from pushcli.model.shapes import Polygon, Rectangle, check_polygon
+from pushcli.model.shapes import Polygon, Rectangle, area_centroid, check_polygon
 
 #: MIT push dataset hexagon: circumradius 0.0605 m, corners at k x 60 degrees (paper/NOTES.md §5).
 HEX_R = 0.0605
@@ -189,3 +189,14 @@ def test_valid_polygon_is_stored_as_float_tuples() -> None:
     poly = Polygon(((0, 0), (1, 0), (0, 1)))
     assert poly.points == ((0.0, 0.0), (1.0, 0.0), (0.0, 1.0))
     assert poly.vertices.dtype == np.float64
+
+
+def test_area_centroid_of_a_triangle_and_a_clockwise_square() -> None:
+    # Triangle (0,0), (3,0), (0,3): area 4.5, centroid at the mean of the corners (1, 1).
+    area, centroid = area_centroid([(0.0, 0.0), (3.0, 0.0), (0.0, 3.0)])
+    assert area == pytest.approx(4.5)
+    np.testing.assert_allclose(centroid, [1.0, 1.0])
+    # Clockwise order: the signed area is negative, the centroid the same.
+    area, centroid = area_centroid([(0.0, 0.0), (0.0, 2.0), (2.0, 2.0), (2.0, 0.0)])
+    assert area == pytest.approx(-4.0)
+    np.testing.assert_allclose(centroid, [1.0, 1.0])

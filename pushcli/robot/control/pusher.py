@@ -32,7 +32,7 @@ from pushcli.errors import GeometryError
 from pushcli.model.arm import ArmGeometry, reachable
 from pushcli.model.limit_surface import start_stop_ratio
 from pushcli.model.params import ObjectModel
-from pushcli.model.se2 import invert, rotate, transform_points, wrap_angle
+from pushcli.model.se2 import rotate, to_frame, transform_points, wrap_angle
 from pushcli.robot.control.law import CONE_SHARE, Command, Gains, push_command
 from pushcli.robot.control.pushing_point import corner_limits, faces_reachable, pushing_point
 from pushcli.robot.predict.fused import FusedPredictor
@@ -283,7 +283,7 @@ class Pusher(ArmProgram):
     def _contact(self, pose: Array) -> tuple[Array, Array, int] | None:
         """Where the finger touches the object by the estimate: the boundary point (frame O), the
         face's outward normal and index; None when the finger is clearly off the object."""
-        finger_O = transform_points(invert(pose), self._finger)
+        finger_O = to_frame(pose, self._finger)
         where = self._shape.closest_boundary_point(finger_O)
         if float(where.distance) - self._radius > 0.01 + SEARCH_SIGMAS * self._uncertainty():
             return None

@@ -16,7 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from pushcli.errors import GeometryError
 from pushcli.model.arm import ArmGeometry, reachable
-from pushcli.model.se2 import invert, rotate, transform_points, wrap_angle
+from pushcli.model.se2 import rotate, to_frame, transform_points, wrap_angle
 from pushcli.model.shapes import Shape
 
 Array = NDArray[np.float64]
@@ -95,7 +95,7 @@ def pushing_point(
         When the goal is where the object is (no line through the centre).
     """
     pose, goal = np.asarray(pose, dtype=float), np.asarray(goal, dtype=float)
-    away = transform_points(invert(pose), goal[:2])  # the goal in frame O
+    away = to_frame(pose, goal[:2])  # the goal in frame O
     distance = float(np.hypot(*away))
     if distance < 1e-6:
         raise GeometryError("the goal position is the object's: no pushing line through its centre")

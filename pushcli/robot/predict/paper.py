@@ -26,7 +26,7 @@ from pushcli.model.contact import ContactState, finger_contact
 from pushcli.model.kinematics import object_twist, table_twist
 from pushcli.model.limit_surface import start_stop_ratio
 from pushcli.model.params import ObjectModel
-from pushcli.model.se2 import invert, rotate, transform_points, wrap_angle
+from pushcli.model.se2 import rotate, to_frame, wrap_angle
 from pushcli.model.shapes import Shape
 from pushcli.streams import NS, Fingertip, Pose2D
 
@@ -178,7 +178,7 @@ def push_steps(
         whether it slips, (k,) each.
     """
     theta = poses[:, 2]
-    finger_O = transform_points(invert(poses), finger_T)
+    finger_O = to_frame(poses, finger_T)
     where = shape.closest_boundary_point(finger_O)
     gap = where.distance - rows.radius
     normal = shape.faces.normal[where.face]
