@@ -45,6 +45,7 @@ from pushcli.errors import InputError
 from pushcli.model.shapes import Shape
 
 __all__ = [
+    "PROBE_RADIUS",
     "Force",
     "OutlineFit",
     "Push",
@@ -52,6 +53,7 @@ __all__ = [
     "check_outline",
     "find_pushes",
     "fingertip_samples",
+    "outline_fit",
     "parse_name",
     "read_push",
 ]
@@ -59,6 +61,8 @@ __all__ = [
 Force = checks.Force
 #: Name parts of the dataset's file names, and the key each goes to in :attr:`Push.meta`.
 NAME_KEYS = ("surface", "shape", "a", "v", "i", "s", "t")
+#: The dataset's probe radius (m; paper/NOTES.md §5, and what its pushes show: README, Real pushes).
+PROBE_RADIUS = 0.00475
 #: The largest share of a stream that may be out of time order before the file is refused.
 OUT_OF_ORDER_LIMIT = 0.25
 
@@ -265,14 +269,29 @@ def check_outline(push: Push, shape: Shape, probe_radius: float, tolerance: floa
         outline (the object cannot be pushed by a probe that does not touch it); or when the
         probe's and the object's streams do not overlap in time.
     """
-    t, depth, distance, push_mask = checks.outline_depths(push.tip, push.obj, shape, probe_radius)
+    return outline_fit(push.source, push.start, push.tip, push.obj, shape, probe_radius, tolerance)
+
+
+def outline_fit(
+    source: object,
+    start: float,
+    tip: np.ndarray,
+    obj: np.ndarray,
+    shape: Shape,
+    probe_radius: float,
+    tolerance: float = 0.003,
+) -> OutlineFit:
+    """:func:`check_outline` on streams: ``tip`` rows ``[t, x, y, ...]``, ``obj`` rows ``[t, x, y,
+    theta]`` (s, sorted), ``start`` the time the reported times count from, ``source`` what the
+    messages name (a file, a log)."""
+    t, depth, distance, push_mask = checks.outline_depths(tip[:, :3], obj, shape, probe_radius)
     if not len(t):
-        raise InputError(f"{push.source}: no object pose falls in the probe's time span: nothing to check")
+        raise InputError(f"{source}: no object pose falls in the probe's time span: nothing to check")
     k = int(np.argmax(depth))
     closest = float(np.min(-depth[push_mask])) if push_mask.any() else math.nan
     fit = OutlineFit(
         deepest_depth=float(depth[k]),
-        deepest_time=float(t[k] - push.start),
+        deepest_time=float(t[k] - start),
         median_distance=float(np.median(distance[push_mask])) if push_mask.any() else math.nan,
         poses=len(t),
         pushing_poses=int(push_mask.sum()),
@@ -280,14 +299,14 @@ def check_outline(push: Push, shape: Shape, probe_radius: float, tolerance: floa
     )
     if fit.deepest_depth > tolerance:
         raise InputError(
-            f"{push.source}: the probe centre goes {1000 * fit.deepest_depth:.1f} mm inside the object's outline "
+            f"{source}: the probe centre goes {1000 * fit.deepest_depth:.1f} mm inside the object's outline "
             f"grown by the probe radius ({1000 * probe_radius:.2f} mm) at t = {fit.deepest_time:.3f} s, more than "
             f"the {1000 * tolerance:.1f} mm allowed: the object config's shape does not fit this push "
             f"(another object, or its outline in another frame)"
         )
     if fit.closest_gap > tolerance:
         raise InputError(
-            f"{push.source}: while the object moves, the probe centre never comes within "
+            f"{source}: while the object moves, the probe centre never comes within "
             f"{1000 * fit.closest_gap:.1f} mm of the object's outline grown by the probe radius "
             f"({1000 * probe_radius:.2f} mm), more than the {1000 * tolerance:.1f} mm allowed: the object config's "
             f"shape does not fit this push (too small, another object, or its outline in another frame)"

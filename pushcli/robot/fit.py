@@ -58,6 +58,7 @@ class RecordedPush:
     name: str
     tips: Array
     poses: Array
+    radius: float | None = None  # m: the fingertip's radius, where the recording says it
 
     def __post_init__(self) -> None:
         if self.tips.ndim != 2 or self.tips.shape[1] != 5 or len(self.tips) < 2:

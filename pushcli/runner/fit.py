@@ -16,12 +16,13 @@ from typing import Any
 
 import numpy as np
 
-from pushcli.config import load_object
+from pushcli.config import load_object, load_trial_text, make_override
 from pushcli.config.loader import estimates_text
 from pushcli.config.types import Estimate, ObjectSpec
 from pushcli.errors import InputError
 from pushcli.log.reader import read_log
 from pushcli.model.se2 import wrap_angle
+from pushcli.model.shapes import Shape
 from pushcli.robot.fit import Batch, Fit, Parameters, RecordedPush, fit, measure_radius, require_scipy
 from pushcli.robot.predict.paper import Contact
 from pushcli.streams import NS
@@ -43,7 +44,10 @@ def push_from_log(path: Path) -> RecordedPush:
         raise InputError(f"{path}: a push to fit needs a fingertip stream and object poses; this log has neither")
     tip = np.array([[m["t"] / NS, m["x"], m["y"], m["fx"], m["fy"]] for m in tips])
     pose = np.array([[m["t"] / NS, m["x"], m["y"], m["theta"]] for m in poses])
-    return RecordedPush(str(path), tip, pose)
+    # The recorded finger's radius, from the run's config (its world, not its beliefs).
+    nominal = make_override("belief", "nominal", f"{path} (fit)", Path.cwd())
+    trial = load_trial_text(data.metadata.get("config", ""), f"{path} (its config)", [nominal])
+    return RecordedPush(str(path), tip, pose, trial.robot.finger.radius)
 
 
 def push_from_dataset(source: Any) -> RecordedPush:
@@ -60,9 +64,19 @@ def push_from_dataset(source: Any) -> RecordedPush:
     return RecordedPush(str(push.source), tips, poses)
 
 
-def read_pushes(paths: Sequence[Path]) -> list[RecordedPush]:
+def read_pushes(
+    paths: Sequence[Path], shape: Shape | None = None, probe_radius: float | None = None
+) -> list[RecordedPush]:
     """Every push under ``paths``: pushcli logs (files, or folders holding them) and MIT push
-    dataset files, folders or archives."""
+    dataset files, folders or archives. With ``shape``, each must fit it as ``import mcube``
+    checks (:func:`pushcli.data.outline_fit`), with ``probe_radius``, else the radius the
+    recording says (a log's finger) or the dataset's probe (``pushcli.data.PROBE_RADIUS``).
+
+    Raises
+    ------
+    InputError
+        For a path that holds no push, a file that is not one, or an outline that does not fit.
+    """
     pushes: list[RecordedPush] = []
     for path in paths:
         if not path.exists():
@@ -78,6 +92,12 @@ def read_pushes(paths: Sequence[Path]) -> list[RecordedPush]:
             pushes += [push_from_dataset(source) for source in find_pushes([path])]
     if not pushes:
         raise InputError(f"no pushes found in {', '.join(map(str, paths))}")
+    if shape is not None:
+        from pushcli.data import PROBE_RADIUS, outline_fit
+
+        for p in pushes:
+            radius = probe_radius or p.radius or PROBE_RADIUS
+            outline_fit(p.name, 0.0, p.tips, p.poses, shape, radius)
     return pushes
 
 
@@ -106,15 +126,15 @@ def run_fit(
     """Fit ``names`` to the pushes under ``paths``; return the summary, the fit, the object and the
     pushes. ``probe_radius`` None: measured from the data."""
     require_scipy()
+    if probe_radius is not None and not (probe_radius > 0 and math.isfinite(probe_radius)):
+        raise InputError(f"--probe-radius must be > 0 m, got {probe_radius:g}")
     obj = load_object(object_file)
-    pushes = read_pushes(paths)
+    pushes = read_pushes(paths, obj.shape, probe_radius)
     started = time.perf_counter()
     radius_std, radius_n = None, 0
     if probe_radius is None:
         radius, radius_std, radius_n = measure_radius(pushes, obj.shape)
     else:
-        if not (probe_radius > 0 and math.isfinite(probe_radius)):
-            raise InputError(f"--probe-radius must be > 0 m, got {probe_radius:g}")
         radius = probe_radius
     nominal = Parameters(1.0, obj.finger.static, 0.0, 0.0, radius)
     f_k = obj.nominal_model().f_max(kinetic=True)

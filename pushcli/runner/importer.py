@@ -25,7 +25,16 @@ import numpy as np
 
 from pushcli.config import load_object, load_trial_text, make_override
 from pushcli.config.types import TrialSpec
-from pushcli.data import OutlineFit, Push, Source, check_outline, find_pushes, fingertip_samples, read_push
+from pushcli.data import (
+    PROBE_RADIUS,
+    OutlineFit,
+    Push,
+    Source,
+    check_outline,
+    find_pushes,
+    fingertip_samples,
+    read_push,
+)
 from pushcli.data.files import label, stem
 from pushcli.errors import InputError
 from pushcli.log.writer import LogWriter
@@ -153,7 +162,7 @@ def _write(push: Push, out: Path, config_text: str, summary: dict[str, Any], cam
 
 
 def import_push(
-    source: Source, object_file: Path, out: Path, probe_radius: float = 0.00475, camera_rate: float = 15.0
+    source: Source, object_file: Path, out: Path, probe_radius: float = PROBE_RADIUS, camera_rate: float = 15.0
 ) -> dict[str, Any]:
     """Convert one push to a pushcli log; return its summary (DESIGN §6, plus the checks' results).
 
@@ -195,7 +204,7 @@ def import_mcube(
     paths: Sequence[Path],
     object_file: Path,
     out: Path | None = None,
-    probe_radius: float = 0.00475,
+    probe_radius: float = PROBE_RADIUS,
     camera_rate: float = 15.0,
 ) -> list[dict[str, Any]]:
     """Convert the pushes in files, folders and zip archives to pushcli logs.

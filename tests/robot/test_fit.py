@@ -151,3 +151,15 @@ def test_the_fits_batched_prediction_is_the_paper_predictors_open_loop_predictio
             predictor.on_fingertip(Fingertip(round(row[0] * NS), *row[1:]))
         assert predictor.pose is not None
         np.testing.assert_array_equal(predictor.pose, predicted[len(push.tips) - 1, 0, j])
+
+
+def test_fit_refuses_pushes_whose_outline_does_not_fit_the_object(sim_logs: list[Path], tmp_path: Path) -> None:
+    # The 8 cm square pushed in the logs, fitted as a 5 cm one: the finger never touches that outline
+    # while the object moves (import mcube's outline check, README Real pushes).
+    import yaml
+
+    small = tmp_path / "small.yaml"
+    small.write_text(yaml.safe_dump({**yaml.safe_load(OBJECT), "shape": {"type": "rectangle", "size": [0.05, 0.05]}}))
+    result = CliRunner().invoke(app, ["fit", str(sim_logs[0]), "--object", str(small)])
+    assert result.exit_code == 2, result.output
+    assert "push-0.mcap: while the object moves, the probe centre never comes within" in result.output
