@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -34,7 +34,7 @@ from pushcli.errors import InputError
 from pushcli.model.limit_surface import mean_distance
 from pushcli.model.se2 import to_frame, wrap_angle
 from pushcli.model.shapes import Shape
-from pushcli.robot.predict.paper import SMOOTHING, Contact, Rows, push_steps
+from pushcli.robot.predict.paper import SMOOTHING, Contact, Rows, finger_motion, push_steps
 
 Array = NDArray[np.float64]
 
@@ -66,12 +66,6 @@ class RecordedPush:
         if self.poses.ndim != 2 or self.poses.shape[1] != 4 or len(self.poses) < 2:
             raise InputError(f"{self.name}: needs at least 2 object poses (t, x, y, theta)")
 
-    @property
-    def motion(self) -> tuple[float, float]:
-        """How far the object moved (m) and turned (rad), first pose to last."""
-        d = self.poses[-1] - self.poses[0]
-        return float(math.hypot(d[1], d[2])), float(abs(wrap_angle(d[3])))
-
 
 @dataclass(frozen=True)
 class Parameters:
@@ -102,8 +96,6 @@ class Fit:
     rms_position: float  # m, over the compared poses
     rms_angle: float  # rad
     iterations: int
-    radius_std: float | None = None  # when the radius was measured
-    notes: list[str] = field(default_factory=list)
 
 
 class Batch:
@@ -125,16 +117,15 @@ class Batch:
         self.active = np.zeros((n, k), dtype=bool)
         self.start = np.array([p.poses[0, 1:] for p in pushes])
         for j, p in enumerate(pushes):
-            t, xy, f = p.tips[:, 0], p.tips[:, 1:3], p.tips[:, 3:5]
+            t, xy = p.tips[:, 0], p.tips[:, 1:3]
             m = len(t)
             self.finger[:m, j], self.finger[m:, j] = xy, xy[-1]
             self.time[:m, j], self.time[m:, j] = t, t[-1]
             for i in range(1, m):
-                first = max(0, i - SMOOTHING)
-                span = t[i] - t[first]
-                self.velocity[i, j] = (xy[i] - xy[first]) / span if span > 0 else 0.0
-                self.force[i, j] = f[first + 1 : i + 1].mean(axis=0)
-                self.dt[i, j] = t[i] - t[i - 1]
+                # The predictor's own smoothing, over the samples its window holds at sample i.
+                self.dt[i, j], self.velocity[i, j], self.force[i, j] = finger_motion(
+                    p.tips[max(0, i - SMOOTHING) : i + 1]
+                )
             # The predictor steps at every sample after the first object pose (its start).
             self.active[1:m, j] = (t[1:] > p.poses[0, 0]) & (self.dt[1:m, j] > 0)
 
@@ -145,12 +136,10 @@ class Batch:
         pose = np.tile(self.start, (v, 1))
         out = np.empty((self.length, v, k, 3))
         out[0] = pose.reshape(v, k, 3)
-        force = (f_k, np.tile(self.force[0], (v, 1)))
         for i in range(1, self.length):
             active = np.tile(self.active[i], v)
             if active.any():
-                if contact == "force":
-                    force = (f_k, np.tile(self.force[i], (v, 1)))
+                force = (f_k, np.tile(self.force[i], (v, 1))) if contact == "force" else None
                 moved, _, _ = push_steps(
                     shape,
                     rows,
@@ -158,7 +147,7 @@ class Batch:
                     np.tile(self.finger[i], (v, 1)),
                     np.tile(self.velocity[i], (v, 1)),
                     np.tile(self.dt[i], v),
-                    force if contact == "force" else None,
+                    force,
                 )
                 pose = np.where(active[:, None], moved, pose)
             out[i] = pose.reshape(v, k, 3)

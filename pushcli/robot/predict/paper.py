@@ -103,9 +103,11 @@ def model_step(model: ObjectModel, radius: float, pose: Array, tips: deque[Tip],
     return Step(poses[0], bool(pushing[0]), bool(slipping[0]), dt)
 
 
-def finger_motion(tips: deque[Tip]) -> tuple[float, Array, Array]:
+def finger_motion(tips: deque[Tip] | Array) -> tuple[float, Array, Array]:
     """The last interval of ``tips`` (s), the finger's velocity over them all and the mean force
-    (table frame): the smoothing of the predictor's model step."""
+    over all but the first (table frame): the smoothing of the predictor's model step.
+
+    ``tips``: the window's samples (t, x, y, fx, fy), oldest first, at least two."""
     rows = np.asarray(tips)
     dt = float(rows[-1, 0] - rows[-2, 0])
     span = float(rows[-1, 0] - rows[0, 0])
