@@ -132,6 +132,9 @@ class OutlineFit:
         While the probe pushes, the least distance (m) of its centre outside the outline grown by
         its radius (smoothed like the depth): about 0 when the probe touches; nan when the object
         never moves.
+    distance_std : float
+        The standard deviation (m) of the probe centre's distance from the outline while pushing;
+        nan with fewer than two such poses.
     """
 
     deepest_depth: float
@@ -140,6 +143,7 @@ class OutlineFit:
     poses: int
     pushing_poses: int
     closest_gap: float = math.nan  # m: the least the probe centre keeps outside the grown outline while pushing
+    distance_std: float = math.nan  # m: the spread of that distance while pushing
 
 
 def parse_name(name: str) -> dict[str, str | float]:
@@ -296,6 +300,7 @@ def outline_fit(
         poses=len(t),
         pushing_poses=int(push_mask.sum()),
         closest_gap=closest,
+        distance_std=float(np.std(distance[push_mask], ddof=1)) if push_mask.sum() > 1 else math.nan,
     )
     if fit.deepest_depth > tolerance:
         raise InputError(

@@ -32,8 +32,9 @@ from pushcli.streams import NS
 
 Keep = Literal["full", "lean", "summary"]
 #: What a log leaves out, by what it keeps: ``full`` everything; ``lean`` all but the visualisation
-#: topics (``/scene`` and ``/tf``, half of a push's log); ``summary`` all but ``/summary``.
-KEEPS: dict[str, frozenset[str]] = {
+#: topics (``/scene`` and ``/tf``: half of a push's JSON, a sixth of its compressed file);
+#: ``summary`` all but ``/summary``.
+KEEPS: dict[Keep, frozenset[str]] = {
     "full": frozenset(),
     "lean": frozenset({"/scene", "/tf"}),
     "summary": frozenset(TOPICS) - {"/summary"},

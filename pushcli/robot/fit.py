@@ -11,8 +11,8 @@ least squares:
   shape: how the pressure is spread, the one length that shapes the motion);
 * the finger-object friction coefficient (one value: the fit cannot tell static from kinetic);
 * the centre of friction's offset from the footprint's centroid (an uneven pressure), optional;
-* the probe radius, when it is not known: measured directly, as the median distance of the
-  fingertip's centre from the outline while the object moves.
+* (the probe radius, when it is not known, is measured directly by the runner: the median distance
+  of the fingertip's centre from the outline while the object moves, ``pushcli.data.outline_fit``).
 
 Each value's standard deviation comes from the data: the parameter covariance of the least-squares
 fit, clustered by push (residuals of one push are not independent), so it shrinks with the number
@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 
 from pushcli.errors import InputError
 from pushcli.model.limit_surface import mean_distance
-from pushcli.model.se2 import to_frame, wrap_angle
+from pushcli.model.se2 import wrap_angle
 from pushcli.model.shapes import Shape
 from pushcli.robot.predict.paper import SMOOTHING, Contact, Rows, finger_motion, push_steps
 
@@ -40,8 +40,6 @@ Array = NDArray[np.float64]
 
 #: Object poses per push that the fit compares (evenly spaced in time, the last one included).
 POINTS_PER_PUSH = 10
-#: The object moves (m/s) while the probe pushes it: what the radius measurement looks at.
-MOVING = 0.005
 #: Finite-difference steps of the parameters (log m_max_scale, mu, cof x, cof y in m).
 STEPS = {"m_max_scale": 1e-3, "finger_mu": 1e-3, "cof_x": 1e-4, "cof_y": 1e-4}
 PARAMETERS = tuple(STEPS)
@@ -191,35 +189,6 @@ def residuals(mine: Array, theirs: Array, length: float) -> Array:
     d = mine - theirs
     d[..., 2] = wrap_angle(d[..., 2]) * length
     return d
-
-
-def measure_radius(pushes: Sequence[RecordedPush], shape: Shape) -> tuple[float, float, int]:
-    """The fingertip's radius from the data: per push, the median distance of its centre from the
-    outline while the object moves; their mean, its standard error, and how many pushes gave one."""
-    per_push: list[Array] = []
-    for p in pushes:
-        t = p.tips[:, 0]
-        inside = (t >= p.poses[0, 0]) & (t <= p.poses[-1, 0])
-        if inside.sum() < 3:
-            continue
-        t = t[inside]
-        pose = np.column_stack(
-            [np.interp(t, p.poses[:, 0], p.poses[:, c]) for c in (1, 2)]
-            + [np.interp(t, p.poses[:, 0], np.unwrap(p.poses[:, 3]))]
-        )
-        speed = np.hypot(*np.gradient(pose[:, :2], t, axis=0).T)
-        finger_O = to_frame(pose, p.tips[inside, 1:3])
-        distance = shape.closest_boundary_point(finger_O).distance
-        moving = speed > MOVING
-        if moving.sum() >= 3:
-            per_push.append(distance[moving])
-    if not per_push:
-        raise InputError("no push moved the object: cannot measure the probe radius (give it)")
-    medians = np.array([float(np.median(d)) for d in per_push])
-    # One push: the spread of its own samples (they are not independent: no square root).
-    several = len(medians) > 1
-    std = float(medians.std(ddof=1) / math.sqrt(len(medians))) if several else float(per_push[0].std(ddof=1))
-    return float(medians.mean()), std, len(medians)
 
 
 def require_scipy() -> None:

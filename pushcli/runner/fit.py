@@ -19,11 +19,12 @@ import numpy as np
 from pushcli.config import load_object, load_trial_text, make_override
 from pushcli.config.loader import estimates_text
 from pushcli.config.types import Estimate, ObjectSpec
+from pushcli.data import PROBE_RADIUS, OutlineFit, outline_fit
 from pushcli.errors import InputError
 from pushcli.log.reader import read_log
 from pushcli.model.se2 import wrap_angle
 from pushcli.model.shapes import Shape
-from pushcli.robot.fit import Batch, Fit, Parameters, RecordedPush, fit, measure_radius, require_scipy
+from pushcli.robot.fit import Batch, Fit, Parameters, RecordedPush, fit, require_scipy
 from pushcli.robot.predict.paper import Contact
 from pushcli.streams import NS
 
@@ -64,18 +65,14 @@ def push_from_dataset(source: Any) -> RecordedPush:
     return RecordedPush(str(push.source), tips, poses)
 
 
-def read_pushes(
-    paths: Sequence[Path], shape: Shape | None = None, probe_radius: float | None = None
-) -> list[RecordedPush]:
+def read_pushes(paths: Sequence[Path]) -> list[RecordedPush]:
     """Every push under ``paths``: pushcli logs (files, or folders holding them) and MIT push
-    dataset files, folders or archives. With ``shape``, each must fit it as ``import mcube``
-    checks (:func:`pushcli.data.outline_fit`), with ``probe_radius``, else the radius the
-    recording says (a log's finger) or the dataset's probe (``pushcli.data.PROBE_RADIUS``).
+    dataset files, folders or archives.
 
     Raises
     ------
     InputError
-        For a path that holds no push, a file that is not one, or an outline that does not fit.
+        For a path that holds no push, or a file that is not one.
     """
     pushes: list[RecordedPush] = []
     for path in paths:
@@ -92,19 +89,41 @@ def read_pushes(
             pushes += [push_from_dataset(source) for source in find_pushes([path])]
     if not pushes:
         raise InputError(f"no pushes found in {', '.join(map(str, paths))}")
-    if shape is not None:
-        from pushcli.data import PROBE_RADIUS, outline_fit
-
-        for p in pushes:
-            radius = probe_radius or p.radius or PROBE_RADIUS
-            outline_fit(p.name, 0.0, p.tips, p.poses, shape, radius)
     return pushes
 
 
-def final_errors(pushes: Sequence[RecordedPush], obj: ObjectSpec, parameters: Parameters) -> np.ndarray:
+def check_outlines(pushes: Sequence[RecordedPush], shape: Shape, probe_radius: float | None) -> list[OutlineFit]:
+    """Each push must fit ``shape`` as ``import mcube`` checks (:func:`pushcli.data.outline_fit`),
+    with ``probe_radius``, else the radius its recording says (a log's finger), else the dataset's
+    probe (``pushcli.data.PROBE_RADIUS``).
+
+    Raises
+    ------
+    InputError
+        Naming the push whose outline does not fit, and by how much.
+    """
+    return [outline_fit(p.name, 0.0, p.tips, p.poses, shape, probe_radius or p.radius or PROBE_RADIUS) for p in pushes]
+
+
+def measure_radius(fits: Sequence[OutlineFit]) -> tuple[float, float, int]:
+    """The probe's radius from the data: the mean over pushes of the median distance of its centre
+    from the outline while the object moves; its standard error (one push: the spread of its own
+    distances, which are not independent samples), and how many pushes gave one."""
+    found = [f for f in fits if math.isfinite(f.median_distance)]
+    if not found:
+        raise InputError("no push moved the object: cannot measure the probe radius (give --probe-radius)")
+    medians = np.array([f.median_distance for f in found])
+    several = len(medians) > 1
+    std = float(medians.std(ddof=1) / math.sqrt(len(medians))) if several else found[0].distance_std
+    return float(medians.mean()), std, len(medians)
+
+
+def final_errors(
+    pushes: Sequence[RecordedPush], obj: ObjectSpec, parameters: Parameters, contact: Contact = "geometry"
+) -> np.ndarray:
     """Open-loop final errors (k, 2) of ``pushes`` under ``parameters``: position (m), angle (rad)."""
     batch = Batch(pushes)
-    out = batch.predict(obj.shape, [parameters], obj.nominal_model().f_max(kinetic=True))[:, 0]
+    out = batch.predict(obj.shape, [parameters], obj.nominal_model().f_max(kinetic=True), contact)[:, 0]
     errors = []
     for j, p in enumerate(pushes):
         t = p.poses[-1, 0]
@@ -129,17 +148,19 @@ def run_fit(
     if probe_radius is not None and not (probe_radius > 0 and math.isfinite(probe_radius)):
         raise InputError(f"--probe-radius must be > 0 m, got {probe_radius:g}")
     obj = load_object(object_file)
-    pushes = read_pushes(paths, obj.shape, probe_radius)
+    pushes = read_pushes(paths)
+    fits = check_outlines(pushes, obj.shape, probe_radius)
     started = time.perf_counter()
     radius_std, radius_n = None, 0
     if probe_radius is None:
-        radius, radius_std, radius_n = measure_radius(pushes, obj.shape)
+        radius, radius_std, radius_n = measure_radius(fits)
     else:
         radius = probe_radius
     nominal = Parameters(1.0, obj.finger.static, 0.0, 0.0, radius)
     f_k = obj.nominal_model().f_max(kinetic=True)
     result = fit(pushes, obj.shape, f_k, nominal, names, contact, progress)
-    before, after = final_errors(pushes, obj, nominal), final_errors(pushes, obj, result.parameters)
+    before = final_errors(pushes, obj, nominal, contact)
+    after = final_errors(pushes, obj, result.parameters, contact)
     estimates = _estimates(result, len(pushes), radius_std, radius_n)
     summary: dict[str, Any] = {
         "command": "fit",

@@ -115,7 +115,7 @@ def pusher_for(trial: TrialSpec) -> Pusher:
         trial.belief.model(trial.object),
         predictor_for(trial),
         robot.arm.geometry,
-        robot.finger.radius,
+        trial.belief.finger_radius(robot.finger.radius),  # the radius its predictor believes too
         robot.finger.force_limit,
         1.0 / robot.sensors.fingertip.rate,
         (trial.goal[0], trial.goal[1], trial.goal[2]),
