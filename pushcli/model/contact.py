@@ -15,14 +15,15 @@ side and the object's point moves along that edge's velocity; the difference is 
 from __future__ import annotations
 
 from enum import IntEnum
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pushcli.errors import GeometryError
 from pushcli.model._arrays import vector
-from pushcli.model.kinematics import velocity_direction
+from pushcli.model._ops import ArrayOps, Ops, ScalarOps
+from pushcli.model.kinematics import apply_B
 
 Array = NDArray[np.float64]
 
@@ -88,9 +89,9 @@ def friction_cone_edges(n_O: ArrayLike, mu: ArrayLike) -> tuple[Array, Array]:
     F_left, F_right : ndarray, shape (..., 2)
         ``x_in + mu t_left`` and ``x_in - mu t_left`` (N per N of normal force), frame O.
     """
-    x_in, t_left = contact_axes(n_O)
-    m = np.asarray(mu, dtype=float)[..., None]
-    return x_in + m * t_left, x_in - m * t_left
+    nx, ny = _xy(n_O)
+    left_x, left_y, right_x, right_y = cone_forces(nx, ny, np.asarray(mu, dtype=float))
+    return vector(left_x, left_y), vector(right_x, right_y)
 
 
 def inside_friction_cone(F_C: ArrayLike, n_O: ArrayLike, mu: ArrayLike) -> NDArray[np.bool_]:
@@ -135,8 +136,28 @@ def velocity_cone_edges(p_OC: ArrayLike, n_O: ArrayLike, rho: ArrayLike, mu: Arr
     n_left, n_right : ndarray, shape (..., 2)
         Velocity directions (unnormalised) for the left and right cone edges, frame O.
     """
-    F_left, F_right = friction_cone_edges(n_O, mu)
-    return velocity_direction(F_left, p_OC, rho), velocity_direction(F_right, p_OC, rho)
+    cx, cy = _xy(p_OC)
+    nx, ny = _xy(n_O)
+    left_x, left_y, right_x, right_y = cone_edges(
+        cx, cy, nx, ny, np.asarray(rho, dtype=float), np.asarray(mu, dtype=float)
+    )
+    return vector(left_x, left_y), vector(right_x, right_y)
+
+
+def cone_edges(cx: Any, cy: Any, nx: Any, ny: Any, rho: Any, mu: Any) -> tuple[Any, Any, Any, Any]:
+    """:func:`velocity_cone_edges` component-wise, for floats or arrays: ``B (x_in +- mu t_left)``
+    (eqs. 18-19), the left edge's ``(x, y)`` then the right's."""
+    fl_x, fl_y, fr_x, fr_y = cone_forces(nx, ny, mu)
+    left_x, left_y = apply_B(fl_x, fl_y, cx, cy, rho)
+    right_x, right_y = apply_B(fr_x, fr_y, cx, cy, rho)
+    return left_x, left_y, right_x, right_y
+
+
+def cone_forces(nx: Any, ny: Any, mu: Any) -> tuple[Any, Any, Any, Any]:
+    """:func:`friction_cone_edges` component-wise, for floats or arrays: ``x_in +- mu t_left``."""
+    ix, iy = -nx, -ny  # x_in
+    lx, ly = -iy, ix  # t_left: x_in turned by +90 degrees
+    return ix + mu * lx, iy + mu * ly, ix - mu * lx, iy - mu * ly
 
 
 def scale_to_finger(n_C: ArrayLike, n_O: ArrayLike, v_F: ArrayLike) -> Array:
@@ -198,37 +219,67 @@ def finger_contact(
         State, the velocity of the object's contact point (``v_F`` when sticking, the scaled
         edge of eq. 19 when sliding, zero when separating) and the slip velocity ``v_F - v_c``.
     """
-    v = np.asarray(v_F, dtype=float)
-    x_in, _ = contact_axes(n_O)
-    left, right = velocity_cone_edges(p_OC, n_O, rho, mu_stick)
-    # Angles are measured from the velocity the inward normal force causes, which lies inside the
-    # cone. Plain cross products with the edges would misjudge the side when one edge points out
-    # of the face (high friction near a corner): B keeps angular order, so these angles order the
-    # finger velocity against the edges exactly as the force it would need orders against the
-    # friction cone.
-    middle = velocity_direction(x_in, p_OC, rho)
-    v, left, right, x_in, middle = np.broadcast_arrays(v, left, right, x_in, middle)
+    if mu_slide is not None and np.any(np.asarray(mu_slide) > np.asarray(mu_stick)):
+        # A wider kinetic cone could put the edge velocity where only a pulling finger reaches.
+        raise GeometryError(f"need mu_slide <= mu_stick, got {np.asarray(mu_slide)} and {np.asarray(mu_stick)}")
+    cx, cy = _xy(p_OC)
+    nx, ny = _xy(n_O)
+    vx, vy = _xy(v_F)
+    rho_, stick = np.asarray(rho, dtype=float), np.asarray(mu_stick, dtype=float)
+    slide = stick if mu_slide is None else np.asarray(mu_slide, dtype=float)
+    state, v_cx, v_cy = contact_motion(ArrayOps, cx, cy, nx, ny, vx, vy, rho_, stick, slide)
+    shape = np.broadcast_shapes(*(np.shape(a) for a in (state, v_cx, v_cy, vx, vy)))
+    v_C, v_slide = np.empty((*shape, 2)), np.empty((*shape, 2))
+    v_C[..., 0], v_C[..., 1] = v_cx, v_cy
+    pushing = np.broadcast_to(state != ContactState.SEPARATE, shape)
+    v_slide[..., 0] = np.where(pushing, vx - v_cx, 0.0)
+    v_slide[..., 1] = np.where(pushing, vy - v_cy, 0.0)
+    return ContactMotion(np.broadcast_to(state, shape).astype(np.intp), v_C, v_slide)
 
-    def angle(u: Array) -> Array:
-        return np.asarray(np.arctan2(_cross(middle, u), _dot(middle, u)))
 
-    pushing = _dot(v, x_in) > _SPEED_EPS
-    beyond_left = pushing & (angle(v) > angle(left))
-    beyond_right = pushing & (angle(v) < angle(right))
-    state = np.select(
-        [~pushing, beyond_left, beyond_right],
-        [ContactState.SEPARATE, ContactState.SLIDE_LEFT, ContactState.SLIDE_RIGHT],
-        default=ContactState.STICK,
-    ).astype(np.intp)
-    if mu_slide is not None:
-        if np.any(np.asarray(mu_slide) > np.asarray(mu_stick)):
-            # A wider kinetic cone could put the edge velocity where only a pulling finger reaches.
-            raise GeometryError(f"need mu_slide <= mu_stick, got {np.asarray(mu_slide)} and {np.asarray(mu_stick)}")
-        left, right = velocity_cone_edges(p_OC, n_O, rho, mu_slide)
-        left, right = np.broadcast_arrays(left, right, v)[:2]
-    edge = np.where(beyond_left[..., None], left, right)
-    v_edge = scale_to_finger(edge, -x_in, v)
-    sliding = (beyond_left | beyond_right)[..., None]
-    v_C = np.where(sliding, v_edge, np.where(pushing[..., None], v, 0.0))
-    v_slide = np.where(pushing[..., None], v - v_C, 0.0)
-    return ContactMotion(state, np.asarray(v_C), np.asarray(v_slide))
+def _xy(a: ArrayLike) -> tuple[Array, Array]:
+    array = np.asarray(a, dtype=float)
+    return array[..., 0], array[..., 1]
+
+
+def contact_motion(
+    ops: Ops, cx: Any, cy: Any, nx: Any, ny: Any, vx: Any, vy: Any, rho: Any, mu_stick: Any, mu_slide: Any
+) -> tuple[Any, Any, Any]:
+    """:func:`finger_contact` component-wise, for floats (:class:`ScalarOps`) or arrays
+    (:class:`ArrayOps`): the state (a :class:`ContactState` value) and the object's contact-point
+    velocity ``(v_cx, v_cy)`` for a finger at ``(cx, cy)`` on the face of outward normal
+    ``(nx, ny)``, moving at ``(vx, vy)`` (frame O). ``mu_slide <= mu_stick`` is the caller's to
+    check."""
+    ix, iy = -nx, -ny  # x_in
+    # The friction cone's edges (eq. 18) as velocities (eq. 19), and the velocity the inward normal
+    # force causes, which lies inside the cone. Angles are measured from it: plain cross products
+    # with the edges would misjudge the side when one edge points out of the face (high friction
+    # near a corner); B keeps angular order, so these angles order the finger velocity against the
+    # edges exactly as the force it would need orders against the friction cone.
+    mx, my = apply_B(ix, iy, cx, cy, rho)
+    left_x, left_y, right_x, right_y = cone_edges(cx, cy, nx, ny, rho, mu_stick)
+    atan2 = ops.atan2
+    heading = atan2(mx * vy - my * vx, mx * vx + my * vy)
+    inward = vx * ix + vy * iy
+    pushing = inward > _SPEED_EPS
+    beyond_left = ops.both(pushing, heading > atan2(mx * left_y - my * left_x, mx * left_x + my * left_y))
+    beyond_right = ops.both(pushing, heading < atan2(mx * right_y - my * right_x, mx * right_x + my * right_y))
+    sliding = ops.either(beyond_left, beyond_right)
+    state = ops.where(
+        ops.negate(pushing),
+        ContactState.SEPARATE,
+        ops.where(
+            beyond_left, ContactState.SLIDE_LEFT, ops.where(beyond_right, ContactState.SLIDE_RIGHT, ContactState.STICK)
+        ),
+    )
+    if ops is ScalarOps and not sliding:
+        return state, (vx if pushing else 0.0), (vy if pushing else 0.0)
+    # Sliding: the kinetic cone's edge on that side (eq. 19), scaled to the finger's inward speed (eq. 21).
+    left_x, left_y, right_x, right_y = cone_edges(cx, cy, nx, ny, rho, mu_slide)
+    edge_x, edge_y = ops.where(beyond_left, left_x, right_x), ops.where(beyond_left, left_y, right_y)
+    den = edge_x * ix + edge_y * iy
+    safe = ops.fabs(den) > _SPEED_EPS
+    alpha = ops.where(safe, inward / ops.where(safe, den, 1.0), 0.0)
+    v_cx = ops.where(sliding, alpha * edge_x, ops.where(pushing, vx, 0.0))
+    v_cy = ops.where(sliding, alpha * edge_y, ops.where(pushing, vy, 0.0))
+    return state, v_cx, v_cy

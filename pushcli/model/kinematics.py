@@ -9,6 +9,8 @@ the object's contact point moves exactly as the finger does.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -61,7 +63,13 @@ def contact_wrench(F_C: ArrayLike, p_OC: ArrayLike) -> Array:
     """
     fx, fy = _xy("F_C", F_C)
     cx, cy = _xy("p_OC", p_OC)
-    return vector(fx, fy, cx * fy - cy * fx)
+    return vector(fx, fy, contact_moment(fx, fy, cx, cy))
+
+
+def contact_moment(fx: Any, fy: Any, cx: Any, cy: Any) -> Any:
+    """The moment of the force ``(fx, fy)`` at ``(cx, cy)`` about the centre, ``c_x F_y - c_y F_x``
+    (the last row of ``C``, eq. 6), for floats or arrays."""
+    return cx * fy - cy * fx
 
 
 def B_matrix(p_OC: ArrayLike, rho: ArrayLike) -> Array:
@@ -83,9 +91,20 @@ def B_matrix(p_OC: ArrayLike, rho: ArrayLike) -> Array:
         ``2 [[rho^2 + c_y^2, -c_x c_y], [-c_x c_y, rho^2 + c_x^2]]``.
     """
     cx, cy = _xy("p_OC", p_OC)
-    r2 = np.asarray(rho, dtype=float) ** 2
+    r = np.asarray(rho, dtype=float)
+    first, second = apply_B(1.0, 0.0, cx, cy, r), apply_B(0.0, 1.0, cx, cy, r)  # B's columns
+    return matrix((first[0], second[0]), (first[1], second[1]))
+
+
+def apply_B(fx: Any, fy: Any, cx: Any, cy: Any, rho: Any) -> tuple[Any, Any]:
+    """``n_c = B F_c`` (eqs. 9, 10a) component-wise, for floats or arrays: the formula of ``B``.
+
+    ``B = 2 [[rho^2 + c_y^2, -c_x c_y], [-c_x c_y, rho^2 + c_x^2]]`` at the contact ``(cx, cy)``
+    (frame O, m) applied to the force ``(fx, fy)``.
+    """
+    r2 = rho * rho
     off = -2.0 * cx * cy
-    return matrix((2.0 * (r2 + cy**2), off), (off, 2.0 * (r2 + cx**2)))
+    return 2.0 * (r2 + cy * cy) * fx + off * fy, off * fx + 2.0 * (r2 + cx * cx) * fy
 
 
 def D_matrix(p_OC: ArrayLike) -> Array:
@@ -125,10 +144,22 @@ def M_matrix(p_OC: ArrayLike, rho: ArrayLike) -> Array:
     ndarray, shape (..., 3, 2)
     """
     cx, cy = _xy("p_OC", p_OC)
-    r2 = np.asarray(rho, dtype=float) ** 2
-    den = r2 + cx**2 + cy**2
-    off = cx * cy / den
-    return matrix(((r2 + cx**2) / den, off), (off, (r2 + cy**2) / den), (-cy / den, cx / den))
+    r = np.asarray(rho, dtype=float)
+    first, second = apply_M(1.0, 0.0, cx, cy, r), apply_M(0.0, 1.0, cx, cy, r)  # M's columns
+    return matrix((first[0], second[0]), (first[1], second[1]), (first[2], second[2]))
+
+
+def apply_M(vx: Any, vy: Any, cx: Any, cy: Any, rho: Any) -> tuple[Any, Any, Any]:
+    """``V_O = M v_c`` (eq. 16) component-wise, for floats or arrays: the formula of ``M``.
+
+    ``M = [[rho^2 + c_x^2, c_x c_y], [c_x c_y, rho^2 + c_y^2], [-c_y, c_x]] / (rho^2 + |c|^2)`` at
+    the contact ``(cx, cy)`` (frame O, m) applied to its velocity ``(vx, vy)``; returns the twist
+    ``(vx, vy, omega)`` of the centre of friction.
+    """
+    r2 = rho * rho
+    den = r2 + cx * cx + cy * cy
+    off = cx * cy
+    return ((r2 + cx * cx) * vx + off * vy) / den, (off * vx + (r2 + cy * cy) * vy) / den, (cx * vy - cy * vx) / den
 
 
 def object_twist(p_OC: ArrayLike, v_C: ArrayLike, rho: ArrayLike) -> Array:
@@ -149,8 +180,9 @@ def object_twist(p_OC: ArrayLike, v_C: ArrayLike, rho: ArrayLike) -> Array:
     ndarray, shape (..., 3)
         ``V_O = [vx, vy, omega]`` of the centre of friction, frame O (m/s, rad/s).
     """
-    v = np.asarray(v_C, dtype=float)
-    return np.asarray(np.einsum("...ij,...j->...i", M_matrix(p_OC, rho), v))
+    vx, vy = _xy("v_C", v_C)
+    cx, cy = _xy("p_OC", p_OC)
+    return vector(*apply_M(vx, vy, cx, cy, np.asarray(rho, dtype=float)))
 
 
 def table_twist(theta_TO: ArrayLike, V_O: ArrayLike) -> Array:
@@ -206,7 +238,9 @@ def velocity_direction(F_C: ArrayLike, p_OC: ArrayLike, rho: ArrayLike) -> Array
     ndarray, shape (..., 2)
         ``n_c`` (not normalised; scale it with eq. 21).
     """
-    return np.asarray(np.einsum("...ij,...j->...i", B_matrix(p_OC, rho), np.asarray(F_C, dtype=float)))
+    fx, fy = _xy("F_C", F_C)
+    cx, cy = _xy("p_OC", p_OC)
+    return vector(*apply_B(fx, fy, cx, cy, np.asarray(rho, dtype=float)))
 
 
 def pushing_frame_gains(c_x: ArrayLike, rho: ArrayLike) -> tuple[Array, Array]:
@@ -230,6 +264,11 @@ def pushing_frame_gains(c_x: ArrayLike, rho: ArrayLike) -> tuple[Array, Array]:
     t2 : ndarray
         ``c_x / (rho^2 + c_x^2)`` (1/m); same sign as ``c_x``.
     """
-    cx = np.asarray(c_x, dtype=float)
-    r2 = np.asarray(rho, dtype=float) ** 2
-    return np.asarray(1.0 / (1.0 + cx**2 / r2)), np.asarray(cx / (r2 + cx**2))
+    t1, t2 = frame_gains(np.asarray(c_x, dtype=float), np.asarray(rho, dtype=float))
+    return np.asarray(t1), np.asarray(t2)
+
+
+def frame_gains(c_x: Any, rho: Any) -> tuple[Any, Any]:
+    """:func:`pushing_frame_gains` for floats or arrays as they are (the formula)."""
+    r2 = rho * rho
+    return 1.0 / (1.0 + c_x * c_x / r2), c_x / (r2 + c_x * c_x)

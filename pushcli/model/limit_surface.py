@@ -10,12 +10,14 @@ when it starts and stops (end of Sec. IV).
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pushcli.errors import GeometryError
 from pushcli.model._arrays import vector
-from pushcli.model.kinematics import contact_wrench
+from pushcli.model.kinematics import contact_moment, contact_wrench
 from pushcli.model.shapes import Polygon, Rectangle, Shape
 
 Array = NDArray[np.float64]
@@ -144,9 +146,22 @@ def ellipsoid(F_O: ArrayLike, f_max: ArrayLike, m_max: ArrayLike) -> Array:
     F_O = np.asarray(F_O, dtype=float)
     if F_O.ndim == 0 or F_O.shape[-1] != 3:
         raise GeometryError(f"wrench must have shape (..., 3), got {F_O.shape}")
-    f = np.asarray(f_max, dtype=float)
-    m = np.asarray(m_max, dtype=float)
-    return np.asarray((F_O[..., 0] ** 2 + F_O[..., 1] ** 2) / f**2 + F_O[..., 2] ** 2 / m**2)
+    return np.asarray(
+        ellipsoid_value(
+            F_O[..., 0], F_O[..., 1], F_O[..., 2], np.asarray(f_max, dtype=float), np.asarray(m_max, dtype=float)
+        )
+    )
+
+
+def ellipsoid_value(fx: Any, fy: Any, moment: Any, f_max: Any, m_max: Any) -> Any:
+    """Eq. (1c) component-wise, for floats or arrays: ``(fx^2 + fy^2) / f_max^2 + M^2 / m_max^2``."""
+    return (fx * fx + fy * fy) / (f_max * f_max) + moment * moment / (m_max * m_max)
+
+
+def ratio_at(fx: Any, fy: Any, cx: Any, cy: Any, f_max: Any, m_max: Any) -> Any:
+    """:func:`start_stop_ratio` component-wise, for floats or arrays: the force ``(fx, fy)`` at the
+    contact ``(cx, cy)`` (frame O)."""
+    return ellipsoid_value(fx, fy, contact_moment(fx, fy, cx, cy), f_max, m_max)
 
 
 def ellipsoid_normal(F_O: ArrayLike, f_max: ArrayLike, m_max: ArrayLike) -> Array:

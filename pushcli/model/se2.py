@@ -9,11 +9,15 @@ batch dimensions.
 
 from __future__ import annotations
 
+import math
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pushcli.errors import GeometryError
 from pushcli.model._arrays import matrix, vector
+from pushcli.model._ops import Ops
 
 Array = NDArray[np.float64]
 
@@ -38,7 +42,29 @@ def wrap_angle(theta: ArrayLike) -> Array:
     ndarray, same shape
         ``theta`` plus the multiple of 2 pi that brings it into [-pi, pi).
     """
-    return (np.asarray(theta, dtype=float) + np.pi) % (2.0 * np.pi) - np.pi
+    return np.asarray(wrap(np.asarray(theta, dtype=float)))
+
+
+def wrap(theta: Any) -> Any:
+    """:func:`wrap_angle` for a float or an array as it is (the formula)."""
+    return (theta + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def rotate_xy(c: Any, s: Any, x: Any, y: Any) -> tuple[Any, Any]:
+    """``R(theta) (x, y)`` with ``c, s = cos(theta), sin(theta)``, for floats or arrays (the formula
+    of :func:`rotate`); ``rotate_xy(c, -s, ...)`` turns back."""
+    return c * x - s * y, s * x + c * y
+
+
+def integrate_twist(
+    ops: Ops, x: Any, y: Any, theta: Any, vx: Any, vy: Any, omega: Any, dt: Any
+) -> tuple[Any, Any, Any]:
+    """The pose after moving ``dt`` with the twist ``(vx, vy, omega)`` (linear part in the table
+    frame, of the frame's origin): eq. 17 integrated with the translation turned by half the
+    step's rotation (the midpoint rule), the angle wrapped. Floats or arrays."""
+    half = 0.5 * omega * dt
+    dx, dy = rotate_xy(ops.cos(half), ops.sin(half), vx, vy)
+    return x + dx * dt, y + dy * dt, wrap(theta + omega * dt)
 
 
 def rotation(theta: ArrayLike) -> Array:
@@ -78,8 +104,7 @@ def rotate(theta: ArrayLike, v_B: ArrayLike) -> Array:
     v_B = _last_dim("v_B", v_B, 2)
     theta = np.asarray(theta, dtype=float)
     c, s = np.cos(theta), np.sin(theta)
-    x, y = v_B[..., 0], v_B[..., 1]
-    return vector(c * x - s * y, s * x + c * y)
+    return vector(*rotate_xy(c, s, v_B[..., 0], v_B[..., 1]))
 
 
 def compose(X_AB: ArrayLike, X_BC: ArrayLike) -> Array:

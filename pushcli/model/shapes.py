@@ -11,12 +11,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pushcli.errors import GeometryError
+from pushcli.model._ops import ArrayOps, Ops, ScalarOps
 
 Array = NDArray[np.float64]
 
@@ -202,6 +203,18 @@ class _Shape:
         """
         return np.asarray(self.closest_boundary_point(p_O).distance <= _LENGTH_EPS)
 
+    @cached_property
+    def face_table(self) -> tuple[FaceRow, ...]:
+        """Per face, as Python floats (for :func:`closest_face`): start corner, edge vector, squared
+        length, outward normal."""
+        f = self.faces
+        rows = []
+        for (sx, sy), (ex, ey), (nx, ny) in zip(
+            f.start.tolist(), (f.end - f.start).tolist(), f.normal.tolist(), strict=True
+        ):
+            rows.append(FaceRow(sx, sy, ex, ey, ex * ex + ey * ey, nx, ny))
+        return tuple(rows)
+
     def closest_boundary_point(self, p_O: ArrayLike) -> BoundaryPoint:
         """Find the boundary point closest to each query point, and the face it lies on.
 
@@ -219,19 +232,81 @@ class _Shape:
         p = np.asarray(p_O, dtype=float)
         if p.ndim == 0 or p.shape[-1] != 2:
             raise GeometryError(f"points must have shape (..., 2), got {p.shape}")
-        f = self.faces
-        rel = p[..., None, :] - f.start  # (..., n, 2)
-        edge = f.end - f.start
-        along = np.clip(np.sum(rel * edge, axis=-1) / f.length**2, 0.0, 1.0)
-        foot = f.start + along[..., None] * edge
-        dist = np.hypot(*np.moveaxis(p[..., None, :] - foot, -1, 0))
-        face = np.argmin(dist, axis=-1)
-        pick = np.take_along_axis
-        point = pick(foot, face[..., None, None], axis=-2)[..., 0, :]
-        # Outside a convex shape iff the point is beyond some face's supporting line.
-        outside = np.max(np.sum(rel * f.normal, axis=-1), axis=-1) > 0.0
-        d = pick(dist, face[..., None], axis=-1)[..., 0]
-        return BoundaryPoint(point, face, pick(along, face[..., None], axis=-1)[..., 0], np.where(outside, d, -d))
+        face, qx, qy, along, distance, _, _ = closest_face(ArrayOps, self.face_table, p[..., 0], p[..., 1])
+        shape = p.shape[:-1]
+        point = np.empty((*shape, 2))
+        point[..., 0], point[..., 1] = qx, qy
+        return BoundaryPoint(
+            point,
+            np.broadcast_to(np.asarray(face, dtype=np.intp), shape).copy(),
+            np.asarray(along, dtype=float),
+            np.asarray(distance, dtype=float),
+        )
+
+
+class FaceRow(NamedTuple):
+    """One face for the kernels, as floats: start corner, edge (end - start), |edge|^2, normal."""
+
+    sx: float
+    sy: float
+    ex: float
+    ey: float
+    length2: float
+    nx: float
+    ny: float
+
+
+def closest_face(ops: Ops, faces: tuple[FaceRow, ...], px: Any, py: Any) -> Closest:
+    """The boundary point of a convex footprint closest to ``(px, py)`` (frame O), component-wise:
+    floats with :class:`ScalarOps`, arrays with :class:`ArrayOps`.
+
+    Outside means beyond some face's supporting line. At a corner the earlier face wins ties.
+    """
+    if ops is ScalarOps:
+        # One point: plain comparisons instead of choices over arrays.
+        best = out = 0.0
+        for i, row in enumerate(faces):
+            t, fx, fy, d, h = face_distance(ops, row, px, py)
+            if i == 0 or d < best:
+                best, face, qx, qy, along, normal_x, normal_y = d, i, fx, fy, t, row.nx, row.ny
+            if i == 0 or h > out:
+                out = h
+        return Closest(face, qx, qy, along, best if out > 0.0 else -best, normal_x, normal_y)
+    for i, row in enumerate(faces):
+        t, fx, fy, d, h = face_distance(ops, row, px, py)
+        if i == 0:
+            best, face, qx, qy, along, out, normal_x, normal_y = d, 0, fx, fy, t, h, row.nx, row.ny
+            continue
+        closer = d < best
+        best = ops.where(closer, d, best)
+        face = ops.where(closer, i, face)
+        qx, qy, along = ops.where(closer, fx, qx), ops.where(closer, fy, qy), ops.where(closer, t, along)
+        normal_x, normal_y = ops.where(closer, row.nx, normal_x), ops.where(closer, row.ny, normal_y)
+        out = ops.maximum(out, h)
+    return Closest(face, qx, qy, along, ops.where(out > 0.0, best, -best), normal_x, normal_y)
+
+
+def face_distance(ops: Ops, face: FaceRow, px: Any, py: Any) -> tuple[Any, Any, Any, Any, Any]:
+    """The point of one face closest to ``(px, py)``: its position along the face (0 to 1), the
+    point, its distance, and the height of the query above the face's supporting line."""
+    sx, sy, ex, ey, length2, nx, ny = face
+    rx, ry = px - sx, py - sy
+    t = ops.clip01((rx * ex + ry * ey) / length2)
+    fx, fy = sx + t * ex, sy + t * ey
+    dx, dy = px - fx, py - fy
+    return t, fx, fy, ops.sqrt(dx * dx + dy * dy), rx * nx + ry * ny
+
+
+class Closest(NamedTuple):
+    """:func:`closest_face`'s answer, component-wise (floats, or arrays of the query's shape)."""
+
+    face: Any  # index of the face
+    x: Any  # the closest point, frame O (m)
+    y: Any
+    along: Any  # position along the face, 0 at its start corner, 1 at its end
+    distance: Any  # m; signed: > 0 outside the shape
+    nx: Any  # the face's outward unit normal
+    ny: Any
 
 
 @dataclass(frozen=True, eq=True)

@@ -26,15 +26,16 @@ once the goal is behind the pushing face (Fig. 10a).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
-from pushcli.model.contact import velocity_cone_edges
-from pushcli.model.kinematics import pushing_frame_gains
+from pushcli.model.contact import cone_edges
+from pushcli.model.kinematics import frame_gains
 from pushcli.model.params import ObjectModel
-from pushcli.model.se2 import rotate, wrap_angle
+from pushcli.model.se2 import rotate_xy, wrap
 
 Array = NDArray[np.float64]
 
@@ -88,10 +89,10 @@ def slow_down(d: float, size: tuple[float, float]) -> float:
 
 def push_command(
     model: ObjectModel,
-    pose: ArrayLike,
-    goal: ArrayLike,
-    contact: ArrayLike,
-    normal: ArrayLike,
+    pose: Sequence[float] | Array,
+    goal: Sequence[float] | Array,
+    contact: Sequence[float] | Array,
+    normal: Sequence[float] | Array,
     gains: Gains,
     size: tuple[float, float],
 ) -> Command:
@@ -112,51 +113,58 @@ def push_command(
     size : tuple of float
         The footprint's extent (m), for the slow-down near the goal.
     """
-    pose, goal = np.asarray(pose, dtype=float), np.asarray(goal, dtype=float)
-    c, n_O = np.asarray(contact, dtype=float), np.asarray(normal, dtype=float)
-    theta = float(pose[2])
-    c_x = -float(np.hypot(*c))
-    axis_O = -c / -c_x  # the pushing axis in frame O: from the contact through the centre
-    lateral_O = np.array([-axis_O[1], axis_O[0]])
-    through = math.atan2(float(axis_O[1]), float(axis_O[0]))
+    x, y, theta = (float(v) for v in pose)
+    goal_x, goal_y, goal_theta = (float(v) for v in goal)
+    cx, cy = (float(v) for v in contact)
+    nx, ny = (float(v) for v in normal)
+    distance = math.sqrt(cx * cx + cy * cy)
+    c_x = -distance
+    ax, ay = -cx / distance, -cy / distance  # the pushing axis in frame O: from the contact through the centre
+    lx, ly = -ay, ax
+    through = math.atan2(ay, ax)
     psi = theta + through  # the pushing axis, table frame
-    psi_goal = float(goal[2]) + through  # ... and at the goal orientation
-    r = pose[:2] - goal[:2]
-    d = float(np.hypot(*r))
-    eta = float(wrap_angle(math.atan2(float(r[1]), float(r[0])) - (psi_goal + math.pi)))
-    phi_a = float(np.clip(gains.b * eta, -PHI_A_LIMIT, PHI_A_LIMIT))
-    e = float(wrap_angle(psi - (psi_goal + phi_a)))
-    phi = float(wrap_angle(theta - float(goal[2])))
+    psi_goal = goal_theta + through  # ... and at the goal orientation
+    rx, ry = x - goal_x, y - goal_y
+    d = math.sqrt(rx * rx + ry * ry)
+    eta = wrap(math.atan2(ry, rx) - (psi_goal + math.pi))
+    phi_a = min(max(gains.b * eta, -PHI_A_LIMIT), PHI_A_LIMIT)
+    e = wrap(psi - (psi_goal + phi_a))
+    phi = wrap(theta - goal_theta)
     stop = None
     if d < gains.stop_distance:
         stop = "at the goal"
-    elif float(r @ np.array([math.cos(psi), math.sin(psi)])) > 0.0:
+    elif rx * math.cos(psi) + ry * math.sin(psi) > 0.0:
         stop = "the goal is behind the pushing face"  # Fig. 10a: less than 90 deg
-    t1, t2 = (float(v) for v in pushing_frame_gains(c_x, model.rho))
+    t1, t2 = frame_gains(c_x, float(model.rho))
     v_for = max(gains.speed * slow_down(d, size), min(gains.min_speed, gains.speed))
     r_e = gains.s1 * e * v_for * min(d, gains.d_extra) ** 2
     r_phi = gains.s2 * phi * v_for / math.exp(abs(t2) * d / t1)
-    v_lat = lateral_limit(model, c, n_O, axis_O, lateral_O, v_for, r_e + r_phi, gains.max_slip_speed)
-    velocity = rotate(theta, v_for * axis_O + v_lat * lateral_O)
-    return Command(v_for, v_lat, velocity, d, eta, e, phi, stop)
+    cone = CONE_SHARE * model.finger.static
+    v_lat = lateral_limit(
+        float(model.rho), cone, (cx, cy), (nx, ny), (ax, ay), v_for, r_e + r_phi, gains.max_slip_speed
+    )
+    vx, vy = rotate_xy(math.cos(theta), math.sin(theta), v_for * ax + v_lat * lx, v_for * ay + v_lat * ly)
+    return Command(v_for, v_lat, np.array([vx, vy]), d, eta, e, phi, stop)
 
 
 def lateral_limit(
-    model: ObjectModel,
-    contact: Array,
-    normal: Array,
-    axis: Array,
-    lateral: Array,
+    rho: float,
+    cone: float,
+    contact: tuple[float, float],
+    normal: tuple[float, float],
+    axis: tuple[float, float],
     v_for: float,
     v_lat: float,
     max_slip_speed: float,
 ) -> float:
-    """``v_lat`` limited to ``LATERAL_RATIO v_for`` and to the friction cone (eq. 19) with a safety
-    share of the finger friction, plus ``max_slip_speed`` of slip along the face (eq. 20)."""
+    """``v_lat`` limited to ``LATERAL_RATIO v_for`` and to the friction cone (eq. 19) of friction
+    ``cone`` (a safety share of the finger's), plus ``max_slip_speed`` of slip along the face
+    (eq. 20). ``axis``: the pushing axis (frame O); the lateral direction is it turned by +90 deg."""
     limit = LATERAL_RATIO * v_for
-    left, right = velocity_cone_edges(contact, normal, model.rho, CONE_SHARE * model.finger.static)
-    for edge in (left, right):
-        forward, side = float(edge @ axis), float(edge @ lateral)
+    ax, ay = axis
+    left_x, left_y, right_x, right_y = cone_edges(contact[0], contact[1], normal[0], normal[1], rho, cone)
+    for ex, ey in ((left_x, left_y), (right_x, right_y)):
+        forward, side = ex * ax + ey * ay, ey * ax - ex * ay
         if forward > 1e-12 and side * v_lat > 0.0:
             limit = min(limit, abs(side) / forward * v_for + max_slip_speed)
-    return float(np.clip(v_lat, -limit, limit))
+    return min(max(v_lat, -limit), limit)

@@ -29,10 +29,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from pushcli.errors import GeometryError
+from pushcli.model._ops import ScalarOps
 from pushcli.model.arm import ArmGeometry, reachable
 from pushcli.model.limit_surface import start_stop_ratio
 from pushcli.model.params import ObjectModel
-from pushcli.model.se2 import rotate, to_frame, transform_points, wrap_angle
+from pushcli.model.se2 import rotate, rotate_xy, transform_points, wrap_angle
+from pushcli.model.shapes import Closest, closest_face
 from pushcli.robot.control.law import CONE_SHARE, Command, Gains, push_command
 from pushcli.robot.control.pushing_point import corner_limits, faces_reachable, pushing_point
 from pushcli.robot.predict.fused import FusedPredictor
@@ -122,6 +124,7 @@ class Pusher(ArmProgram):
         lo, hi = model.shape.vertices.min(axis=0), model.shape.vertices.max(axis=0)
         self._size = (float(hi[0] - lo[0]), float(hi[1] - lo[1]))
         self._cone = CONE_SHARE * model.finger.static  # the contacts pushed through the centre keep inside
+        self._corners: dict[int, tuple[float, float]] = {}
         self.record = PushRecord()
         self.phase = "start"
         self.last: Command | None = None  # the controller's latest output (for the log)
@@ -254,7 +257,7 @@ class Pusher(ArmProgram):
             where = self._contact(pose)
             if where is None:
                 raise ActionError("start", "the finger lost the face before the object started to slide")
-            c = where[0]
+            c = np.array([where.x, where.y])
             force_O = rotate(-float(pose[2]), self._force)
             ratio = float(start_stop_ratio(force_O, c, self.model.f_max(), self.model.m_max()))
             if ratio >= START_RATIO:
@@ -277,18 +280,27 @@ class Pusher(ArmProgram):
         """The estimate's position uncertainty (m, the larger axis' standard deviation); 0 for a
         predictor that reports none."""
         if isinstance(self.predictor, FusedPredictor):
-            return float(np.sqrt(np.max(np.linalg.eigvalsh(self.predictor.pose_covariance[:2, :2]))))
+            return self.predictor.position_std
         return 0.0
 
-    def _contact(self, pose: Array) -> tuple[Array, Array, int] | None:
-        """Where the finger touches the object by the estimate: the boundary point (frame O), the
-        face's outward normal and index; None when the finger is clearly off the object."""
-        finger_O = to_frame(pose, self._finger)
-        where = self._shape.closest_boundary_point(finger_O)
-        if float(where.distance) - self._radius > 0.01 + SEARCH_SIGMAS * self._uncertainty():
+    def _contact(self, pose: Array, uncertainty: float | None = None) -> Closest | None:
+        """Where the finger touches the object by the estimate (the boundary point in frame O, the
+        face, its outward normal); None when the finger is clearly off the object."""
+        x, y, theta = pose.tolist()
+        fx, fy = self._finger.tolist()
+        c, s = math.cos(theta), math.sin(theta)
+        px, py = rotate_xy(c, -s, fx - x, fy - y)
+        where = closest_face(ScalarOps, self._shape.face_table, px, py)
+        spread = self._uncertainty() if uncertainty is None else uncertainty
+        if where.distance - self._radius > 0.01 + SEARCH_SIGMAS * spread:
             return None
-        face = int(where.face)
-        return np.asarray(where.point), self._shape.faces.normal[face], face
+        return where
+
+    def _corner_limits(self, face: int) -> tuple[float, float]:
+        """:func:`corner_limits` of a face with the controller's cone, once per face."""
+        if face not in self._corners:
+            self._corners[face] = corner_limits(self._shape, face, self._cone)
+        return self._corners[face]
 
     def _push(self, goal: Array) -> Generator[Velocity, None, str]:
         """Eq. 23 until the goal, or until contact is lost or slides to a corner."""
@@ -299,21 +311,22 @@ class Pusher(ArmProgram):
         )
         while True:
             pose = self._estimate()
-            quiet = quiet + 1 if float(np.hypot(*self._force)) < threshold else 0
-            where = self._contact(pose)
+            fx, fy = self._force.tolist()
+            quiet = quiet + 1 if math.sqrt(fx * fx + fy * fy) < threshold else 0
+            uncertainty = self._uncertainty()
+            where = self._contact(pose, uncertainty)
             if quiet * self._period >= LOST_TIME or where is None:
                 self.record.contact_losses += 1
                 self.last = None
                 return "contact lost"
-            c, normal, face = where
-            lo, hi = corner_limits(self._shape, face, self._cone)
-            faces = self._shape.faces
-            along = float((c - faces.start[face]) @ (faces.end[face] - faces.start[face])) / float(faces.length[face])
-            slack = CORNER_SLACK + 2.0 * self._uncertainty()  # the estimate's own error moves the contact
+            lo, hi = self._corner_limits(where.face)
+            along = where.along * math.sqrt(self._shape.face_table[where.face].length2)  # m from the start corner
+            slack = CORNER_SLACK + 2.0 * uncertainty  # the estimate's own error moves the contact
             if along < lo - slack or along > hi + slack:
                 self.last = None
                 return "the contact slid towards a corner"
-            command = push_command(self.model, pose, goal, c, normal, self.gains, self._size)
+            contact, normal = (where.x, where.y), (where.nx, where.ny)
+            command = push_command(self.model, pose, goal, contact, normal, self.gains, self._size)
             self.last = command
             if command.stop is not None:
                 self.last = None
@@ -328,5 +341,4 @@ class Pusher(ArmProgram):
         where = self._contact(pose)
         if where is None:
             return
-        _, normal, _ = where
-        yield from self._back_off(rotate(float(pose[2]), -normal))
+        yield from self._back_off(rotate(float(pose[2]), -np.array([where.nx, where.ny])))

@@ -2,7 +2,7 @@
 
 An extended Kalman filter on the object's pose (x, y, theta in the table frame):
 
-* **predict**, at every fingertip sample: the paper's model step (:func:`~pushcli.robot.predict.paper.model_step`)
+* **predict**, at every fingertip sample: the paper's model step (:class:`~pushcli.robot.predict.paper.ModelStep`)
   moves the pose; its covariance grows by a process noise in proportion to the motion (the model's
   error: the ellipsoid turns an off-centre push's box some 20 % off the real rate) and not at all
   while the finger does not push (the object rests);
@@ -17,6 +17,7 @@ An extended Kalman filter on the object's pose (x, y, theta in the table frame):
 
 from __future__ import annotations
 
+import math
 from collections import deque
 
 import numpy as np
@@ -24,7 +25,7 @@ from numpy.typing import NDArray
 
 from pushcli.model.params import ObjectModel
 from pushcli.model.se2 import wrap_angle
-from pushcli.robot.predict.paper import SMOOTHING, Contact, Tip, model_steps
+from pushcli.robot.predict.paper import SMOOTHING, Contact, ModelStep, Tip, finger_motion
 from pushcli.streams import NS, Fingertip, Pose2D
 
 Array = NDArray[np.float64]
@@ -68,7 +69,7 @@ class FusedPredictor:
     def __init__(
         self, model: ObjectModel, radius: float, camera_noise: tuple[float, float], contact: Contact = "force"
     ) -> None:
-        self._model, self._radius, self._contact = model, radius, contact
+        self._step = ModelStep(model, radius, contact)
         sp, sa = camera_noise
         self._R = np.diag([max(sp, 1e-5) ** 2, max(sp, 1e-5) ** 2, max(sa, 1e-5) ** 2])
         self.pose: Array | None = None  # x, y, theta, log of the m_max / f_max correction
@@ -84,19 +85,31 @@ class FusedPredictor:
     # The filter's two steps -------------------------------------------------------------------
 
     def _predict(self, state: Array, cov: Array, tips: deque[Tip]) -> tuple[Array, Array, bool, bool]:
-        pose, log_scale = state[:3], float(state[3])
-        # The model step from the state, and from the state nudged along each of its four
-        # coordinates (x, y, theta, log scale) for the step's numerical derivatives: the turning rate
-        # depends on where the finger is on the face, so an error across the face becomes an error
-        # in angle, and on m_max / f_max.
+        x, y, theta, log_scale = state.tolist()
+        dt, velocity, force = finger_motion(tips)
+        scale = math.exp(log_scale)
+        if dt <= 0.0 or self._step.too_weak(force, scale):
+            return state.copy(), cov, False, False
+        pose, finger = (x, y, theta), tips[-1][1:3]
+        first = self._step(pose, scale, finger, velocity, force, dt)
+        if not first[3]:
+            return state.copy(), cov, False, False
+        # The model step from the state nudged along each of its four coordinates (x, y, theta, log
+        # scale) for the step's numerical derivatives: the turning rate depends on where the finger
+        # is on the face, so an error across the face becomes an error in angle, and on m_max / f_max.
+        dx, dy, da, ds = STATE_STEP
+        steps = [
+            first,
+            self._step((x + dx, y, theta), scale, finger, velocity, force, dt),
+            self._step((x, y + dy, theta), scale, finger, velocity, force, dt),
+            self._step((x, y, theta + da), scale, finger, velocity, force, dt),
+            self._step(pose, math.exp(log_scale + ds), finger, velocity, force, dt),
+        ]
+        poses = np.array([step[:3] for step in steps])
+        pushing = np.array([step[3] for step in steps])
         nudge = np.diag(STATE_STEP)
-        starts = np.vstack([pose, pose + nudge[:, :3]])
-        scales = np.exp(log_scale + np.concatenate([[0.0], nudge[:, 3]]))
-        poses, pushing, slipping, dt = model_steps(self._model, self._radius, starts, scales, tips, self._contact)
-        if not pushing[0]:
-            return np.append(poses[0], log_scale), cov, False, False
         new = poses[0]
-        d = new - pose
+        d = new - state[:3]
         d[2] = float(wrap_angle(d[2]))
         moved = float(np.hypot(d[0], d[1]))
         change = poses[1:] - new  # (4, 3): how each nudge moved the step's end
@@ -107,7 +120,7 @@ class FusedPredictor:
         q_p = (MODEL_ERROR_POSITION * moved) ** 2 + walk_p**2 * dt
         q_a = (MODEL_ERROR_ANGLE * abs(d[2])) ** 2 + (MODEL_ERROR_TURN_PER_METRE * moved) ** 2 + walk_a**2 * dt
         Q = np.diag([q_p, q_p, q_a, SCALE_WALK**2 * dt])
-        return np.append(new, log_scale), F @ cov @ F.T + Q, True, bool(slipping[0])
+        return np.append(new, log_scale), F @ cov @ F.T + Q, True, first[4]
 
     def _update(self, state: Array, cov: Array, z: Array) -> tuple[Array, Array, bool]:
         innovation = z - state[:3]
@@ -200,6 +213,14 @@ class FusedPredictor:
     def pose_covariance(self) -> Array:
         """The covariance of the pose estimate (x, y, theta), 3 x 3."""
         return self.cov[:3, :3]
+
+    @property
+    def position_std(self) -> float:
+        """The position's standard deviation along its most uncertain axis (m): the root of the
+        larger eigenvalue of the covariance's 2 x 2 position block, in closed form."""
+        (a, b), (_, d) = self.cov[:2, :2].tolist()
+        half_sum, half_difference = 0.5 * (a + d), 0.5 * (a - d)
+        return math.sqrt(max(half_sum + math.sqrt(half_difference * half_difference + b * b), 0.0))
 
     @property
     def rho_scale(self) -> float:

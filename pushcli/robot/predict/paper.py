@@ -1,7 +1,7 @@
 """The paper's predictor (Sec. VI, Fig. 6): believe each camera pose on arrival, and in between
 integrate the object's motion from the fingertip's motion and force through the model.
 
-Between camera poses, at every fingertip sample (:func:`model_step`):
+Between camera poses, at every fingertip sample (:class:`ModelStep`, :func:`push_kernel`):
 
 * where the finger is on the object (its centre one radius outside a face, in the predicted
   object frame) and whether it pushes it: touching a face, pressing into it, and with a force
@@ -15,19 +15,22 @@ It sees only sensor messages and the believed object model, never truth.
 
 from __future__ import annotations
 
+import math
 from collections import deque
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
-from pushcli.model.contact import ContactState, finger_contact
-from pushcli.model.kinematics import object_twist, table_twist
-from pushcli.model.limit_surface import start_stop_ratio
+from pushcli.model._ops import ArrayOps, Ops, ScalarOps
+from pushcli.model.contact import ContactState, contact_motion
+from pushcli.model.kinematics import apply_M
+from pushcli.model.limit_surface import ratio_at
 from pushcli.model.params import ObjectModel
-from pushcli.model.se2 import rotate, to_frame, wrap_angle
-from pushcli.model.shapes import Shape
+from pushcli.model.se2 import integrate_twist, rotate_xy
+from pushcli.model.shapes import FaceRow, Shape, closest_face
 from pushcli.streams import NS, Fingertip, Pose2D
 
 Array = NDArray[np.float64]
@@ -45,21 +48,10 @@ Contact = Literal["force", "geometry"]
 
 
 @dataclass(frozen=True)
-class Step:
-    """One fingertip interval of the model: the new pose and what the finger did."""
-
-    pose: Array  # table frame x, y, theta after the interval
-    pushing: bool
-    slipping: bool
-    dt: float  # s
-
-
-@dataclass(frozen=True)
 class Rows:
     """Per-row parameters of a batch of model steps on one footprint (each an array of k rows).
 
-    The fused filter varies ``m_max`` across rows (its derivative); ``pushcli fit`` varies all of
-    them (one row per push and parameter set).
+    ``pushcli fit`` varies all of them (one row per push and parameter set).
     """
 
     rho: Array  # (k,) m_max / f_max about the centre of friction (m)
@@ -70,75 +62,75 @@ class Rows:
     radius: Array  # (k,) fingertip radius (m)
 
 
-def rows_of(model: ObjectModel, radius: float, scales: Array) -> Rows:
-    """The rows of ``model`` with its ``m_max`` scaled by ``scales`` (k,)."""
-    k = len(scales)
-    return Rows(
-        model.rho * scales,
-        model.m_max(kinetic=True) * scales,
-        np.broadcast_to(np.asarray(model.cof, dtype=float), (k, 2)),
-        np.full(k, model.finger.static),
-        np.full(k, model.finger.kinetic),
-        np.full(k, radius),
-    )
-
-
-def model_step(model: ObjectModel, radius: float, pose: Array, tips: deque[Tip], contact: Contact = "force") -> Step:
-    """Move ``pose`` over the interval ending at the last of ``tips`` (recent fingertip samples).
-
-    Parameters
-    ----------
-    model : ObjectModel
-        The believed object.
-    radius : float
-        Fingertip radius (m).
-    pose : ndarray, shape (3,)
-        The object's pose at the interval's start (table frame).
-    tips : deque of (t, x, y, fx, fy)
-        The last ``SMOOTHING + 1`` fingertip samples (at least two), oldest first.
-    contact : {"force", "geometry"}
-        What decides that the finger pushes (:func:`push_steps`).
-    """
-    poses, pushing, slipping, dt = model_steps(model, radius, np.asarray(pose)[None, :], np.ones(1), tips, contact)
-    return Step(poses[0], bool(pushing[0]), bool(slipping[0]), dt)
-
-
-def finger_motion(tips: deque[Tip] | Array) -> tuple[float, Array, Array]:
+def finger_motion(tips: Sequence[Sequence[float]] | Array) -> tuple[float, tuple[float, float], tuple[float, float]]:
     """The last interval of ``tips`` (s), the finger's velocity over them all and the mean force
     over all but the first (table frame): the smoothing of the predictor's model step.
 
     ``tips``: the window's samples (t, x, y, fx, fy), oldest first, at least two."""
-    rows = np.asarray(tips)
-    dt = float(rows[-1, 0] - rows[-2, 0])
-    span = float(rows[-1, 0] - rows[0, 0])
-    v_T = (rows[-1, 1:3] - rows[0, 1:3]) / span if span > 0.0 else np.zeros(2)
-    return dt, v_T, rows[1:, 3:5].mean(axis=0)
+    first, last = tips[0], tips[-1]
+    dt = float(last[0] - tips[-2][0])
+    span = float(last[0] - first[0])
+    velocity = (float(last[1] - first[1]) / span, float(last[2] - first[2]) / span) if span > 0.0 else (0.0, 0.0)
+    fx = fy = 0.0
+    for i in range(1, len(tips)):
+        fx += float(tips[i][3])
+        fy += float(tips[i][4])
+    n = len(tips) - 1
+    return dt, velocity, (fx / n, fy / n)
 
 
-def model_steps(
-    model: ObjectModel, radius: float, poses: Array, scales: Array, tips: deque[Tip], contact: Contact = "force"
-) -> tuple[Array, NDArray[np.bool_], NDArray[np.bool_], float]:
-    """:func:`model_step` for several starting poses and ``m_max`` factors at once (the filter's
-    derivatives): ``poses`` (k, 3), ``scales`` (k,) on the model's ``m_max``. Returns the new poses
-    (k, 3), whether the finger pushes and slips in each, and the interval (s)."""
-    k = len(poses)
-    idle = np.zeros(k, dtype=bool)
-    if tips[-1][0] - tips[-2][0] <= 0.0:
-        return poses.copy(), idle, idle, 0.0
-    dt, v_T, F_T = finger_motion(tips)
-    if contact == "force":
-        # A force too weak to move the object wherever it touches (the largest moment arm, the
-        # weakest m_max believed): no push, and no need to look where the finger is.
-        f_k, m_k = model.f_max(kinetic=True), model.m_max(kinetic=True) * float(np.min(scales))
-        lever = np.array([0.0, model.shape.radius])
-        strongest = start_stop_ratio(np.array([float(np.hypot(*F_T)), 0.0]), lever, f_k, m_k)
-        if float(strongest) < SLIDE_RATIO:
-            return poses.copy(), idle, idle, dt
-    rows = rows_of(model, radius, scales)
-    finger_T = np.asarray(tips[-1][1:3])
-    force = (model.f_max(kinetic=True), F_T) if contact == "force" else None
-    moved, pushing, slipping = push_steps(model.shape, rows, poses, finger_T, v_T, dt, force)
-    return moved, pushing, slipping, dt
+def push_kernel(
+    ops: Ops,
+    faces: tuple[FaceRow, ...],
+    row: tuple[Any, Any, Any, Any, Any, Any, Any],
+    pose: tuple[Any, Any, Any],
+    finger: tuple[Any, Any],
+    velocity: tuple[Any, Any],
+    dt: Any,
+    force: tuple[float, Any, Any] | None,
+) -> tuple[Any, Any, Any, Any, Any]:
+    """One model step, component-wise: floats (one object, :class:`ScalarOps`) or arrays (a batch,
+    :class:`ArrayOps`). Where the finger is, whether it pushes, stick or slip (eqs. 19-20), the
+    twist (eq. 16) and the pose it moves to (eq. 17).
+
+    ``row``: ``(rho, m_k, cof_x, cof_y, mu_s, mu_k, radius)`` (:class:`Rows`); ``pose``: the
+    object's ``(x, y, theta)`` at the interval's start (table frame); ``finger``: its centre at the
+    interval's end and ``velocity`` (table frame); ``force``: see :func:`push_steps`. Returns the
+    new ``(x, y, theta)`` (unchanged where the finger does not push), pushing and slipping.
+    """
+    rho, m_k, cof_x, cof_y, mu_s, mu_k, radius = row
+    x, y, theta = pose
+    c, s = ops.cos(theta), ops.sin(theta)
+    px, py = rotate_xy(c, -s, finger[0] - x, finger[1] - y)  # the finger, frame O
+    where = closest_face(ops, faces, px, py)
+    nx, ny = where.nx, where.ny
+    near = where.distance - radius < CONTACT_GAP
+    cx, cy = where.x - cof_x, where.y - cof_y  # the contact point seen from the centre of friction
+    vx, vy = rotate_xy(c, -s, velocity[0], velocity[1])
+    if force is None:
+        pushing = ops.both(near, vx * -nx + vy * -ny > 0.0)
+    else:
+        f_k, force_x, force_y = force
+        fx, fy = rotate_xy(c, -s, force_x, force_y)
+        pressing = fx * -nx + fy * -ny > 0.0
+        pushing = ops.both(ops.both(near, pressing), ratio_at(fx, fy, cx, cy, f_k, m_k) >= SLIDE_RATIO)
+    if ops is ScalarOps and not pushing:
+        return x, y, theta, False, False
+    state, v_cx, v_cy = contact_motion(ops, cx, cy, nx, ny, vx, vy, rho, mu_s, mu_k)
+    slipping = ops.both(pushing, state >= ContactState.SLIDE_LEFT)
+    ox, oy, omega = apply_M(v_cx, v_cy, cx, cy, rho)  # the twist of the centre of friction
+    # The origin of O moves with the centre of friction and the turn about it: v + omega x (-cof).
+    tx, ty = rotate_xy(c, s, ox + omega * cof_y, oy - omega * cof_x)
+    new_x, new_y, new_theta = integrate_twist(ops, x, y, theta, tx, ty, omega, dt)
+    if ops is ScalarOps:
+        return new_x, new_y, new_theta, True, slipping
+    return (
+        ops.where(pushing, new_x, x),
+        ops.where(pushing, new_y, y),
+        ops.where(pushing, new_theta, theta),
+        pushing,
+        slipping,
+    )
 
 
 def push_steps(
@@ -150,8 +142,7 @@ def push_steps(
     dt: Array | float,
     force: tuple[float, Array] | None = None,
 ) -> tuple[Array, NDArray[np.bool_], NDArray[np.bool_]]:
-    """One model step of k objects pushed by a finger each: where the finger is, whether it pushes,
-    stick or slip (eqs. 19-20), the twist (eq. 16) and the pose it moves to (eq. 17).
+    """One model step of k objects pushed by a finger each (:func:`push_kernel` on arrays).
 
     Parameters
     ----------
@@ -179,36 +170,74 @@ def push_steps(
         The new poses (k, 3) (unchanged where the finger does not push), whether it pushes and
         whether it slips, (k,) each.
     """
-    theta = poses[:, 2]
-    finger_O = to_frame(poses, finger_T)
-    where = shape.closest_boundary_point(finger_O)
-    gap = where.distance - rows.radius
-    normal = shape.faces.normal[where.face]
-    c = where.point - rows.cof  # the contact point seen from the centre of friction
-    v_O = rotate(-theta, v_T)
-    if force is None:
-        pushing = (gap < CONTACT_GAP) & (np.sum(v_O * -normal, axis=-1) > 0.0)
-    else:
-        f_k, F_T = force
-        F_O = rotate(-theta, F_T)
-        pressing = np.sum(F_O * -normal, axis=-1) > 0.0
-        ratio = start_stop_ratio(F_O, c, f_k, rows.m_k)
-        pushing = (gap < CONTACT_GAP) & pressing & (ratio >= SLIDE_RATIO)
-    idle = np.zeros(len(poses), dtype=bool)
-    if not pushing.any():
-        return poses.copy(), idle, idle
-    motion = finger_contact(c, normal, v_O, rows.rho, rows.mu_s, rows.mu_k)
-    slipping = pushing & np.isin(motion.state, (ContactState.SLIDE_LEFT, ContactState.SLIDE_RIGHT))
-    V_C = object_twist(c, motion.v_C, rows.rho)  # the twist of the centre of friction
-    omega = V_C[:, 2]
-    # The origin of O moves with the centre of friction and the turn about it: v + omega x (-cof).
-    v_O_origin = V_C[:, :2] + omega[:, None] * np.column_stack([rows.cof[:, 1], -rows.cof[:, 0]])
-    V_T = table_twist(theta, np.column_stack([v_O_origin, omega]))
-    # Midpoint rotation for the translation (eq. 17 integrated over the interval).
-    dt_k = np.broadcast_to(np.asarray(dt, dtype=float), omega.shape)
-    step = rotate(0.5 * omega * dt_k, V_T[:, :2]) * dt_k[:, None]
-    moved = np.column_stack([poses[:, 0] + step[:, 0], poses[:, 1] + step[:, 1], wrap_angle(theta + omega * dt_k)])
-    return np.where(pushing[:, None], moved, poses), pushing, slipping
+    finger_T, v_T = np.asarray(finger_T, dtype=float), np.asarray(v_T, dtype=float)
+    row = (rows.rho, rows.m_k, rows.cof[:, 0], rows.cof[:, 1], rows.mu_s, rows.mu_k, rows.radius)
+    pose = (poses[:, 0], poses[:, 1], poses[:, 2])
+    measured = None
+    if force is not None:
+        F_T = np.asarray(force[1], dtype=float)
+        measured = (force[0], F_T[..., 0], F_T[..., 1])
+    x, y, theta, pushing, slipping = push_kernel(
+        ArrayOps,
+        shape.face_table,
+        row,
+        pose,
+        (finger_T[..., 0], finger_T[..., 1]),
+        (v_T[..., 0], v_T[..., 1]),
+        dt,
+        measured,
+    )
+    k = len(poses)
+    moved = np.empty((k, 3))
+    moved[:, 0], moved[:, 1], moved[:, 2] = x, y, theta
+    return moved, np.broadcast_to(pushing, k).copy(), np.broadcast_to(slipping, k).copy()
+
+
+class ModelStep:
+    """The predictors' model step on one believed object, in plain floats (one pose per call).
+
+    Parameters
+    ----------
+    model : ObjectModel
+        The believed object.
+    radius : float
+        Fingertip radius (m).
+    contact : {"force", "geometry"}
+        What decides that the finger pushes (:func:`push_steps`).
+    """
+
+    def __init__(self, model: ObjectModel, radius: float, contact: Contact = "force") -> None:
+        self.contact: Contact = contact
+        self._faces = model.shape.face_table
+        self._rho = float(model.rho)
+        self._m_k = float(model.m_max(kinetic=True))
+        self._f_k = float(model.f_max(kinetic=True))
+        cof_x, cof_y = (float(v) for v in model.cof)
+        self._rest = (cof_x, cof_y, float(model.finger.static), float(model.finger.kinetic), float(radius))
+        self._lever = float(model.shape.radius)
+
+    def too_weak(self, force: tuple[float, float], scale: float) -> bool:
+        """Whether the force cannot move the object wherever it touches (the largest moment arm,
+        ``m_max`` scaled by ``scale``): then no push, and no need to look where the finger is."""
+        if self.contact != "force":
+            return False
+        magnitude = math.sqrt(force[0] * force[0] + force[1] * force[1])
+        return bool(ratio_at(magnitude, 0.0, 0.0, self._lever, self._f_k, self._m_k * scale) < SLIDE_RATIO)
+
+    def __call__(
+        self,
+        pose: tuple[float, float, float],
+        scale: float,
+        finger: tuple[float, float],
+        velocity: tuple[float, float],
+        force: tuple[float, float],
+        dt: float,
+    ) -> tuple[float, float, float, bool, bool]:
+        """Move ``pose`` over ``dt`` with ``m_max`` scaled by ``scale``: the new pose, pushing, slipping."""
+        row = (self._rho * scale, self._m_k * scale, *self._rest)
+        measured = (self._f_k, force[0], force[1]) if self.contact == "force" else None
+        x, y, theta, pushing, slipping = push_kernel(ScalarOps, self._faces, row, pose, finger, velocity, dt, measured)
+        return x, y, theta, bool(pushing), bool(slipping)
 
 
 class PaperPredictor:
@@ -226,9 +255,7 @@ class PaperPredictor:
     """
 
     def __init__(self, model: ObjectModel, radius: float, contact: Contact = "force") -> None:
-        self._model = model
-        self._radius = radius
-        self._contact: Contact = contact
+        self._step = ModelStep(model, radius, contact)
         self.pose: Array | None = None  # table frame x, y, theta
         self.pushing = False
         self.slipping = False
@@ -243,8 +270,15 @@ class PaperPredictor:
         self._tips.append((msg.t / NS, msg.x, msg.y, msg.fx, msg.fy))
         if self.pose is None or len(self._tips) < 2:
             return
-        step = model_step(self._model, self._radius, self.pose, self._tips, self._contact)
-        self.pose, self.pushing, self.slipping = step.pose, step.pushing, step.slipping
+        dt, velocity, force = finger_motion(self._tips)
+        if dt <= 0.0 or self._step.too_weak(force, 1.0):
+            self.pushing = self.slipping = False
+            return
+        x, y, theta = self.pose.tolist()
+        x, y, theta, self.pushing, self.slipping = self._step(
+            (x, y, theta), 1.0, self._tips[-1][1:3], velocity, force, dt
+        )
+        self.pose = np.array([x, y, theta])
 
     @property
     def estimate(self) -> tuple[float, float, float] | None:
