@@ -13,13 +13,16 @@ the world, sensors and log, no robot side) with its physics steps per second (``
 simulated seconds). The Fast core issue's bars: a push trial at >= 0.12x the peer's real-time
 factor (goal 0.25x); the simulator at >= 2.3x the peer's physics steps per second (goal 3x).
 Then where a push's wall time goes, in microseconds per fingertip sample: the fused filter, the
-controller and push program, the world's steps, the sensors and the log.
+controller and push program, the world's steps, the sensors and the log; a sweep's fixed cost per
+trial and its speed-up on 2 workers; the log's volume per simulated minute. With ``--before REV``
+(``make bench BEFORE=REV``) the same runs with the code of a git revision, interleaved, as ratios.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -109,42 +112,137 @@ def breakdown() -> None:
         print(f"  {name:32s} {1e6 * seconds / samples:7.0f} us per fingertip sample  ({seconds:.2f} s)")
 
 
+def before(tree: Path, name: str, out: Path) -> dict[str, Any]:
+    """One of :func:`ours`' runs with the code of another checkout (``tree``), in a process of its own."""
+    found = subprocess.run(
+        [sys.executable, str(Path(__file__).resolve()), "--one", name, "--out", str(out)],
+        capture_output=True,
+        text=True,
+        check=True,
+        env=os.environ | {"PYTHONPATH": str(tree)},
+    )
+    result: dict[str, Any] = json.loads(found.stdout)
+    return result
+
+
+def checkout(revision: str, folder: Path) -> Path:
+    """A git worktree of ``revision`` (the code before the Fast core issue) in ``folder``."""
+    tree = folder / "before"
+    subprocess.run(
+        ["git", "-C", str(ROOT), "worktree", "add", "--detach", "--force", str(tree), revision],
+        capture_output=True,
+        check=True,
+    )
+    return tree
+
+
+def sweep_overhead(folder: Path, rounds: int) -> None:
+    """12 short predict trials as a sweep on 1 worker and on 2 (best of interleaved rounds): the
+    speed-up, and the fixed cost per trial (the sweep's wall time less the trials' own)."""
+    import csv
+
+    from pushcli.runner.sweep import sweep
+
+    spec = folder / "overhead.yaml"
+    spec.write_text(
+        f"base: {TRIALS / 'predict-icetea.yaml'}\n"
+        "trials: 12\nseed: 0\n"
+        "vary:\n"
+        "  time_limit: {grid: [8.0]}\n"
+        "  start: {uniform: {low: [0.55, 0.04, -0.05], high: [0.55, 0.08, 0.05]}}\n"
+    )
+    best: dict[int, tuple[float, float]] = {}
+    for r in range(rounds):
+        for workers in (1, 2):
+            out = folder / f"sweep-{workers}-{r}"
+            summary = sweep(spec, folder=out, workers=workers)
+            with open(out / "results.csv") as f:
+                own = sum(float(row["wall_time_s"]) for row in csv.DictReader(f))
+            if workers not in best or summary["wall_time_s"] < best[workers][0]:
+                best[workers] = (summary["wall_time_s"], own)
+    (one, own), (two, _) = best[1], best[2]
+    print(f"sweep of 12 predict trials of 8 s simulated (best of {rounds} interleaved rounds)")
+    print(f"  1 worker {one:5.2f} s, 2 workers {two:5.2f} s: {one / two:.2f}x (bar 1.7x)")
+    fixed = (one - own) / 12 * 1000
+    print(f"  fixed cost per trial on 1 worker: {fixed:.0f} ms (the sweep's time less the trials' own)")
+
+
+def log_volume(folder: Path) -> None:
+    """MB of log per simulated minute of the demo push, for each choice of what a log keeps."""
+    from pushcli.config import load_trial
+    from pushcli.runner.push import push
+
+    trial = load_trial(TRIALS / "push-icetea.yaml")
+    print("log volume of the demo push (lz4)")
+    for keep in ("full", "lean", "summary"):
+        out = folder / f"volume-{keep}.mcap"
+        summary = push(trial, out, trial.seed, keep=keep)  # type: ignore[arg-type]
+        per_minute = out.stat().st_size / 1e6 / (summary["sim_time_s"] / 60.0)
+        print(f"  {keep:8s} {per_minute:6.2f} MB per simulated minute")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--peer", default=str(ROOT / ".venv-pusht" / "bin" / "python"), help="the peer's python")
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--peer-steps", type=int, default=1000)
+    parser.add_argument(
+        "--before", metavar="REV", help="also time this git revision's code (a worktree), interleaved, as ratios"
+    )
+    parser.add_argument("--one", help=argparse.SUPPRESS)  # one run, its summary as JSON (for --before)
+    parser.add_argument("--out", type=Path, help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.one:
+        print(json.dumps(ours()[args.one](args.out)))
+        return
     if not Path(args.peer).exists():
         sys.exit(f"no peer at {args.peer}: make bench creates it (.venv-pusht with gym-pusht)")
     runs = ours()
     best: dict[str, dict[str, Any]] = {}
-    with tempfile.TemporaryDirectory() as folder:
+    old: dict[str, dict[str, Any]] = {}
+
+    def keep(table: dict[str, dict[str, Any]], name: str, summary: dict[str, Any]) -> None:
+        if name not in table or summary["wall_time_s"] < table[name]["wall_time_s"]:
+            table[name] = summary
+
+    with tempfile.TemporaryDirectory() as name:
+        folder = Path(name)
+        tree = checkout(args.before, folder) if args.before else None
         for r in range(args.rounds):
             found = peer(args.peer, args.peer_steps)
             if "peer" not in best or found["wall_s"] < best["peer"]["wall_s"]:
                 best["peer"] = found
-            for name, run in runs.items():
-                summary = run(Path(folder) / f"{r}.mcap")
-                if name not in best or summary["wall_time_s"] < best[name]["wall_time_s"]:
-                    best[name] = summary
+            for run_name, run in runs.items():
+                keep(best, run_name, run(folder / f"{r}.mcap"))
+                if tree is not None:
+                    keep(old, run_name, before(tree, run_name, folder / f"before-{r}.mcap"))
             print(f"round {r + 1} of {args.rounds} done", file=sys.stderr)
-    p = best.pop("peer")
-    print(f"side by side with the Push-T peer (best of {args.rounds} interleaved rounds)")
-    print(
-        f"  {'peer: gym-pusht PushT-v0':28s} {p['realtime_factor']:7.1f}x real time, "
-        f"{p['physics_steps_per_s'] / 1e3:6.1f}k physics steps/s (no table friction, sensors or log)"
-    )
-    for name, s in best.items():
-        factor = s["sim_time_s"] / s["wall_time_s"]
-        steps = s["sim_time_s"] * s["rate"] / s["wall_time_s"]
-        line = f"  {name:28s} {factor:7.1f}x real time, {steps / 1e3:6.1f}k physics steps/s"
-        if name.startswith("push"):
-            line += f"  = {factor / p['realtime_factor']:.3f}x the peer's real-time factor (bar 0.12x, goal 0.25x)"
-        else:
-            line += f"  = {steps / p['physics_steps_per_s']:.2f}x the peer's physics steps/s (bar 2.3x, goal 3x)"
-        print(line)
-    breakdown()
+        p = best.pop("peer")
+        print(f"side by side with the Push-T peer (best of {args.rounds} interleaved rounds)")
+        print(
+            f"  {'peer: gym-pusht PushT-v0':28s} {p['realtime_factor']:7.1f}x real time, "
+            f"{p['physics_steps_per_s'] / 1e3:6.1f}k physics steps/s (no table friction, sensors or log)"
+        )
+        for run_name, s in best.items():
+            factor = s["sim_time_s"] / s["wall_time_s"]
+            steps = s["sim_time_s"] * s["rate"] / s["wall_time_s"]
+            line = f"  {run_name:28s} {factor:7.1f}x real time, {steps / 1e3:6.1f}k physics steps/s"
+            if run_name.startswith("push"):
+                line += f"  = {factor / p['realtime_factor']:.3f}x the peer's real-time factor (bar 0.12x, goal 0.25x)"
+            else:
+                line += f"  = {steps / p['physics_steps_per_s']:.2f}x the peer's physics steps/s (bar 2.3x, goal 3x)"
+            print(line)
+        if old:
+            print(f"against the code of {args.before} (same rounds): wall time before / now")
+            for run_name, s in old.items():
+                then = s["sim_time_s"] / s["wall_time_s"]
+                now = best[run_name]["sim_time_s"] / best[run_name]["wall_time_s"]
+                print(f"  {run_name:28s} {then:7.1f}x real time before, {now / then:5.2f}x faster now")
+        breakdown()
+        sweep_overhead(folder, 2)
+        log_volume(folder)
+        if tree is not None:
+            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)], check=False)
 
 
 if __name__ == "__main__":

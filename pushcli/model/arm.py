@@ -9,6 +9,7 @@ the end of the last link. The robot moves its fingertip by these kinematics (Sec
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -110,10 +111,28 @@ def link_points(arm: ArmGeometry, q: ArrayLike) -> Array:
 
 def fingertip(arm: ArmGeometry, q: ArrayLike) -> Array:
     """Return the fingertip position in the table frame (m), shape (..., 2): forward kinematics."""
-    lx, ly = _links(arm, q)
-    if lx.ndim == 1:
-        return np.array([arm.base[0] + lx.sum(), arm.base[1] + ly.sum()])
-    return np.stack([arm.base[0] + lx.sum(axis=-1), arm.base[1] + ly.sum(axis=-1)], axis=-1)
+    q = np.asarray(q, dtype=float)
+    if q.ndim == 1:  # one posture: plain floats (numpy's per-call cost dominates at n <= 4)
+        lx, ly = _link_vectors(arm, q.tolist())
+        x = y = 0.0
+        for k in range(len(lx)):  # in order, as numpy's sum of so few
+            x, y = x + lx[k], y + ly[k]
+        return np.array([arm.base[0] + x, arm.base[1] + y])
+    lxa, lya = _links(arm, q)
+    return np.stack([arm.base[0] + lxa.sum(axis=-1), arm.base[1] + lya.sum(axis=-1)], axis=-1)
+
+
+def _link_vectors(arm: ArmGeometry, q: list[float]) -> tuple[list[float], list[float]]:
+    """:func:`_links` of one posture in plain floats: the same sums (of the joint angles, then the
+    base's angle added) and the same products."""
+    total, base = 0.0, arm.base[2]
+    lx, ly = [], []
+    for length, angle in zip(arm.links, q, strict=True):
+        total += angle
+        phi = base + total
+        lx.append(length * math.cos(phi))
+        ly.append(length * math.sin(phi))
+    return lx, ly
 
 
 def tip_and_jacobian(arm: ArmGeometry, q: ArrayLike) -> tuple[Array, Array]:
@@ -132,12 +151,20 @@ def tip_and_jacobian(arm: ArmGeometry, q: ArrayLike) -> tuple[Array, Array]:
     J : ndarray, shape (..., 2, n)
         ``d p_T / d q`` (m/rad): joint j moves every link from j on.
     """
-    lx, ly = _links(arm, q)
+    q = np.asarray(q, dtype=float)
+    if q.ndim == 1:  # one posture, the common case in a control loop: plain floats
+        lx, ly = _link_vectors(arm, q.tolist())
+        n = len(lx)
+        sx, sy = [0.0] * n, [0.0] * n
+        x = y = 0.0
+        for k in range(n - 1, -1, -1):  # joint j moves every link from j on
+            x, y = x + lx[k], y + ly[k]
+            sx[k], sy[k] = x, y
+        return np.array([arm.base[0] + sx[0], arm.base[1] + sy[0]]), np.array([[-v for v in sy], sx])
+    lxa, lya = _links(arm, q)
     # Joint j moves every link from j on: reverse cumulative sums; joint 0's sum is the tip.
-    cx = np.cumsum(lx[..., ::-1], axis=-1)[..., ::-1]
-    cy = np.cumsum(ly[..., ::-1], axis=-1)[..., ::-1]
-    if lx.ndim == 1:  # one posture: the common case in a control loop, without stacking
-        return np.array([arm.base[0] + cx[0], arm.base[1] + cy[0]]), np.array([-cy, cx])
+    cx = np.cumsum(lxa[..., ::-1], axis=-1)[..., ::-1]
+    cy = np.cumsum(lya[..., ::-1], axis=-1)[..., ::-1]
     p = np.stack([arm.base[0] + cx[..., 0], arm.base[1] + cy[..., 0]], axis=-1)
     return p, np.stack([-cy, cx], axis=-2)
 

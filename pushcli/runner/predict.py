@@ -80,7 +80,7 @@ def record_prediction(
     if estimate is not None:
         log.write_pose("/predict/object", t, *estimate)
         if isinstance(predictor, FusedPredictor):
-            covariance = [float(v) for v in predictor.pose_covariance.ravel()]
+            covariance = predictor.pose_covariance.ravel().tolist()
             log.write("/predict/covariance", t, {"t": t, "covariance": covariance})
     return estimate
 

@@ -68,6 +68,8 @@ class TableFriction:
         self._Ay = np.column_stack([np.zeros(n), np.ones(n), r[:, 0]])
         self._AxT = np.ascontiguousarray(self._Ax.T)
         self._AyT = np.ascontiguousarray(self._Ay.T)
+        self._A = np.vstack([self._Ax, self._Ay])  # both at once: (2n, 3)
+        self._AT = np.ascontiguousarray(self._A.T)
         normal = support.weights * mass * GRAVITY
         self._limit_static = coefficients.static * normal
         self._limit_kinetic = coefficients.kinetic * normal
@@ -86,11 +88,20 @@ class TableFriction:
         kinetic : bool
             Use the kinetic coefficient (else the static one).
         """
-        vx, vy = np.dot(self._Ax, twist), np.dot(self._Ay, twist)
-        limit = self._limit_kinetic if kinetic else self._limit_static
+        return self._friction(twist, self._limit_kinetic if kinetic else self._limit_static)
+
+    def kinetic_wrench(self, vx: float, vy: float, omega: float) -> tuple[float, float, float]:
+        """:meth:`wrench` with the kinetic coefficient, for a twist and a wrench of plain floats
+        (the simulator's step: the velocity update applies it as a force and moment)."""
+        fx, fy, moment = self._friction(np.array((vx, vy, omega)), self._limit_kinetic).tolist()
+        return fx, fy, moment
+
+    def _friction(self, twist: Array, limit: Array) -> Array:
+        """``-sum_i limit_i v_i / |v_i|`` and its moment, the points' velocities stacked (x parts, then y)."""
+        v = np.dot(self._A, twist).reshape(2, -1)
         # A point at rest (speed 0) has v = 0, so the tiny floor only avoids 0 / 0.
-        scale = limit / (np.hypot(vx, vy) + 1e-300)
-        return np.asarray(-(np.dot(self._AxT, vx * scale) + np.dot(self._AyT, vy * scale)))
+        v *= -limit / (np.hypot(v[0], v[1]) + 1e-300)
+        return np.asarray(np.dot(self._AT, v.ravel()))
 
     def kinetic_step(self, twist: Array, dt: float) -> Array:
         """Return a sliding object's twist after one step of kinetic friction, before the contacts.

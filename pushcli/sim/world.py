@@ -6,9 +6,10 @@ Top-down and gravity-free in pymunk's sense: the table is not a body; its fricti
 1. the arm's tip moves on with the commanded velocity (the joints catch up at the next command or
    joint reading); the fingertip is pulled towards it by the Cartesian impedance
    ``F = K (x_tip - x) + D (v_tip - v)``, limited to ``finger.force_limit``;
-2. pymunk steps: a *sliding* object's velocity update applies kinetic table friction, then the
-   finger-object contact is resolved, its Coulomb coefficient switched between static and
-   kinetic on the slip detected at about 120 Hz (pymunk has one coefficient);
+2. pymunk steps: a *sliding* object's velocity update applies kinetic table friction (a force
+   and moment set from its velocity at the step's start), then the finger-object contact is
+   resolved, its Coulomb coefficient switched between static and kinetic on the slip detected
+   at about 120 Hz (pymunk has one coefficient);
 3. after the step, a sliding object whose motion reversed comes to rest, and a *resting* object
    (a kinematic body: exactly still) is tested against static friction with the impulse the
    finger gave it, breaking away if that exceeds the static limit.
@@ -144,6 +145,11 @@ class World:
         self._contact_seen = True
         if self.table.stuck:
             self._contact_point = arbiter.contact_point_set.points[0].point_a
+        # The solver is done: the velocities and positions are the step's last, as after it.
+        self._slip_count += 1
+        if self._slip_count >= self._slip_every:
+            self._slip_count = 0
+            self._check_slip(arbiter)
 
     # --- stepping -------------------------------------------------------------------------------
 
@@ -162,13 +168,10 @@ class World:
         finger.force = (fx, fy)
         self._contact_seen = False
         self._contact_point = None
+        if not self._frozen:
+            self._kinetic_friction(dt)
         self.space.step(dt)
-        if self._contact_seen:
-            self._slip_count += 1
-            if self._slip_count >= self._slip_every:
-                self._slip_count = 0
-                self.finger.each_arbiter(self._check_slip)
-        elif self.contact.touching:
+        if not self._contact_seen and self.contact.touching:
             self.contact = Contact()
             self._tip.friction = self._mu_stick
         if not self._frozen:
@@ -182,15 +185,18 @@ class World:
 
     # --- static and sliding states -------------------------------------------------------------
 
-    def _slide(self, body: pymunk.Body, gravity: pymunk.Vec2d, damping: float, dt: float) -> None:
-        """pymunk's velocity update of the sliding object: kinetic table friction, before contacts."""
+    def _kinetic_friction(self, dt: float) -> None:
+        """The sliding object's kinetic table friction over the coming step, as the force and moment
+        pymunk's velocity update applies before it resolves the contacts (from the velocity at the
+        step's start: the position update before it leaves the velocity as it is)."""
+        body = self.object
         angle = body.angle
         v, omega = body.velocity, body.angular_velocity
         self._before = (v.x, v.y, omega)  # table frame: moves_on compares in any one frame
-        local = v.rotated(-angle)
-        vx, vy, omega = self.table.kinetic_step(np.array((local.x, local.y, omega)), dt).tolist()
-        body.velocity = pymunk.Vec2d(vx, vy).rotated(angle)
-        body.angular_velocity = omega
+        c, s = math.cos(angle), math.sin(angle)
+        fx, fy, moment = self.table.kinetic_wrench(c * v.x + s * v.y, c * v.y - s * v.x, omega)
+        body.force = (c * fx - s * fy, s * fx + c * fy)
+        body.torque = moment
 
     def _freeze(self) -> None:
         """Hold the object at rest: immovable for the contact solver while static friction holds."""
@@ -198,7 +204,6 @@ class World:
         body.velocity = (0.0, 0.0)
         body.angular_velocity = 0.0
         body.body_type = pymunk.Body.KINEMATIC
-        body.velocity_func = pymunk.Body.update_velocity  # nothing to do while at rest
         self.table.stuck = True
         self._frozen = True
 
@@ -230,7 +235,6 @@ class World:
         body.body_type = pymunk.Body.DYNAMIC
         body.mass, body.moment, body.center_of_gravity = self._mass, self._inertia, self._cog
         body.position, body.angle = position, angle
-        body.velocity_func = self._slide
         self._set_twist(twist)
         self.table.stuck = False
         self._frozen = False

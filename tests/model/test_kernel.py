@@ -1,0 +1,107 @@
+"""The model's component-wise kernels give the same bits on floats (one pose per fingertip sample)
+and on arrays (a fit's batch): each formula is written once for both (pushcli/model/_ops.py).
+
+Numbers: random queries around a box and a hexagon; poses, fingers, velocities and forces of the
+sizes a push has (cm, cm/s, N). Equality is exact, not approximate: a fit must predict a push as the
+predictor does, to the last bit.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from pushcli.model._ops import ArrayOps, ScalarOps
+from pushcli.model.contact import contact_motion
+from pushcli.model.params import FrictionPair, ObjectModel
+from pushcli.model.shapes import Polygon, Rectangle, closest_face
+from pushcli.robot.predict.paper import ModelStep, Rows, push_steps
+
+HEXAGON = Polygon(tuple((0.05 * math.cos(a), 0.05 * math.sin(a)) for a in np.linspace(0, 2 * math.pi, 7)[:-1]))
+SHAPES = {"box": Rectangle((0.09, 0.06)), "hexagon": HEXAGON}
+
+
+def test_cos_sin_atan2_of_numpy_and_math_agree() -> None:
+    # The kernels use numpy's on arrays and math's on floats: they must be the same functions.
+    rng = np.random.default_rng(0)
+    x, y = rng.uniform(-10.0, 10.0, 20000), rng.uniform(-10.0, 10.0, 20000)
+    assert np.array_equal(np.cos(x), [math.cos(v) for v in x])
+    assert np.array_equal(np.sin(x), [math.sin(v) for v in x])
+    assert np.array_equal(np.arctan2(y, x), [math.atan2(a, b) for a, b in zip(y, x, strict=True)])
+
+
+@pytest.mark.parametrize("name", SHAPES)
+def test_closest_face_is_the_same_on_floats_and_arrays(name: str) -> None:
+    shape = SHAPES[name]
+    rng = np.random.default_rng(1)
+    points = rng.uniform(-0.08, 0.08, (500, 2))
+    points[:20] = shape.vertices[rng.integers(0, len(shape.vertices), 20)]  # corners: ties
+    batch = closest_face(ArrayOps, shape.face_table, points[:, 0], points[:, 1])
+    for i, (px, py) in enumerate(points.tolist()):
+        one = closest_face(ScalarOps, shape.face_table, px, py)
+        assert tuple(one) == tuple(float(np.asarray(v)[i]) if j else int(v[i]) for j, v in enumerate(batch))
+
+
+def test_contact_motion_is_the_same_on_floats_and_arrays() -> None:
+    rng = np.random.default_rng(2)
+    n = 2000
+    cx, cy = rng.uniform(-0.05, 0.05, n), rng.uniform(-0.05, 0.05, n)
+    angle = rng.uniform(-math.pi, math.pi, n)
+    nx, ny = np.cos(angle), np.sin(angle)
+    vx, vy = rng.uniform(-0.03, 0.03, n), rng.uniform(-0.03, 0.03, n)
+    rho = rng.uniform(0.02, 0.05, n)
+    stick = rng.uniform(0.1, 1.0, n)
+    slide = stick * rng.uniform(0.5, 1.0, n)
+    state, v_cx, v_cy = contact_motion(ArrayOps, cx, cy, nx, ny, vx, vy, rho, stick, slide)
+    states = set()
+    for i in range(n):
+        args = (cx[i], cy[i], nx[i], ny[i], vx[i], vy[i], rho[i], stick[i], slide[i])
+        one = contact_motion(ScalarOps, *(float(a) for a in args))
+        assert (int(one[0]), one[1], one[2]) == (int(state[i]), float(v_cx[i]), float(v_cy[i]))
+        states.add(int(one[0]))
+    assert states == {0, 1, 2, 3}  # every branch taken: separate, stick, slide left and right
+
+
+@pytest.mark.parametrize("name", SHAPES)
+@pytest.mark.parametrize("contact", ["force", "geometry"])
+def test_a_model_step_is_the_same_for_one_pose_and_for_a_batch(name: str, contact: str) -> None:
+    shape = SHAPES[name]
+    model = ObjectModel(shape, 0.4, FrictionPair(0.4, 0.3), FrictionPair(0.6, 0.5), cof=(0.004, -0.002))
+    radius = 0.008
+    step = ModelStep(model, radius, contact)  # type: ignore[arg-type]
+    rng = np.random.default_rng(3)
+    k = 400
+    poses = np.column_stack([rng.uniform(0.4, 0.6, k), rng.uniform(-0.1, 0.1, k), rng.uniform(-3.0, 3.0, k)])
+    # The finger just outside the boundary (pushing, or not quite touching) at a random place.
+    where = closest_face(ArrayOps, shape.face_table, *rng.uniform(-0.06, 0.06, (2, k)))
+    out = radius + rng.uniform(-0.001, 0.003, k)
+    local = np.column_stack([where.x + out * where.nx, where.y + out * where.ny])
+    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+    finger = poses[:, :2] + np.column_stack([c * local[:, 0] - s * local[:, 1], s * local[:, 0] + c * local[:, 1]])
+    velocity = rng.uniform(-0.03, 0.03, (k, 2))
+    force = rng.uniform(-3.0, 3.0, (k, 2))
+    scales = np.exp(rng.uniform(-0.3, 0.3, k))
+    dt = 1.0 / 120.0
+    rows = Rows(
+        rho=float(model.rho) * scales,
+        m_k=float(model.m_max(kinetic=True)) * scales,
+        cof=np.tile(model.cof, (k, 1)),
+        mu_s=np.full(k, model.finger.static),
+        mu_k=np.full(k, model.finger.kinetic),
+        radius=np.full(k, radius),
+    )
+    measured = (float(model.f_max(kinetic=True)), force) if contact == "force" else None
+    moved, pushing, slipping = push_steps(shape, rows, poses, finger, velocity, dt, measured)
+    assert 0.2 * k < pushing.sum() < k and slipping.any()
+    for i in range(k):
+        one = step(
+            tuple(poses[i].tolist()),
+            float(scales[i]),
+            tuple(finger[i].tolist()),
+            tuple(velocity[i].tolist()),
+            tuple(force[i].tolist()),
+            dt,
+        )
+        assert one == (*moved[i].tolist(), bool(pushing[i]), bool(slipping[i]))
