@@ -9,6 +9,7 @@ deep inside an included object file still names that file and line.
 
 from __future__ import annotations
 
+import copy
 import os
 import re
 from collections.abc import Iterator
@@ -283,7 +284,19 @@ def read_yaml(path: Path, root: Key = ()) -> Document:
         raise ConfigError([ConfigIssue(source, "", f"not a text file ({exc.reason} at byte {exc.start})")]) from None
     except OSError as exc:
         raise ConfigError([ConfigIssue(source, "", f"cannot read: {exc.strerror}")]) from None
-    return parse_yaml(text, Origin(source, path.resolve().parent, root))
+    key = (source, str(path.resolve().parent), root, text)
+    if key not in _PARSED:
+        if len(_PARSED) >= _PARSED_KEPT:
+            _PARSED.pop(next(iter(_PARSED)))
+        _PARSED[key] = parse_yaml(text, Origin(source, path.resolve().parent, root))
+    found = _PARSED[key]  # a sweep's plan reads the same files once per trial: parsed once
+    return Document(copy.deepcopy(found.data), dict(found.origins), dict(found.key_origins))
+
+
+#: Parsed files by (name, folder, key root, text): the text is read every time, so an edited file
+#: is parsed again. Origins are immutable; the data is copied for each reader.
+_PARSED: dict[tuple[str, str, Key, str], Document] = {}
+_PARSED_KEPT = 64
 
 
 def dump_yaml(data: Any) -> str:

@@ -77,8 +77,9 @@ class _McapFile:
 
 
 # A batch item: (encoder, channel index, time, payload): payload is the JSON bytes for RAW, or
-# the numbers of a fixed-layout message that the writer process encodes itself.
-RAW, POSE, FINGERTIP, JOINTS, TF, SCENE = 0, 1, 2, 3, 4, 5
+# the numbers of a fixed-layout message (or, RECORD, a JSON-able dict) that the writer process
+# encodes itself.
+RAW, POSE, FINGERTIP, JOINTS, TF, SCENE, RECORD = 0, 1, 2, 3, 4, 5, 6
 Batch = list[tuple[int, int, int, Any]]
 
 
@@ -94,6 +95,8 @@ def _encode(kind: int, t: int, payload: Any, renderer: scene.SceneRenderer | Non
         return encode.joints(t, *payload).encode()
     if kind == TF:
         return scene.transforms(t, payload).encode()
+    if kind == RECORD:
+        return json.dumps(payload, separators=(",", ":"), allow_nan=False).encode()
     if renderer is None:
         raise LogWriteError("a scene was logged before its renderer was set")
     return renderer.render(t, *payload).encode()
@@ -230,6 +233,11 @@ class LogWriter:
     def write(self, topic: str, t: int, message: dict[str, Any]) -> None:
         """Add a message; ``t`` (ns) is its log and publish time (and its own ``t``/``timestamp``)."""
         self.write_json(topic, t, json.dumps(message, separators=(",", ":"), allow_nan=False))
+
+    def write_record(self, topic: str, t: int, message: dict[str, Any]) -> None:
+        """:meth:`write`, encoded by the writer process (off the run's hot path): ``message`` must not
+        change afterwards."""
+        self._add(RECORD, topic, t, message)
 
     def write_json(self, topic: str, t: int, text: str) -> None:
         """Add a message already encoded as JSON text (see :func:`write`)."""

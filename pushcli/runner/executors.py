@@ -84,6 +84,11 @@ def _pool_execute(run: TrialFunction, job: Job) -> Outcome:
         signal.signal(signal.SIGINT, previous)
 
 
+def _warm_up() -> None:
+    """A worker's first call: import what its trials will run (the task runners)."""
+    importlib.import_module("pushcli.runner.tasks")
+
+
 def _watch(stop: Any, parent: int) -> None:
     """A worker's watchdog: exit when the sweep process is gone; on ``stop``, interrupt the trial
     running (once: a second SIGINT would cut its log's finishing short)."""
@@ -144,6 +149,10 @@ class ProcessBackend:
         self._context = _context()
         self._stop = self._context.Event()
         self._pool = self._new()
+        # Start every worker now: each imports the trial runners while the sweep is planned, not
+        # when its first trial arrives (a worker's start is a fixed cost a short sweep feels).
+        for _ in range(workers):
+            self._pool.submit(_warm_up)
 
     def _new(self) -> cf.ProcessPoolExecutor:
         return cf.ProcessPoolExecutor(

@@ -6,7 +6,6 @@ import math
 from pathlib import Path
 from typing import Any
 
-from pushcli.config import estimates_text
 from pushcli.config.types import Estimate, TrialSpec
 from pushcli.errors import LogWriteError
 from pushcli.log.writer import Keep, LogWriter
@@ -113,6 +112,8 @@ def explore(
         log.write("/summary", t, summary)
     if success:  # once the log it names is finished
         source: dict[str, str | int | float] = {"trial": trial.name, "log": str(out), "seed": seed}
+        from pushcli.config import estimates_text  # the loader (pydantic, yaml): only when writing
+
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
             path.write_text(estimates_text(trial.object, found, source))

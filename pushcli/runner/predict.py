@@ -81,7 +81,7 @@ def record_prediction(
         log.write_pose("/predict/object", t, *estimate)
         if isinstance(predictor, FusedPredictor):
             covariance = predictor.pose_covariance.ravel().tolist()
-            log.write("/predict/covariance", t, {"t": t, "covariance": covariance})
+            log.write_record("/predict/covariance", t, {"t": t, "covariance": covariance})
     return estimate
 
 

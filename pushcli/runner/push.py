@@ -58,7 +58,7 @@ class Pushing:
         command = self.pusher.command(t)
         last = self.pusher.last if self.pusher.phase == "push" else None
         phase = self.pusher.phase
-        self._log.write(
+        self._log.write_record(
             "/control/command",
             t,
             {

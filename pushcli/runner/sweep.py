@@ -22,14 +22,10 @@ from pushcli import __version__
 from pushcli.analysis.sweeps import ERROR_METRICS, aggregates
 from pushcli.config import load_sweep
 from pushcli.config.overrides import Override
-from pushcli.config.types import SweepSpec, TrialSpec, VarySpec
+from pushcli.config.types import SweepSpec, VarySpec
 from pushcli.errors import InputError
-from pushcli.log.writer import Keep
 from pushcli.runner.executors import Backend, DaskBackend, Job, Outcome, ProcessBackend, TrialFunction, run_jobs
-from pushcli.runner.explore import explore
 from pushcli.runner.plan import Plan, PlannedTrial, plan_sweep
-from pushcli.runner.predict import predict
-from pushcli.runner.push import push
 from pushcli.runner.results import (
     RESULTS,
     ResultsTable,
@@ -39,25 +35,9 @@ from pushcli.runner.results import (
     read_sweep_info,
     write_sweep_info,
 )
+from pushcli.runner.tasks import run_trial
 
 LOGS = "logs"
-
-
-def run_trial(trial: TrialSpec, seed: int, out_dir: Path, keep: Keep = "full") -> dict[str, Any]:
-    """Run one trial of a sweep with the command of its task; its log is ``out_dir/<trial name>.mcap``,
-    keeping what ``keep`` says (the sweep's ``log``).
-
-    Returns
-    -------
-    dict
-        The command's summary (DESIGN §6).
-    """
-    log = out_dir / f"{trial.name}.mcap"
-    if trial.task == "push":
-        return push(trial, log, seed, keep)
-    if trial.task == "predict":
-        return predict(trial, log, seed, keep)
-    return explore(trial, log, seed, keep=keep)
 
 
 class Progress(Protocol):
@@ -253,16 +233,18 @@ def sweep(
         After Ctrl-C, once the running trials are stopped; the table is consistent.
     """
     started = time.perf_counter()
-    spec = load_sweep(path, overrides)
-    if seed is not None:
-        spec = replace(spec, seed=seed)
-    plan = plan_sweep(spec)
-    if run is run_trial and spec.log != "full":  # a run of one's own writes its own logs
-        run = functools.partial(run_trial, keep=spec.log)
-    folder = folder if folder is not None else default_folder(spec)
-    existing = _check_folder(folder, plan, resume)
-    backend = _backend(workers, scheduler)  # an unreachable scheduler leaves no folder behind
+    # First the backend: its workers start while the sweep is planned, and an unreachable
+    # scheduler leaves no folder behind.
+    backend = _backend(workers, scheduler)
     try:
+        spec = load_sweep(path, overrides)
+        if seed is not None:
+            spec = replace(spec, seed=seed)
+        plan = plan_sweep(spec)
+        if run is run_trial and spec.log != "full":  # a run of one's own writes its own logs
+            run = functools.partial(run_trial, keep=spec.log)
+        folder = folder if folder is not None else default_folder(spec)
+        existing = _check_folder(folder, plan, resume)
         (folder / LOGS).mkdir(parents=True, exist_ok=True)
         if not existing:
             write_sweep_info(folder, sweep_info(plan))

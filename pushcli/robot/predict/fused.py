@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -51,6 +52,28 @@ RESET_AFTER = 3
 HISTORY = 2.0
 
 
+class Sample(NamedTuple):
+    """The filter after one fingertip sample, kept to re-run from a late camera pose."""
+
+    t: float  # s
+    tip: Tip
+    state: Array  # x, y, theta, log scale after the sample
+    cov: Array  # 4 x 4
+    pushing: bool
+    slipping: bool
+    jacobian: Array | None  # the step's derivatives, where the finger pushed
+
+
+class Predicted(NamedTuple):
+    """One prediction step: the new state and covariance, what the finger did, the derivatives used."""
+
+    state: Array
+    cov: Array
+    pushing: bool
+    slipping: bool
+    jacobian: Array | None
+
+
 class FusedPredictor:
     """The pose filter, fed the sensor stream message by message.
 
@@ -78,22 +101,48 @@ class FusedPredictor:
         self.slipping = False
         self.rejected = 0  # camera poses rejected so far
         self._in_a_row = 0
-        # Per fingertip sample: (t, tip, pose after it, covariance after it, pushing, slipping).
-        self._history: deque[tuple[float, Tip, Array, Array, bool, bool]] = deque()
+        self._history: deque[Sample] = deque()
         self._tips: deque[Tip] = deque(maxlen=SMOOTHING + 1)
 
     # The filter's two steps -------------------------------------------------------------------
 
-    def _predict(self, state: Array, cov: Array, tips: deque[Tip]) -> tuple[Array, Array, bool, bool]:
+    def _predict(self, state: Array, cov: Array, tips: deque[Tip], jacobian: Array | None = None) -> Predicted:
+        """The model step from ``state``, and its covariance through the step's derivatives (``jacobian``
+        when given: those of the same step from a nearby state)."""
         x, y, theta, log_scale = state.tolist()
         dt, velocity, force = finger_motion(tips)
         scale = math.exp(log_scale)
         if dt <= 0.0 or self._step.too_weak(force, scale):
-            return state.copy(), cov, False, False
+            return Predicted(state.copy(), cov, False, False, None)
         pose, finger = (x, y, theta), tips[-1][1:3]
         first = self._step(pose, scale, finger, velocity, force, dt)
         if not first[3]:
-            return state.copy(), cov, False, False
+            return Predicted(state.copy(), cov, False, False, None)
+        new = np.array(first[:3])
+        if jacobian is None:
+            jacobian = self._jacobian(first, state, finger, velocity, force, dt)
+        d = new - state[:3]
+        d[2] = float(wrap_angle(d[2]))
+        moved = float(np.hypot(d[0], d[1]))
+        walk_p, walk_a = PUSH_WALK
+        q_p = (MODEL_ERROR_POSITION * moved) ** 2 + walk_p**2 * dt
+        q_a = (MODEL_ERROR_ANGLE * abs(d[2])) ** 2 + (MODEL_ERROR_TURN_PER_METRE * moved) ** 2 + walk_a**2 * dt
+        Q = np.diag([q_p, q_p, q_a, SCALE_WALK**2 * dt])
+        F = jacobian
+        return Predicted(np.append(new, log_scale), F @ cov @ F.T + Q, True, first[4], jacobian)
+
+    def _jacobian(
+        self,
+        first: tuple[float, float, float, bool, bool],
+        state: Array,
+        finger: tuple[float, float],
+        velocity: tuple[float, float],
+        force: tuple[float, float],
+        dt: float,
+    ) -> Array:
+        """The model step's derivatives (4 x 4, with the log scale's identity row)."""
+        x, y, theta, log_scale = state.tolist()
+        pose, scale = (x, y, theta), math.exp(log_scale)
         # The model step from the state nudged along each of its four coordinates (x, y, theta, log
         # scale) for the step's numerical derivatives: the turning rate depends on where the finger
         # is on the face, so an error across the face becomes an error in angle, and on m_max / f_max.
@@ -108,19 +157,11 @@ class FusedPredictor:
         poses = np.array([step[:3] for step in steps])
         pushing = np.array([step[3] for step in steps])
         nudge = np.diag(STATE_STEP)
-        new = poses[0]
-        d = new - state[:3]
-        d[2] = float(wrap_angle(d[2]))
-        moved = float(np.hypot(d[0], d[1]))
-        change = poses[1:] - new  # (4, 3): how each nudge moved the step's end
+        change = poses[1:] - poses[0]  # (4, 3): how each nudge moved the step's end
         change[:, 2] = wrap_angle(change[:, 2])
         F = np.eye(4)
         F[:3, :] += np.where(pushing[1:, None], (change - nudge[:, :3]) / np.asarray(STATE_STEP)[:, None], 0.0).T
-        walk_p, walk_a = PUSH_WALK
-        q_p = (MODEL_ERROR_POSITION * moved) ** 2 + walk_p**2 * dt
-        q_a = (MODEL_ERROR_ANGLE * abs(d[2])) ** 2 + (MODEL_ERROR_TURN_PER_METRE * moved) ** 2 + walk_a**2 * dt
-        Q = np.diag([q_p, q_p, q_a, SCALE_WALK**2 * dt])
-        return np.append(new, log_scale), F @ cov @ F.T + Q, True, first[4]
+        return F
 
     def _update(self, state: Array, cov: Array, z: Array) -> tuple[Array, Array, bool]:
         innovation = z - state[:3]
@@ -143,10 +184,11 @@ class FusedPredictor:
         """Predict over the interval since the last sample."""
         tip: Tip = (msg.t / NS, msg.x, msg.y, msg.fx, msg.fy)
         self._tips.append(tip)
+        jacobian = None
         if self.pose is not None and len(self._tips) >= 2:
-            self.pose, self.cov, self.pushing, self.slipping = self._predict(self.pose, self.cov, self._tips)
+            self.pose, self.cov, self.pushing, self.slipping, jacobian = self._predict(self.pose, self.cov, self._tips)
         pose = self.pose.copy() if self.pose is not None else np.full(4, np.nan)
-        self._history.append((tip[0], tip, pose, self.cov.copy(), self.pushing, self.slipping))
+        self._history.append(Sample(tip[0], tip, pose, self.cov.copy(), self.pushing, self.slipping, jacobian))
         while self._history and self._history[0][0] < tip[0] - HISTORY:
             self._history.popleft()
 
@@ -157,11 +199,11 @@ class FusedPredictor:
         history = list(self._history)
         # The state at the capture: after the last fingertip sample not later than it.
         before = [i for i, h in enumerate(history) if h[0] <= t]
-        if self.pose is None or not before or np.isnan(history[before[-1]][2]).any():
+        if self.pose is None or not before or np.isnan(history[before[-1]].state).any():
             self._believe(z, t, history)
             return
         i = before[-1]
-        pose, cov = history[i][2], history[i][3]
+        pose, cov = history[i].state, history[i].cov
         pose, cov, accepted = self._update(pose, cov, z)
         if not accepted:
             self.rejected += 1
@@ -170,9 +212,10 @@ class FusedPredictor:
                 self._believe(z, t, history)
             return
         self._in_a_row = 0
-        self._rerun(pose, cov, history, i)
+        # A correction this small leaves the step's derivatives as they were: the re-run reuses them.
+        self._rerun(pose, cov, history, i, reuse=True)
 
-    def _believe(self, z: Array, t: float, history: list[tuple[float, Tip, Array, Array, bool, bool]]) -> None:
+    def _believe(self, z: Array, t: float, history: list[Sample]) -> None:
         """Start again from the camera pose (the first one, or after the object was moved)."""
         self._in_a_row = 0
         before = [i for i, h in enumerate(history) if h[0] <= t]
@@ -182,21 +225,20 @@ class FusedPredictor:
         cov[3, 3] = self.cov[3, 3] if self.pose is not None else SCALE_PRIOR**2
         self._rerun(np.append(z, scale), cov, history, before[-1] if before else -1)
 
-    def _rerun(
-        self, pose: Array, cov: Array, history: list[tuple[float, Tip, Array, Array, bool, bool]], i: int
-    ) -> None:
-        """Replace the states after sample ``i`` by the model's, run from ``pose`` and ``cov``."""
-        tips: deque[Tip] = deque((h[1] for h in history[max(0, i - SMOOTHING) : i + 1]), maxlen=SMOOTHING + 1)
+    def _rerun(self, pose: Array, cov: Array, history: list[Sample], i: int, reuse: bool = False) -> None:
+        """Replace the states after sample ``i`` by the model's, run from ``pose`` and ``cov`` (with
+        ``reuse``, through the derivatives the first run found)."""
+        tips: deque[Tip] = deque((h.tip for h in history[max(0, i - SMOOTHING) : i + 1]), maxlen=SMOOTHING + 1)
         kept = history[: i + 1]
         if kept:
-            t0, tip0, _, _, pushing, slipping = kept[-1]
-            kept[-1] = (t0, tip0, pose.copy(), cov.copy(), pushing, slipping)
+            kept[-1] = kept[-1]._replace(state=pose.copy(), cov=cov.copy())
         pushing = slipping = False
-        for t_h, tip, _, _, _, _ in history[i + 1 :]:
-            tips.append(tip)
+        for sample in history[i + 1 :]:
+            tips.append(sample.tip)
+            jacobian = sample.jacobian if reuse else None
             if len(tips) >= 2:
-                pose, cov, pushing, slipping = self._predict(pose, cov, tips)
-            kept.append((t_h, tip, pose.copy(), cov.copy(), pushing, slipping))
+                pose, cov, pushing, slipping, jacobian = self._predict(pose, cov, tips, jacobian)
+            kept.append(Sample(sample.t, sample.tip, pose.copy(), cov.copy(), pushing, slipping, jacobian))
         self._history = deque(kept)
         self.pose, self.cov = pose, cov
         if i + 1 < len(history):

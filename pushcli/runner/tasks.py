@@ -1,0 +1,30 @@
+"""One trial of a sweep, as a worker runs it: the command of its task. Apart from the sweep's own
+modules, so that a worker imports only what its trials run (a worker's start is a fixed cost)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from pushcli.config.types import TrialSpec
+from pushcli.log.writer import Keep
+from pushcli.runner.explore import explore
+from pushcli.runner.predict import predict
+from pushcli.runner.push import push
+
+
+def run_trial(trial: TrialSpec, seed: int, out_dir: Path, keep: Keep = "full") -> dict[str, Any]:
+    """Run one trial of a sweep with the command of its task; its log is ``out_dir/<trial name>.mcap``,
+    keeping what ``keep`` says (the sweep's ``log``).
+
+    Returns
+    -------
+    dict
+        The command's summary (DESIGN §6).
+    """
+    log = out_dir / f"{trial.name}.mcap"
+    if trial.task == "push":
+        return push(trial, log, seed, keep)
+    if trial.task == "predict":
+        return predict(trial, log, seed, keep)
+    return explore(trial, log, seed, keep=keep)
