@@ -262,18 +262,29 @@ def contact_motion(
     heading = atan2(mx * vy - my * vx, mx * vx + my * vy)
     inward = vx * ix + vy * iy
     pushing = inward > _SPEED_EPS
-    beyond_left = ops.both(pushing, heading > atan2(mx * left_y - my * left_x, mx * left_x + my * left_y))
-    beyond_right = ops.both(pushing, heading < atan2(mx * right_y - my * right_x, mx * right_x + my * right_y))
-    sliding = ops.either(beyond_left, beyond_right)
-    state = ops.where(
-        ops.negate(pushing),
-        ContactState.SEPARATE,
-        ops.where(
-            beyond_left, ContactState.SLIDE_LEFT, ops.where(beyond_right, ContactState.SLIDE_RIGHT, ContactState.STICK)
-        ),
-    )
-    if ops is ScalarOps and not sliding:
-        return state, (vx if pushing else 0.0), (vy if pushing else 0.0)
+    if ops is ScalarOps:  # one finger: decide with ifs, and compute the sliding edge only when sliding
+        if not pushing:
+            return ContactState.SEPARATE, 0.0, 0.0
+        if heading > atan2(mx * left_y - my * left_x, mx * left_x + my * left_y):
+            state, beyond_left = ContactState.SLIDE_LEFT, True
+        elif heading < atan2(mx * right_y - my * right_x, mx * right_x + my * right_y):
+            state, beyond_left = ContactState.SLIDE_RIGHT, False
+        else:
+            return ContactState.STICK, vx, vy
+        sliding = True
+    else:
+        beyond_left = ops.both(pushing, heading > atan2(mx * left_y - my * left_x, mx * left_x + my * left_y))
+        beyond_right = ops.both(pushing, heading < atan2(mx * right_y - my * right_x, mx * right_x + my * right_y))
+        sliding = ops.either(beyond_left, beyond_right)
+        state = ops.where(
+            ops.negate(pushing),
+            ContactState.SEPARATE,
+            ops.where(
+                beyond_left,
+                ContactState.SLIDE_LEFT,
+                ops.where(beyond_right, ContactState.SLIDE_RIGHT, ContactState.STICK),
+            ),
+        )
     # Sliding: the kinetic cone's edge on that side (eq. 19), scaled to the finger's inward speed (eq. 21).
     left_x, left_y, right_x, right_y = cone_edges(cx, cy, nx, ny, rho, mu_slide)
     edge_x, edge_y = ops.where(beyond_left, left_x, right_x), ops.where(beyond_left, left_y, right_y)

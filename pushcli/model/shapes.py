@@ -262,39 +262,32 @@ def closest_face(ops: Ops, faces: tuple[FaceRow, ...], px: Any, py: Any) -> Clos
 
     Outside means beyond some face's supporting line. At a corner the earlier face wins ties.
     """
-    if ops is ScalarOps:
-        # One point: plain comparisons instead of choices over arrays.
-        best = out = 0.0
-        for i, row in enumerate(faces):
-            t, fx, fy, d, h = face_distance(ops, row, px, py)
-            if i == 0 or d < best:
-                best, face, qx, qy, along, normal_x, normal_y = d, i, fx, fy, t, row.nx, row.ny
-            if i == 0 or h > out:
-                out = h
-        return Closest(face, qx, qy, along, best if out > 0.0 else -best, normal_x, normal_y)
-    for i, row in enumerate(faces):
-        t, fx, fy, d, h = face_distance(ops, row, px, py)
+    scalar = ops is ScalarOps  # one point: plain comparisons instead of choices over arrays
+    clip01, sqrt, where = ops.clip01, ops.sqrt, ops.where
+    face: Any = 0
+    for i, (sx, sy, ex, ey, length2, nx, ny) in enumerate(faces):
+        # The face's point closest to the query, its distance, and the query's height above the
+        # face's supporting line.
+        rx, ry = px - sx, py - sy
+        t = clip01((rx * ex + ry * ey) / length2)
+        fx, fy = sx + t * ex, sy + t * ey
+        dx, dy = px - fx, py - fy
+        d = sqrt(dx * dx + dy * dy)
+        h = rx * nx + ry * ny
         if i == 0:
-            best, face, qx, qy, along, out, normal_x, normal_y = d, 0, fx, fy, t, h, row.nx, row.ny
-            continue
-        closer = d < best
-        best = ops.where(closer, d, best)
-        face = ops.where(closer, i, face)
-        qx, qy, along = ops.where(closer, fx, qx), ops.where(closer, fy, qy), ops.where(closer, t, along)
-        normal_x, normal_y = ops.where(closer, row.nx, normal_x), ops.where(closer, row.ny, normal_y)
-        out = ops.maximum(out, h)
-    return Closest(face, qx, qy, along, ops.where(out > 0.0, best, -best), normal_x, normal_y)
-
-
-def face_distance(ops: Ops, face: FaceRow, px: Any, py: Any) -> tuple[Any, Any, Any, Any, Any]:
-    """The point of one face closest to ``(px, py)``: its position along the face (0 to 1), the
-    point, its distance, and the height of the query above the face's supporting line."""
-    sx, sy, ex, ey, length2, nx, ny = face
-    rx, ry = px - sx, py - sy
-    t = ops.clip01((rx * ex + ry * ey) / length2)
-    fx, fy = sx + t * ex, sy + t * ey
-    dx, dy = px - fx, py - fy
-    return t, fx, fy, ops.sqrt(dx * dx + dy * dy), rx * nx + ry * ny
+            best, qx, qy, along, out, normal_x, normal_y = d, fx, fy, t, h, nx, ny
+        elif scalar:
+            if d < best:
+                best, face, qx, qy, along, normal_x, normal_y = d, i, fx, fy, t, nx, ny
+            if h > out:
+                out = h
+        else:
+            closer = d < best
+            best, face = where(closer, d, best), where(closer, i, face)
+            qx, qy, along = where(closer, fx, qx), where(closer, fy, qy), where(closer, t, along)
+            normal_x, normal_y = where(closer, nx, normal_x), where(closer, ny, normal_y)
+            out = ops.maximum(out, h)
+    return Closest(face, qx, qy, along, where(out > 0.0, best, -best), normal_x, normal_y)
 
 
 class Closest(NamedTuple):

@@ -25,7 +25,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from pushcli.model.params import ObjectModel
-from pushcli.model.se2 import wrap_angle
+from pushcli.model.se2 import wrap, wrap_angle
 from pushcli.robot.predict.paper import SMOOTHING, Contact, ModelStep, Tip, finger_motion
 from pushcli.streams import NS, Fingertip, Pose2D
 
@@ -118,18 +118,19 @@ class FusedPredictor:
         first = self._step(pose, scale, finger, velocity, force, dt)
         if not first[3]:
             return Predicted(state.copy(), cov, False, False, None)
-        new = np.array(first[:3])
         if jacobian is None:
             jacobian = self._jacobian(first, state, finger, velocity, force, dt)
-        d = new - state[:3]
-        d[2] = float(wrap_angle(d[2]))
-        moved = float(np.hypot(d[0], d[1]))
+        new_x, new_y, new_theta = first[:3]
+        moved = math.sqrt((new_x - x) ** 2 + (new_y - y) ** 2)
+        turned = abs(wrap(new_theta - theta))
         walk_p, walk_a = PUSH_WALK
         q_p = (MODEL_ERROR_POSITION * moved) ** 2 + walk_p**2 * dt
-        q_a = (MODEL_ERROR_ANGLE * abs(d[2])) ** 2 + (MODEL_ERROR_TURN_PER_METRE * moved) ** 2 + walk_a**2 * dt
-        Q = np.diag([q_p, q_p, q_a, SCALE_WALK**2 * dt])
+        q_a = (MODEL_ERROR_ANGLE * turned) ** 2 + (MODEL_ERROR_TURN_PER_METRE * moved) ** 2 + walk_a**2 * dt
         F = jacobian
-        return Predicted(np.append(new, log_scale), F @ cov @ F.T + Q, True, first[4], jacobian)
+        propagated = F @ cov @ F.T
+        for i, q in enumerate((q_p, q_p, q_a, SCALE_WALK**2 * dt)):
+            propagated[i, i] += q
+        return Predicted(np.array([new_x, new_y, new_theta, log_scale]), propagated, True, first[4], jacobian)
 
     def _jacobian(
         self,
@@ -154,14 +155,17 @@ class FusedPredictor:
             self._step((x, y, theta + da), scale, finger, velocity, force, dt),
             self._step(pose, math.exp(log_scale + ds), finger, velocity, force, dt),
         ]
-        poses = np.array([step[:3] for step in steps])
-        pushing = np.array([step[3] for step in steps])
-        nudge = np.diag(STATE_STEP)
-        change = poses[1:] - poses[0]  # (4, 3): how each nudge moved the step's end
-        change[:, 2] = wrap_angle(change[:, 2])
-        F = np.eye(4)
-        F[:3, :] += np.where(pushing[1:, None], (change - nudge[:, :3]) / np.asarray(STATE_STEP)[:, None], 0.0).T
-        return F
+        F = [[1.0 if i == j else 0.0 for j in range(4)] for i in range(4)]
+        for j in range(4):  # column j: how nudging coordinate j moved the step's end (where it pushed)
+            moved = steps[j + 1]
+            if moved[3]:
+                step = STATE_STEP[j]
+                for i in range(3):
+                    change = moved[i] - first[i]
+                    if i == 2:
+                        change = wrap(change)
+                    F[i][j] += (change - (step if i == j else 0.0)) / step
+        return np.array(F)
 
     def _update(self, state: Array, cov: Array, z: Array) -> tuple[Array, Array, bool]:
         innovation = z - state[:3]
