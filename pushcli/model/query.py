@@ -13,11 +13,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from pushcli.model._ops import ScalarOps
 from pushcli.model.contact import ContactState, finger_contact, inside_friction_cone
 from pushcli.model.kinematics import object_twist, table_twist
 from pushcli.model.limit_surface import start_stop_ratio
 from pushcli.model.params import ObjectModel
-from pushcli.model.shapes import BoundaryPoint
+from pushcli.model.shapes import closest_face, loaded_face
 
 
 @dataclass(frozen=True)
@@ -93,17 +94,6 @@ def _pair(a: ArrayLike) -> tuple[float, float]:
     return float(v[0]), float(v[1])
 
 
-def _loaded_face(obj: ObjectModel, where: BoundaryPoint, v_F: ArrayLike) -> int:
-    """At a corner, the face the push loads most (its inward normal most along ``v_F``)."""
-    f = obj.shape.faces
-    ends = np.hypot(*(np.stack([f.start, f.end]) - where.point).transpose(2, 0, 1))  # (2, n)
-    touching = np.flatnonzero(ends.min(axis=0) < 1e-9)
-    if len(touching) < 2:
-        return int(where.face)
-    load = -f.normal[touching] @ np.asarray(v_F, dtype=float)
-    return int(touching[np.argmax(load)])
-
-
 def query_push(
     obj: ObjectModel,
     p_OC: ArrayLike,
@@ -130,10 +120,13 @@ def query_push(
     -------
     PushAnswer
     """
-    where = obj.shape.closest_boundary_point(p_OC)
-    face = _loaded_face(obj, where, v_F)
-    normal = obj.shape.faces.normal[face]
-    c = where.point
+    px, py = _pair(p_OC)
+    vx, vy = _pair(v_F)
+    faces = obj.shape.face_table
+    where = loaded_face(ScalarOps, faces, closest_face(ScalarOps, faces, px, py), vx, vy)
+    face = int(where.face)
+    normal = np.array([where.nx, where.ny])
+    c = np.array([where.x, where.y])
     motion = finger_contact(c, normal, v_F, obj.rho, obj.finger.static, obj.finger.kinetic)
     twist = object_twist(c, motion.v_C, obj.rho)
     pose = np.asarray(X_TO, dtype=float)

@@ -290,6 +290,47 @@ def closest_face(ops: Ops, faces: tuple[FaceRow, ...], px: Any, py: Any) -> Clos
     return Closest(face, qx, qy, along, where(out > 0.0, best, -best), normal_x, normal_y)
 
 
+def loaded_face(ops: Ops, faces: tuple[FaceRow, ...], where: Closest, vx: Any, vy: Any) -> Closest:
+    """The face a finger touches, by the one corner rule: where :func:`closest_face` found a corner,
+    the face of the two meeting there that a finger moving at ``(vx, vy)`` (frame O) loads most
+    (its inward normal most along the motion; on a tie the earlier face); elsewhere the closest face.
+
+    Components as :func:`closest_face`'s: floats with :class:`ScalarOps`, arrays with :class:`ArrayOps`.
+    """
+    n = len(faces)
+    if ops is ScalarOps:
+        if where.along == 0.0:
+            other, along = (where.face - 1) % n, 1.0  # the corner ends the face before
+        elif where.along == 1.0:
+            other, along = (where.face + 1) % n, 0.0  # ... or starts the face after
+        else:
+            return where
+        row = faces[other]
+        if _load(row.nx, row.ny, vx, vy) > _load(where.nx, where.ny, vx, vy):
+            return where._replace(face=other, along=along, nx=row.nx, ny=row.ny)
+        return where
+    face = np.asarray(where.face)
+    at_start, at_end = where.along == 0.0, where.along == 1.0
+    other = np.where(at_start, face - 1, face + 1) % n
+    nx_all, ny_all = np.array([f.nx for f in faces]), np.array([f.ny for f in faces])
+    other_nx, other_ny = nx_all[other], ny_all[other]
+    switch = (at_start | at_end) & (_load(other_nx, other_ny, vx, vy) > _load(where.nx, where.ny, vx, vy))
+    return Closest(
+        np.where(switch, other, face),
+        where.x,
+        where.y,
+        np.where(switch, np.where(at_start, 1.0, 0.0), where.along),
+        where.distance,
+        np.where(switch, other_nx, where.nx),
+        np.where(switch, other_ny, where.ny),
+    )
+
+
+def _load(nx: Any, ny: Any, vx: Any, vy: Any) -> Any:
+    """How much a finger moving at ``(vx, vy)`` pushes into a face of outward normal ``(nx, ny)``."""
+    return -(nx * vx + ny * vy)
+
+
 class Closest(NamedTuple):
     """:func:`closest_face`'s answer, component-wise (floats, or arrays of the query's shape)."""
 

@@ -105,3 +105,32 @@ def test_a_model_step_is_the_same_for_one_pose_and_for_a_batch(name: str, contac
             dt,
         )
         assert one == (*moved[i].tolist(), bool(pushing[i]), bool(slipping[i]))
+
+
+@pytest.mark.parametrize("name", SHAPES)
+def test_one_corner_rule_for_the_model_query_and_the_predictor(name: str) -> None:
+    # A finger in the wedge beyond a corner is equally close to both faces meeting there: the face
+    # it loads is the one its motion pushes into most, for `pushcli model` (query_push) and for the
+    # predictor's step alike (the issue: they could pick different faces at a corner).
+    from pushcli.model.query import query_push
+    from pushcli.model.shapes import loaded_face
+
+    shape = SHAPES[name]
+    model = ObjectModel(shape, 0.4, FrictionPair(0.4, 0.3), FrictionPair(0.6, 0.5))
+    faces = shape.face_table
+    n = len(faces)
+    for k in range(n):
+        corner = shape.vertices[k]  # starts face k, ends face k - 1
+        before, after = faces[(k - 1) % n], faces[k]
+        outward = np.array([before.nx + after.nx, before.ny + after.ny])
+        finger = corner + 0.002 * outward / np.linalg.norm(outward)
+        for face, row in (((k - 1) % n, before), (k, after)):
+            v = (-0.02 * row.nx, -0.02 * row.ny)  # straight into this face
+            where = loaded_face(ScalarOps, faces, closest_face(ScalarOps, faces, *finger.tolist()), *v)
+            assert where.face == face
+            assert (where.x, where.y) == pytest.approx(tuple(corner.tolist()), abs=1e-15)  # the corner
+            assert query_push(model, finger, v).face == face
+            batch = loaded_face(
+                ArrayOps, faces, closest_face(ArrayOps, faces, np.array([finger[0]]), np.array([finger[1]])), *v
+            )
+            assert int(batch.face[0]) == face

@@ -30,7 +30,7 @@ from pushcli.model.kinematics import apply_M
 from pushcli.model.limit_surface import ratio_at
 from pushcli.model.params import ObjectModel
 from pushcli.model.se2 import integrate_twist, rotate_xy
-from pushcli.model.shapes import FaceRow, Shape, closest_face
+from pushcli.model.shapes import FaceRow, Shape, closest_face, loaded_face
 from pushcli.streams import NS, Fingertip, Pose2D
 
 Array = NDArray[np.float64]
@@ -102,11 +102,11 @@ def push_kernel(
     x, y, theta = pose
     c, s = ops.cos(theta), ops.sin(theta)
     px, py = rotate_xy(c, -s, finger[0] - x, finger[1] - y)  # the finger, frame O
-    where = closest_face(ops, faces, px, py)
+    vx, vy = rotate_xy(c, -s, velocity[0], velocity[1])
+    where = loaded_face(ops, faces, closest_face(ops, faces, px, py), vx, vy)
     nx, ny = where.nx, where.ny
     near = where.distance - radius < CONTACT_GAP
     cx, cy = where.x - cof_x, where.y - cof_y  # the contact point seen from the centre of friction
-    vx, vy = rotate_xy(c, -s, velocity[0], velocity[1])
     if force is None:
         pushing = ops.both(near, vx * -nx + vy * -ny > 0.0)
     else:
