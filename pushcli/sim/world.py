@@ -33,6 +33,9 @@ from pushcli.sim.support import support_grid
 Array = NDArray[np.float64]
 
 OBJECT, FINGER = 1, 2
+#: The setters of pymunk's force and torque properties, called as functions: a body's attribute
+#: assignment goes through a typing mixin's ``__setattr__`` first, twice the cost (three per step).
+_SET_FORCE, _SET_TORQUE = vars(pymunk.Body)["force"].fset, vars(pymunk.Body)["torque"].fset
 #: Relative tangential speed (m/s) above which the finger counts as slipping on the object.
 SLIP_SPEED = 1e-4
 #: How often (Hz) the finger's slip is checked to switch its static and kinetic coefficient.
@@ -165,7 +168,7 @@ class World:
         norm = math.hypot(fx, fy)
         if norm > self._force_limit:
             fx, fy = fx * self._force_limit / norm, fy * self._force_limit / norm
-        finger.force = (fx, fy)
+        _SET_FORCE(finger, (fx, fy))
         self._contact_seen = False
         self._contact_point = None
         if not self._frozen:
@@ -195,8 +198,8 @@ class World:
         self._before = (v.x, v.y, omega)  # table frame: moves_on compares in any one frame
         c, s = math.cos(angle), math.sin(angle)
         fx, fy, moment = self.table.kinetic_wrench(c * v.x + s * v.y, c * v.y - s * v.x, omega)
-        body.force = (c * fx - s * fy, s * fx + c * fy)
-        body.torque = moment
+        _SET_FORCE(body, (c * fx - s * fy, s * fx + c * fy))
+        _SET_TORQUE(body, moment)
 
     def _freeze(self) -> None:
         """Hold the object at rest: immovable for the contact solver while static friction holds."""
