@@ -9,6 +9,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from pushcli.errors import GeometryError
+
 Array = NDArray[np.float64]
 
 
@@ -29,3 +31,11 @@ def matrix(*rows: tuple[ArrayLike, ...]) -> Array:
         for j, e in enumerate(row):
             out[..., i, j] = e
     return out
+
+
+def xy(name: str, value: ArrayLike) -> tuple[Array, Array]:
+    """The x and y components of ``(..., 2)`` vectors; a wrong shape is a GeometryError naming ``name``."""
+    array = np.asarray(value, dtype=float)
+    if array.ndim == 0 or array.shape[-1] != 2:
+        raise GeometryError(f"{name} must have shape (..., 2), got {array.shape}")
+    return array[..., 0], array[..., 1]

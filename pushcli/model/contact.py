@@ -22,6 +22,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from pushcli.errors import GeometryError
 from pushcli.model._arrays import vector
+from pushcli.model._arrays import xy as _xy
 from pushcli.model._ops import ArrayOps, Ops, ScalarOps
 from pushcli.model.kinematics import apply_B
 
@@ -48,10 +49,6 @@ class ContactMotion(NamedTuple):
     v_slide: Array  # (..., 2) finger velocity relative to that point, frame O (m/s), eq. (20)
 
 
-def _cross(a: Array, b: Array) -> Array:
-    return np.asarray(a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0])
-
-
 def _dot(a: Array, b: Array) -> Array:
     return np.asarray(np.sum(a * b, axis=-1))
 
@@ -69,9 +66,15 @@ def contact_axes(n_O: ArrayLike) -> tuple[Array, Array]:
     x_in, t_left : ndarray, shape (..., 2)
         ``-n`` and ``-n`` turned by +90 degrees.
     """
-    n = np.asarray(n_O, dtype=float)
-    x_in = -n
-    return x_in, vector(-x_in[..., 1], x_in[..., 0])
+    ix, iy, lx, ly = face_axes(*_xy("n_O", n_O))
+    return vector(ix, iy), vector(lx, ly)
+
+
+def face_axes(nx: Any, ny: Any) -> tuple[Any, Any, Any, Any]:
+    """:func:`contact_axes` component-wise, for floats or arrays: ``x_in = -n`` and ``t_left``, ``x_in``
+    turned by +90 degrees."""
+    ix, iy = -nx, -ny
+    return ix, iy, -iy, ix
 
 
 def friction_cone_edges(n_O: ArrayLike, mu: ArrayLike) -> tuple[Array, Array]:
@@ -89,7 +92,7 @@ def friction_cone_edges(n_O: ArrayLike, mu: ArrayLike) -> tuple[Array, Array]:
     F_left, F_right : ndarray, shape (..., 2)
         ``x_in + mu t_left`` and ``x_in - mu t_left`` (N per N of normal force), frame O.
     """
-    nx, ny = _xy(n_O)
+    nx, ny = _xy("n_O", n_O)
     left_x, left_y, right_x, right_y = cone_forces(nx, ny, np.asarray(mu, dtype=float))
     return vector(left_x, left_y), vector(right_x, right_y)
 
@@ -136,8 +139,8 @@ def velocity_cone_edges(p_OC: ArrayLike, n_O: ArrayLike, rho: ArrayLike, mu: Arr
     n_left, n_right : ndarray, shape (..., 2)
         Velocity directions (unnormalised) for the left and right cone edges, frame O.
     """
-    cx, cy = _xy(p_OC)
-    nx, ny = _xy(n_O)
+    cx, cy = _xy("p_OC", p_OC)
+    nx, ny = _xy("n_O", n_O)
     left_x, left_y, right_x, right_y = cone_edges(
         cx, cy, nx, ny, np.asarray(rho, dtype=float), np.asarray(mu, dtype=float)
     )
@@ -155,8 +158,7 @@ def cone_edges(cx: Any, cy: Any, nx: Any, ny: Any, rho: Any, mu: Any) -> tuple[A
 
 def cone_forces(nx: Any, ny: Any, mu: Any) -> tuple[Any, Any, Any, Any]:
     """:func:`friction_cone_edges` component-wise, for floats or arrays: ``x_in +- mu t_left``."""
-    ix, iy = -nx, -ny  # x_in
-    lx, ly = -iy, ix  # t_left: x_in turned by +90 degrees
+    ix, iy, lx, ly = face_axes(nx, ny)
     return ix + mu * lx, iy + mu * ly, ix - mu * lx, iy - mu * ly
 
 
@@ -180,12 +182,20 @@ def scale_to_finger(n_C: ArrayLike, n_O: ArrayLike, v_F: ArrayLike) -> Array:
     ndarray, shape (..., 2)
         ``v_c`` (m/s); zero where ``n_c`` has no inward part.
     """
-    n_c = np.asarray(n_C, dtype=float)
-    x_in, _ = contact_axes(n_O)
-    den = _dot(n_c, x_in)
-    safe = np.abs(den) > _SPEED_EPS
-    alpha = np.where(safe, _dot(np.asarray(v_F, dtype=float), x_in) / np.where(safe, den, 1.0), 0.0)
-    return np.asarray(alpha[..., None] * n_c)
+    ex, ey = _xy("n_C", n_C)
+    nx, ny = _xy("n_O", n_O)
+    vx, vy = _xy("v_F", v_F)
+    return vector(*scaled_to_finger(ArrayOps, ex, ey, nx, ny, vx, vy))
+
+
+def scaled_to_finger(ops: Ops, ex: Any, ey: Any, nx: Any, ny: Any, vx: Any, vy: Any) -> tuple[Any, Any]:
+    """:func:`scale_to_finger` component-wise (eq. 21), for floats or arrays: the direction ``(ex, ey)``
+    scaled so that its part along ``x_in = -n`` is the finger's; zero where it has none."""
+    ix, iy, _, _ = face_axes(nx, ny)
+    den = ex * ix + ey * iy
+    safe = ops.fabs(den) > _SPEED_EPS
+    alpha = ops.where(safe, (vx * ix + vy * iy) / ops.where(safe, den, 1.0), 0.0)
+    return alpha * ex, alpha * ey
 
 
 def finger_contact(
@@ -222,9 +232,9 @@ def finger_contact(
     if mu_slide is not None and np.any(np.asarray(mu_slide) > np.asarray(mu_stick)):
         # A wider kinetic cone could put the edge velocity where only a pulling finger reaches.
         raise GeometryError(f"need mu_slide <= mu_stick, got {np.asarray(mu_slide)} and {np.asarray(mu_stick)}")
-    cx, cy = _xy(p_OC)
-    nx, ny = _xy(n_O)
-    vx, vy = _xy(v_F)
+    cx, cy = _xy("p_OC", p_OC)
+    nx, ny = _xy("n_O", n_O)
+    vx, vy = _xy("v_F", v_F)
     rho_, stick = np.asarray(rho, dtype=float), np.asarray(mu_stick, dtype=float)
     slide = stick if mu_slide is None else np.asarray(mu_slide, dtype=float)
     state, v_cx, v_cy = contact_motion(ArrayOps, cx, cy, nx, ny, vx, vy, rho_, stick, slide)
@@ -237,11 +247,6 @@ def finger_contact(
     return ContactMotion(np.broadcast_to(state, shape).astype(np.intp), v_C, v_slide)
 
 
-def _xy(a: ArrayLike) -> tuple[Array, Array]:
-    array = np.asarray(a, dtype=float)
-    return array[..., 0], array[..., 1]
-
-
 def contact_motion(
     ops: Ops, cx: Any, cy: Any, nx: Any, ny: Any, vx: Any, vy: Any, rho: Any, mu_stick: Any, mu_slide: Any
 ) -> tuple[Any, Any, Any]:
@@ -250,7 +255,7 @@ def contact_motion(
     velocity ``(v_cx, v_cy)`` for a finger at ``(cx, cy)`` on the face of outward normal
     ``(nx, ny)``, moving at ``(vx, vy)`` (frame O). ``mu_slide <= mu_stick`` is the caller's to
     check."""
-    ix, iy = -nx, -ny  # x_in
+    ix, iy, _, _ = face_axes(nx, ny)  # x_in
     # The friction cone's edges (eq. 18) as velocities (eq. 19), and the velocity the inward normal
     # force causes, which lies inside the cone. Angles are measured from it: plain cross products
     # with the edges would misjudge the side when one edge points out of the face (high friction
@@ -288,9 +293,7 @@ def contact_motion(
     # Sliding: the kinetic cone's edge on that side (eq. 19), scaled to the finger's inward speed (eq. 21).
     left_x, left_y, right_x, right_y = cone_edges(cx, cy, nx, ny, rho, mu_slide)
     edge_x, edge_y = ops.where(beyond_left, left_x, right_x), ops.where(beyond_left, left_y, right_y)
-    den = edge_x * ix + edge_y * iy
-    safe = ops.fabs(den) > _SPEED_EPS
-    alpha = ops.where(safe, inward / ops.where(safe, den, 1.0), 0.0)
-    v_cx = ops.where(sliding, alpha * edge_x, ops.where(pushing, vx, 0.0))
-    v_cy = ops.where(sliding, alpha * edge_y, ops.where(pushing, vy, 0.0))
+    slide_x, slide_y = scaled_to_finger(ops, edge_x, edge_y, nx, ny, vx, vy)
+    v_cx = ops.where(sliding, slide_x, ops.where(pushing, vx, 0.0))
+    v_cy = ops.where(sliding, slide_y, ops.where(pushing, vy, 0.0))
     return state, v_cx, v_cy

@@ -14,18 +14,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from pushcli.errors import GeometryError
 from pushcli.model._arrays import matrix, vector
+from pushcli.model._arrays import xy as _xy
 from pushcli.model.se2 import rotate_twist
 
 Array = NDArray[np.float64]
-
-
-def _xy(name: str, value: ArrayLike) -> tuple[Array, Array]:
-    array = np.asarray(value, dtype=float)
-    if array.ndim == 0 or array.shape[-1] != 2:
-        raise GeometryError(f"{name} must have shape (..., 2), got {array.shape}")
-    return array[..., 0], array[..., 1]
 
 
 def C_matrix(p_OC: ArrayLike) -> Array:
