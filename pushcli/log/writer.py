@@ -77,9 +77,8 @@ class _McapFile:
 
 
 # A batch item: (encoder, channel index, time, payload): payload is the JSON bytes for RAW, or
-# the numbers of a fixed-layout message (or, RECORD, a JSON-able dict) that the writer process
-# encodes itself.
-RAW, POSE, FINGERTIP, JOINTS, TF, SCENE, RECORD = 0, 1, 2, 3, 4, 5, 6
+# the numbers of a fixed-layout message that the writer process encodes itself.
+RAW, POSE, FINGERTIP, JOINTS, TF, SCENE, COMMAND, COVARIANCE = 0, 1, 2, 3, 4, 5, 6, 7
 Batch = list[tuple[int, int, int, Any]]
 
 
@@ -95,8 +94,10 @@ def _encode(kind: int, t: int, payload: Any, renderer: scene.SceneRenderer | Non
         return encode.joints(t, *payload).encode()
     if kind == TF:
         return scene.transforms(t, payload).encode()
-    if kind == RECORD:
-        return json.dumps(payload, separators=(",", ":"), allow_nan=False).encode()
+    if kind == COMMAND:
+        return encode.command(t, *payload).encode()
+    if kind == COVARIANCE:
+        return encode.covariance(t, payload).encode()
     if renderer is None:
         raise LogWriteError("a scene was logged before its renderer was set")
     return renderer.render(t, *payload).encode()
@@ -234,10 +235,13 @@ class LogWriter:
         """Add a message; ``t`` (ns) is its log and publish time (and its own ``t``/``timestamp``)."""
         self.write_json(topic, t, json.dumps(message, separators=(",", ":"), allow_nan=False))
 
-    def write_record(self, topic: str, t: int, message: dict[str, Any]) -> None:
-        """:meth:`write`, encoded by the writer process (off the run's hot path): ``message`` must not
-        change afterwards."""
-        self._add(RECORD, topic, t, message)
+    def write_command(self, t: int, vx: float, vy: float, v_for: float, v_lat: float, phase: str) -> None:
+        """Add a ``pushcli.FingerCommand`` message on ``/control/command``."""
+        self._add(COMMAND, "/control/command", t, (vx, vy, v_for, v_lat, phase))
+
+    def write_covariance(self, t: int, values: list[float]) -> None:
+        """Add a ``pushcli.PoseCovariance2D`` message on ``/predict/covariance`` (3 x 3, row by row)."""
+        self._add(COVARIANCE, "/predict/covariance", t, values)
 
     def write_json(self, topic: str, t: int, text: str) -> None:
         """Add a message already encoded as JSON text (see :func:`write`)."""

@@ -80,8 +80,7 @@ def record_prediction(
     if estimate is not None:
         log.write_pose("/predict/object", t, *estimate)
         if isinstance(predictor, FusedPredictor):
-            covariance = predictor.pose_covariance.ravel().tolist()
-            log.write_record("/predict/covariance", t, {"t": t, "covariance": covariance})
+            log.write_covariance(t, predictor.pose_covariance.ravel().tolist())
     return estimate
 
 

@@ -58,18 +58,8 @@ class Pushing:
         command = self.pusher.command(t)
         last = self.pusher.last if self.pusher.phase == "push" else None
         phase = self.pusher.phase
-        self._log.write_record(
-            "/control/command",
-            t,
-            {
-                "t": t,
-                "vx": command.vx,
-                "vy": command.vy,
-                "v_for": last.v_for if last is not None else 0.0,
-                "v_lat": last.v_lat if last is not None else 0.0,
-                "phase": phase,
-            },
-        )
+        v_for, v_lat = (last.v_for, last.v_lat) if last is not None else (0.0, 0.0)
+        self._log.write_command(t, command.vx, command.vy, v_for, v_lat, phase)
         self.phases.append((t / NS, phase))
         return command
 

@@ -74,6 +74,13 @@ class TableFriction:
         self._limit_static = coefficients.static * normal
         self._limit_kinetic = coefficients.kinetic * normal
         self._mass = (mass, mass, inertia)
+        # The kinetic wrench runs at every step of a sliding object: its arrays are kept, not made
+        # (numpy's cost per call, not the arithmetic, is what a step pays here).
+        self._negated = {id(self._limit_kinetic): -self._limit_kinetic, id(self._limit_static): -self._limit_static}
+        self._velocities = np.empty(2 * n)  # x parts, then y parts
+        self._scale = np.empty(2 * n)  # -limit_i / |v_i| per point, twice (for the x and the y part)
+        self._floor = np.full(n, 1e-300)  # a point at rest (speed 0) has v = 0: this only avoids 0 / 0
+        self._wrench_buffer = np.empty(3)
         self.stuck = True
         # An inner bound of the limit surface, for a quick answer far from it (see hold).
         self._pure = {False: _pure_limits(r, self._limit_static), True: _pure_limits(r, self._limit_kinetic)}
@@ -93,15 +100,25 @@ class TableFriction:
     def kinetic_wrench(self, vx: float, vy: float, omega: float) -> tuple[float, float, float]:
         """:meth:`wrench` with the kinetic coefficient, for a twist and a wrench of plain floats
         (the simulator's step: the velocity update applies it as a force and moment)."""
-        fx, fy, moment = self._friction(np.array((vx, vy, omega)), self._limit_kinetic).tolist()
+        fx, fy, moment = self._sum((vx, vy, omega), self._limit_kinetic).tolist()
         return fx, fy, moment
 
     def _friction(self, twist: Array, limit: Array) -> Array:
         """``-sum_i limit_i v_i / |v_i|`` and its moment, the points' velocities stacked (x parts, then y)."""
-        v = np.dot(self._A, twist).reshape(2, -1)
-        # A point at rest (speed 0) has v = 0, so the tiny floor only avoids 0 / 0.
-        v *= -limit / (np.hypot(v[0], v[1]) + 1e-300)
-        return np.asarray(np.dot(self._AT, v.ravel()))
+        return self._sum(twist, limit).copy()
+
+    def _sum(self, twist: Array | tuple[float, float, float], limit: Array) -> Array:
+        """:meth:`_friction` in this object's buffers: the result is overwritten by the next call."""
+        v, scale = self._velocities, self._scale
+        n = len(limit)
+        np.dot(self._A, twist, out=v)
+        speed = scale[:n]
+        np.hypot(v[:n], v[n:], out=speed)
+        np.add(speed, self._floor, out=speed)
+        np.divide(self._negated[id(limit)], speed, out=speed)
+        np.copyto(scale[n:], speed)
+        np.multiply(v, scale, out=v)
+        return np.dot(self._AT, v, out=self._wrench_buffer)
 
     def kinetic_step(self, twist: Array, dt: float) -> Array:
         """Return a sliding object's twist after one step of kinetic friction, before the contacts.
