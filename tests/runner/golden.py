@@ -1,0 +1,94 @@
+"""Digests of the logs of fixed trials, to hold a change to the same logs message for message.
+
+``tests/runner/golden_logs.json`` holds, per case and topic, the number of messages and a SHA-256
+of their log times, publish times and bytes (``/summary`` without its wall time and file paths).
+The digests are of this machine's arithmetic (numpy's BLAS, libm): a change that should leave the
+logs alone must leave them; one that changes the arithmetic on purpose regenerates them, from the
+code before the change and after, and says so::
+
+    .venv/bin/python tests/runner/golden.py --update
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import sys
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from mcap.reader import make_reader
+
+from pushcli.config import load_trial, parse_override
+from pushcli.runner.explore import explore
+from pushcli.runner.predict import predict
+from pushcli.runner.push import push
+from pushcli.runner.simulate import simulate
+
+CONFIGS = Path(__file__).resolve().parents[2] / "configs" / "trials"
+DIGESTS = Path(__file__).with_name("golden_logs.json")
+#: What a summary holds that differs between two runs of the same trial: the clock and the paths.
+UNSTABLE = ("wall_time_s", "log", "estimates_file")
+
+Runner = Callable[[Any, Path, int], dict[str, Any]]
+#: case -> (trial file, overrides, the task that runs it)
+CASES: dict[str, tuple[str, list[str], Runner]] = {
+    "push-icetea": ("push-icetea.yaml", [], push),
+    "predict-icetea-paper": ("predict-icetea.yaml", [], predict),
+    "predict-icetea-fused": ("predict-icetea.yaml", ["predictor.type=fused"], predict),
+    "explore-icetea": ("explore-icetea.yaml", [], lambda trial, out, seed: explore(trial, out, seed)),
+    "simulate-poke-coffee": ("poke-coffee.yaml", [], simulate),
+}
+
+
+def digest(path: Path) -> dict[str, list[Any]]:
+    """Topic -> [message count, SHA-256 of its messages in file order]."""
+    hashes: dict[str, Any] = {}
+    counts: dict[str, int] = {}
+    with open(path, "rb") as f:
+        for _, channel, message in make_reader(f).iter_messages(log_time_order=False):
+            data = message.data
+            if channel.topic == "/summary":
+                summary = json.loads(data)
+                for key in UNSTABLE:
+                    summary.pop(key, None)
+                data = json.dumps(summary, sort_keys=True).encode()
+            h = hashes.setdefault(channel.topic, hashlib.sha256())
+            h.update(message.log_time.to_bytes(8, "little") + message.publish_time.to_bytes(8, "little"))
+            h.update(len(data).to_bytes(8, "little") + data)
+            counts[channel.topic] = counts.get(channel.topic, 0) + 1
+    return {topic: [counts[topic], h.hexdigest()] for topic, h in sorted(hashes.items())}
+
+
+def run_case(name: str, folder: Path) -> dict[str, list[Any]]:
+    """Run one case into ``folder`` and return its log's digest."""
+    config, sets, task = CASES[name]
+    trial = load_trial(CONFIGS / config, [parse_override(s) for s in sets])
+    out = folder / f"{name}.mcap"
+    task(trial, out, trial.seed)
+    return digest(out)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--update", action="store_true", help=f"rewrite {DIGESTS.name} from this code's logs")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as folder:
+        found = {name: run_case(name, Path(folder)) for name in CASES}
+    if args.update:
+        DIGESTS.write_text(json.dumps(found, indent=1) + "\n")
+        print(f"wrote {DIGESTS}")
+        return
+    stored = json.loads(DIGESTS.read_text())
+    changed = [
+        f"{name} {topic}" for name in CASES for topic in found[name] if found[name][topic] != stored[name].get(topic)
+    ]
+    print("\n".join(changed) if changed else "every log as stored")
+    sys.exit(1 if changed else 0)
+
+
+if __name__ == "__main__":
+    main()
