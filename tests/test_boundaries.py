@@ -16,8 +16,8 @@ MODULES = sorted(PACKAGE.rglob("*.py"))
 OWNERS = {
     "pydantic": "config",
     "yaml": "config",
-    "typer": "cli.py",
-    "click": "cli.py",
+    "typer": "cli",
+    "click": "cli",
     "pymunk": "sim",
     "mcap": "log",
     "matplotlib": "analysis",

@@ -1,0 +1,148 @@
+"""What every command shares: the typer app, its option types, messages, errors and exit codes.
+
+Exit codes (DESIGN §3): 0 done; 1 runtime failure; 2 bad input (one line per problem, no
+traceback); 130 interrupted; 143 terminated.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import sys
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any, NoReturn
+
+import typer
+
+from pushcli import __version__
+
+if TYPE_CHECKING:
+    from pushcli.config.overrides import Override
+    from pushcli.config.types import TrialSpec
+
+PANEL_CONFIG = "Configs and the model"
+PANEL_RUN = "Run trials in the simulator"
+PANEL_LOGS = "Logs"
+
+app = typer.Typer(
+    name="pushcli",
+    help=(
+        "Effect-aware robot pushing after Ruiz-Ugalde, Cheng and Beetz, [i]Fast Adaptation for "
+        "Effect-aware Pushing[/i]: the paper's sliding model, in a simulated world of YAML configs."
+    ),
+    rich_markup_mode="rich",
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    context_settings={"help_option_names": ["-h", "--help"]},
+)
+import_app = typer.Typer(help="Convert recorded pushes from other formats to pushcli logs.", no_args_is_help=True)
+app.add_typer(import_app, name="import", rich_help_panel=PANEL_LOGS)
+
+SetOption = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--set",
+        metavar="KEY.PATH=VALUE",
+        help="Override a config value before validation (value parsed as YAML; list indices allowed). Repeatable.",
+    ),
+]
+JsonOption = Annotated[
+    bool, typer.Option("--json", help="Print one JSON object on stdout; human output goes to stderr.")
+]
+SeedOption = Annotated[
+    int | None, typer.Option("--seed", help="Seed of the run's random draws (default: the trial's seed).")
+]
+OutOption = Annotated[
+    Path | None, typer.Option("--out", "-o", help="Log file (default logs/<trial>-<timestamp>.mcap).", metavar="LOG")
+]
+
+
+def say(message: str) -> None:
+    """A line of human output (stderr: stdout is for ``--json``)."""
+    print(message, file=sys.stderr)
+
+
+def fail(message: str, code: int) -> NoReturn:
+    """Say what went wrong (``error:`` unless it is bad input) and exit with ``code``."""
+    for line in message.splitlines() or [""]:
+        say(f"error: {line}" if code != 2 else line)
+    raise typer.Exit(code)
+
+
+class _Terminated(BaseException):
+    """SIGTERM, raised where the run is so that its log gets finished on the way out."""
+
+
+def _on_sigterm(signum: int, frame: object) -> None:
+    raise _Terminated
+
+
+@contextmanager
+def errors(run: bool = False) -> Iterator[None]:
+    """Turn pushcli's exceptions into one-line messages and DESIGN §3 exit codes.
+
+    ``run``: the command runs a trial or a sweep, whose log must be finished however it ends: a
+    SIGTERM then raises where the run is (exit 143), as Ctrl-C does (exit 130).
+    """
+    from pushcli.errors import InputError, PushcliError
+
+    if run:
+        signal.signal(signal.SIGTERM, _on_sigterm)
+    try:
+        yield
+    except typer.Exit:
+        raise
+    except InputError as exc:
+        fail(str(exc), 2)
+    except PushcliError as exc:
+        fail(str(exc), 1)
+    except KeyboardInterrupt:
+        say("interrupted")
+        raise typer.Exit(130) from None
+    except _Terminated:
+        say("terminated")
+        raise typer.Exit(143) from None
+    except Exception as exc:
+        if os.environ.get("PUSHCLI_DEBUG"):
+            raise
+        fail(f"internal error: {type(exc).__name__}: {exc} (set PUSHCLI_DEBUG=1 for a traceback)", 1)
+
+
+def overrides(values: list[str] | None) -> list[Override]:
+    """The ``--set`` options, parsed."""
+    from pushcli.config import parse_override
+
+    return [parse_override(text) for text in values or []]
+
+
+def run_trial_file(
+    trial_file: Path,
+    set_: list[str] | None,
+    out: Path | None,
+    seed: int | None,
+    run: Callable[[TrialSpec, Path, int], dict[str, Any]],
+) -> tuple[TrialSpec, dict[str, Any]]:
+    """Load a trial (with --set), pick its log path (-o or the default) and seed (--seed or the
+    trial's), and run it; return the trial and the run's summary."""
+    from pushcli.config import load_trial
+    from pushcli.runner.simulate import default_log_path
+
+    trial = load_trial(trial_file, overrides(set_))
+    return trial, run(trial, out or default_log_path(trial), trial.seed if seed is None else seed)
+
+
+def _version(value: bool) -> None:
+    if value:
+        print(f"pushcli {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: Annotated[
+        bool, typer.Option("--version", callback=_version, is_eager=True, help="Print the version and exit.")
+    ] = False,
+) -> None:
+    """Effect-aware robot pushing (Ruiz-Ugalde, Cheng, Beetz): model, configs and tools."""

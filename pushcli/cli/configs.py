@@ -1,0 +1,129 @@
+"""``pushcli validate`` and ``pushcli model``: configs checked, and the model asked about one push."""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from pushcli.cli.common import PANEL_CONFIG, JsonOption, SetOption, app, errors, overrides, say
+from pushcli.cli.render import show_model
+
+
+def _config_files(paths: list[Path]) -> Iterator[tuple[Path, str | None]]:
+    """Yield each YAML file to check, or (path, problem) for a path that gives none."""
+    for path in paths:
+        if path.is_dir():
+            found = sorted(p for p in path.rglob("*") if p.suffix.lower() in (".yaml", ".yml") and p.is_file())
+            if not found:
+                yield path, "no config files (*.yaml, *.yml) in this folder"
+            for file in found:
+                yield file, None
+        elif path.is_file():
+            yield path, None
+        elif path.exists():
+            yield path, "not a regular file"
+        else:
+            yield path, "no such file or folder"
+
+
+@app.command(rich_help_panel=PANEL_CONFIG)
+def validate(
+    paths: Annotated[list[Path], typer.Argument(help="Config files or folders (searched for *.yaml, *.yml).")],
+    set_: SetOption = None,
+    json_out: JsonOption = False,
+) -> None:
+    """Load and check configs; print [b]file:line:col: key.path: message[/b] for each problem."""
+    with errors():
+        from pushcli.config import load
+        from pushcli.config.document import display_path
+        from pushcli.errors import ConfigError
+
+        changes = overrides(set_)
+        results: list[dict[str, Any]] = []
+        for path, problem in _config_files(paths):
+            shown = display_path(path)
+            if problem is not None:
+                results.append({"path": shown, "kind": None, "ok": False, "errors": [f"{shown}: {problem}"]})
+                continue
+            try:
+                spec = load(path, changes)
+            except ConfigError as exc:
+                # An override's problem names the --set; say which file it was applied to.
+                found = [f"{i} (in {shown})" if i.where.startswith("--set") else str(i) for i in exc.issues]
+                results.append({"path": shown, "kind": None, "ok": False, "errors": found})
+                continue
+            kind = type(spec).__name__.removesuffix("Spec").lower()
+            name = getattr(spec, "name", None) or ""
+            results.append({"path": shown, "kind": kind, "name": name, "ok": True, "errors": []})
+        bad = [r for r in results if not r["ok"]]
+        for r in results:
+            if r["ok"]:
+                say(f"ok    {r['path']}  ({r['kind']}{' ' + r['name'] if r['name'] else ''})")
+            for line in r["errors"]:
+                say(line)
+        say(f"{len(results) - len(bad)} of {len(results)} config files valid")
+        if json_out:
+            print(json.dumps({"command": "validate", "ok": not bad, "files": results}, indent=2))
+        if bad:
+            raise typer.Exit(2)
+
+
+@app.command(rich_help_panel=PANEL_CONFIG)
+def model(
+    object_file: Annotated[Path, typer.Argument(metavar="OBJECT.yaml", help="Object config.")],
+    contact: Annotated[
+        tuple[float, float],
+        typer.Option(
+            metavar="CX CY", help="Where the finger touches, object frame (m); projected onto the closest face."
+        ),
+    ],
+    push: Annotated[tuple[float, float], typer.Option(metavar="VX VY", help="Finger velocity, object frame (m/s).")],
+    force: Annotated[
+        tuple[float, float] | None,
+        typer.Option(metavar="FX FY", help="Finger force on the object, object frame (N): does it start motion?"),
+    ] = None,
+    pose: Annotated[
+        tuple[float, float, float],
+        typer.Option(
+            metavar="X Y THETA", help="Object pose in the table frame (m, m, rad), for the table-frame twist."
+        ),
+    ] = (0.0, 0.0, 0.0),
+    set_: SetOption = None,
+    json_out: JsonOption = False,
+) -> None:
+    """Ask the model what a push does: f_max, m_max, the object twist, stick or slip, and start/stop.
+
+    Example: [b]pushcli model configs/objects/icetea.yaml --contact -0.045 0.01 --push 0.02 0 --force 1.3 0[/b]
+    """
+    with errors():
+        import numpy as np
+
+        from pushcli.config import load_object
+        from pushcli.errors import InputError
+        from pushcli.model.query import query_push
+
+        given = {"--contact": contact, "--push": push, "--pose": pose, "--force": force or ()}
+        for option, values in given.items():
+            if not all(math.isfinite(v) for v in values):
+                raise InputError(f"{option}: expected finite numbers, got {' '.join(str(v) for v in values)}")
+        spec = load_object(object_file, overrides(set_))
+        obj = spec.nominal_model()
+        try:
+            with np.errstate(over="raise", invalid="raise", divide="raise"):
+                answer = query_push(obj, contact, push, pose, force)
+        except FloatingPointError:
+            raise InputError("the numbers overflow in the model; give physical magnitudes (m, m/s, N)") from None
+        limits = {
+            "f_max_n": {"static": obj.f_max(), "kinetic": obj.f_max(kinetic=True)},
+            "m_max_nm": {"static": obj.m_max(), "kinetic": obj.m_max(kinetic=True)},
+            "m_max_over_f_max_m": obj.rho,
+        }
+        summary = {"command": "model", "object": spec.name, **limits, **answer.to_dict()}
+        show_model(spec.name, limits, answer, to_stderr=json_out)
+        if json_out:
+            print(json.dumps(summary, indent=2))

@@ -1,0 +1,318 @@
+"""The commands on logs and recorded data: ``replay``, ``import mcube``, ``fit``, ``info``, ``analyze``,
+``recover``, ``plot``, ``report``."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated, Literal
+
+import typer
+
+from pushcli.cli.common import PANEL_LOGS, JsonOption, app, errors, import_app, say
+from pushcli.cli.render import show_analysis, show_fit, show_import, show_info, show_replay
+
+#: ``pushcli fit --fit`` words -> the fit's parameter names.
+FIT_NAMES = {"scale": ("m_max_scale",), "mu": ("finger_mu",), "cof": ("cof_x", "cof_y")}
+
+
+@app.command(rich_help_panel=PANEL_LOGS)
+def replay(
+    log: Annotated[Path, typer.Argument(metavar="LOG", help="A pushcli log with fingertip and camera streams.")],
+    predictor: Annotated[
+        str | None, typer.Option("--predictor", metavar="NAME", help="paper | fused (default: the log's).")
+    ] = None,
+    belief: Annotated[
+        Path | None, typer.Option("--belief", metavar="FILE", help="An estimates YAML to believe instead.")
+    ] = None,
+    camera_rate: Annotated[
+        float | None, typer.Option("--camera-rate", metavar="HZ", help="Thin the camera to this rate first.")
+    ] = None,
+    open_loop: Annotated[
+        bool, typer.Option("--open-loop", help="Give the predictor only the first camera pose.")
+    ] = False,
+    contact: Annotated[
+        str | None,
+        typer.Option("--contact", metavar="HOW", help="force | geometry: what tells that the finger pushes."),
+    ] = None,
+    out: Annotated[
+        Path | None, typer.Option("--out", "-o", metavar="OUT", help="New log (default LOG.replay.mcap).")
+    ] = None,
+    json_out: JsonOption = False,
+) -> None:
+    """Run a predictor again on a log's recorded sensor streams; write a new log; print its metrics.
+
+    With the predictor and beliefs the log was recorded with, the prediction is reproduced exactly.
+    [b]--camera-rate[/b] keeps fewer camera poses (the paper's slowed-camera experiment, Fig. 6);
+    [b]--open-loop[/b] only the first, so the whole motion is predicted from the fingertip stream.
+    """
+    with errors():
+        from pushcli.runner.replay import replay as run_replay
+
+        name = log.name[: -len(".mcap")] if log.name.endswith(".mcap") else log.name
+        target = out or log.with_name(f"{name}.replay.mcap")
+        summary = run_replay(log, target, predictor, belief, camera_rate, open_loop, contact)
+        show_replay(summary)
+        if json_out:
+            print(json.dumps(summary, indent=2))
+
+
+@import_app.command("mcube")
+def import_mcube(
+    paths: Annotated[
+        list[Path],
+        typer.Argument(
+            metavar="PATH...", help="Push files (JSON or HDF5), folders of them (searched recursively) or zip archives."
+        ),
+    ],
+    object_file: Annotated[
+        Path,
+        typer.Option(
+            "--object", metavar="OBJECT.yaml", help="The pushed object's config, in the dataset's object frame."
+        ),
+    ],
+    out: Annotated[
+        Path | None,
+        typer.Option(
+            "--out",
+            "-o",
+            metavar="OUT",
+            help="One file: the log (default FILE.mcap beside it). Several, a folder or a zip: the folder, one "
+            "<name>.mcap per push (default logs/mcube-<timestamp>/).",
+        ),
+    ] = None,
+    probe_radius: Annotated[float, typer.Option("--probe-radius", metavar="M", help="Probe radius (m).")] = 0.00475,
+    camera_rate: Annotated[
+        float, typer.Option("--camera-rate", metavar="HZ", help="Object poses kept as camera poses (Hz).")
+    ] = 15.0,
+    json_out: JsonOption = False,
+) -> None:
+    """Convert pushes of the MIT push dataset (tip_pose, ft_wrench, object_pose) to pushcli logs.
+
+    Each file is checked first: samples out of time order or repeated are dropped (counted), the
+    force's sign is told from the data (the force on the object points along the probe's motion;
+    a reaction is negated; a force that follows neither is flagged "contradicts"), and the probe
+    centre must stay outside the object's outline grown by [b]--probe-radius[/b] (3 mm allowed).
+    The object poses become /truth/object and, thinned to [b]--camera-rate[/b], /sensors/camera; the
+    probe and the force /sensors/fingertip; times start at 0. [b]pushcli replay[/b] then runs a
+    predictor on it.
+
+    A file refused among several (malformed, foreign, or an outline the probe enters) is reported
+    and skipped; the others are converted, and the command then exits 2.
+    """
+    with errors():
+        from pushcli.runner.importer import default_folder, single_file
+        from pushcli.runner.importer import import_mcube as run_import
+
+        single = single_file(paths)
+        folder = None if single else (out or default_folder())
+        results = run_import(paths, object_file, out if single else folder, probe_radius, camera_rate)
+        for summary in results:
+            show_import(summary)
+        refused = [r for r in results if "error" in r]
+        if single:
+            s = results[0]
+            say(
+                f"streams  {s['fingertip_samples']} fingertip samples, {s['object_poses']} object poses, "
+                f"{s['camera_poses']} camera poses over {s['sim_time_s']:.2f} s"
+            )
+        else:
+            done = len(results) - len(refused)
+            say(f"imported {done} of {len(results)} pushes into {folder}/, {len(refused)} refused")
+        if json_out:
+            total = {
+                "command": "import",
+                "log": str(folder),
+                "pushes": len(results),
+                "imported": len(results) - len(refused),
+                "refused": len(refused),
+                "results": results,
+            }
+            print(json.dumps(results[0] if single else total, indent=2))
+        if refused:
+            raise typer.Exit(2)
+
+
+@app.command(rich_help_panel=PANEL_LOGS)
+def fit(
+    paths: Annotated[
+        list[Path],
+        typer.Argument(metavar="PATH...", help="pushcli logs, or MIT push dataset files, folders or zip archives."),
+    ],
+    object_file: Annotated[Path, typer.Option("--object", metavar="OBJECT.yaml", help="The pushed object's config.")],
+    out: Annotated[
+        Path | None, typer.Option("--out", "-o", metavar="BELIEF.yaml", help="Belief YAML (default: no file).")
+    ] = None,
+    what: Annotated[
+        str, typer.Option("--fit", metavar="LIST", help="What to fit, of scale, mu, cof (comma-separated).")
+    ] = "scale,mu",
+    probe_radius: Annotated[
+        float | None,
+        typer.Option("--probe-radius", metavar="M", help="Probe radius (m); default: measured from the data."),
+    ] = None,
+    contact: Annotated[
+        str, typer.Option("--contact", metavar="HOW", help="geometry (default) | force: the predictor's contact test.")
+    ] = "geometry",
+    json_out: JsonOption = False,
+) -> None:
+    """Fit the model to recorded pushes (the paper's fast adaptation, from pushes instead of probing).
+
+    Each push is predicted open loop from its first object pose through the fingertip stream; least
+    squares finds the [b]m_max / f_max[/b] factor (the pressure distribution), the finger friction
+    and, with [b]--fit scale,mu,cof[/b], the centre of friction; the probe radius is measured from the
+    data unless given. Each value comes with a standard deviation from the data (clustered by
+    push). [b]-o[/b] writes a belief YAML that a trial's belief: and [b]replay --belief[/b] accept.
+    """
+    with errors():
+        from pushcli.errors import InputError
+        from pushcli.runner.fit import belief_text, run_fit
+
+        words = [w.strip() for w in what.split(",") if w.strip()]
+        unknown = [w for w in words if w not in FIT_NAMES]
+        if unknown or not words:
+            raise InputError(f"--fit {what}: choose from {', '.join(FIT_NAMES)}")
+        if contact not in ("geometry", "force"):
+            raise InputError(f"--contact {contact}: choose geometry or force")
+        names = tuple(n for w in words for n in FIT_NAMES[w])
+
+        def progress(calls: int, cost: float) -> None:
+            print(f"\rfit        evaluation {calls}, cost {cost:.3g}", end="", file=sys.stderr, flush=True)
+
+        live = sys.stderr.isatty()
+        how: Literal["force", "geometry"] = "force" if contact == "force" else "geometry"
+        summary, _, obj, _ = run_fit(paths, object_file, names, probe_radius, how, progress if live else None)
+        if live:
+            print(file=sys.stderr)
+        show_fit(summary, obj)
+        if out is not None:
+            out.parent.mkdir(parents=True, exist_ok=True)
+            out.write_text(belief_text(summary, obj, paths))
+            summary["belief"] = str(out)
+            say(f"wrote      {out} (belief: for a trial, or replay --belief)")
+        if json_out:
+            print(json.dumps(summary, indent=2))
+
+
+@app.command(rich_help_panel=PANEL_LOGS)
+def info(
+    log: Annotated[Path, typer.Argument(metavar="LOG", help="A pushcli log (.mcap, or an unfinished .mcap.part).")],
+    json_out: JsonOption = False,
+) -> None:
+    """Show a log's topics, message counts, rates, duration and the config it ran."""
+    with errors():
+        from pushcli.log.reader import read_info
+
+        found = read_info(log)
+        show_info(log, found)
+        if json_out:
+            meta = found.metadata
+            seed = meta.get("seed", "")
+            payload = {
+                "command": "info",
+                "log": str(log),
+                "finished": found.finished,
+                "version": meta.get("version"),
+                "run_command": meta.get("command"),
+                "seed": int(seed) if seed.isdigit() else None,
+                "duration_s": found.duration,
+                "topics": found.counts,
+                "config": meta.get("config"),
+            }
+            print(json.dumps(payload, indent=2))
+
+
+@app.command(rich_help_panel=PANEL_LOGS)
+def analyze(
+    log: Annotated[Path, typer.Argument(metavar="LOG", help="A pushcli log (.mcap, or an unfinished .mcap.part).")],
+    json_out: JsonOption = False,
+) -> None:
+    """Recompute a run's metrics from its log alone (the same code that made its summary); for an
+    exploration, its estimates, by feeding the recorded streams to the exploration program again."""
+    with errors():
+        from pushcli.runner.offline import analyze_log
+
+        found = analyze_log(log)
+        show_analysis(log, found)
+        if json_out:
+            payload = {"command": "analyze", "log": str(log), "run_command": found.command}
+            print(json.dumps({**payload, "complete": found.data.complete, "metrics": found.metrics}, indent=2))
+
+
+@app.command(rich_help_panel=PANEL_LOGS)
+def recover(
+    log: Annotated[
+        Path, typer.Argument(metavar="LOG", help="A log cut short by a crash (.mcap.part or damaged .mcap).")
+    ],
+    out: Annotated[Path | None, typer.Option("--out", "-o", help="Finished file (default: LOG without .part).")] = None,
+    json_out: JsonOption = False,
+) -> None:
+    """Write a finished, indexed log from one cut short; say how much was kept."""
+    with errors():
+        from pushcli.log.reader import read_info
+        from pushcli.log.recover import recover as run_recover
+
+        read_info(log)  # refuses what is not a pushcli log
+        kept = run_recover(log, out)
+        say(f"wrote    {kept.path}: {kept.messages} messages, {kept.span:.3f} s of log time")
+        if kept.problem:
+            say(f"stopped  at the damage: {kept.problem}")
+        if json_out:
+            payload = {"command": "recover", "log": str(log), "out": str(kept.path), "messages": kept.messages}
+            print(json.dumps({**payload, "span_s": kept.span, "problem": kept.problem}, indent=2))
+
+
+@app.command(rich_help_panel=PANEL_LOGS)
+def plot(
+    log: Annotated[Path, typer.Argument(metavar="LOG", help="A pushcli log (.mcap, or an unfinished .mcap.part).")],
+    out: Annotated[Path | None, typer.Option("--out", "-o", help="PNG to write (default: LOG with .png).")] = None,
+    json_out: JsonOption = False,
+) -> None:
+    """Draw a run: object outlines, camera poses, prediction, goal and finger path; force and pose over time."""
+    with errors():
+        from pushcli.runner.offline import plot_log
+
+        target, data = plot_log(log, out)
+        if not data.complete:
+            say(f"warning: {log}: {data.problem}; plotted what could be read")
+        say(f"wrote    {target}")
+        if json_out:
+            print(json.dumps({"command": "plot", "log": str(log), "png": str(target)}, indent=2))
+
+
+@app.command(rich_help_panel=PANEL_LOGS)
+def report(
+    folder: Annotated[Path, typer.Argument(metavar="DIR", help="A sweep's folder (pushcli sweep -o DIR).")],
+    out: Annotated[Path | None, typer.Option("--out", "-o", help="PNG to write (default DIR/report.png).")] = None,
+    metric: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--metric", metavar="NAME", help="A results column to report (repeatable; default: the task's errors)."
+        ),
+    ] = None,
+    by: Annotated[
+        str | None, typer.Option("--by", metavar="KEY", help="Split every other key's groups by this grid/choice key.")
+    ] = None,
+    bins: Annotated[int, typer.Option("--bins", min=1, help="Bins of a value drawn from a range.")] = 5,
+    json_out: JsonOption = False,
+) -> None:
+    """A sweep's success rate and error quantiles per varied value: a table here, a figure in a PNG.
+
+    Grid, choice and cycle values are groups; values drawn from a range are binned. Success rates
+    come with Wilson 95 % intervals, medians with distribution-free (order-statistic) 95 % intervals.
+    """
+    with errors():
+        from rich.console import Console
+
+        from pushcli.runner.report import make_report, plot_report_file, report_json, report_table
+
+        found = make_report(folder, metric or (), by, bins)
+        table = report_table(found)
+        console = Console(stderr=True)
+        if not console.is_terminal:
+            console.width = max(console.width, 200)  # a log file keeps the whole table
+        console.print(table)
+        png = plot_report_file(found, out)
+        say(f"wrote    {png}")
+        if json_out:
+            print(json.dumps(report_json(found, png), indent=2))

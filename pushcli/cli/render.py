@@ -1,0 +1,289 @@
+"""How the commands show their results to a person: lines and rich tables on stderr.
+
+Each ``show_*`` takes what a command's run returned (its DESIGN §6 summary, or the object a log
+command read) and prints it; nothing here runs anything. ``--json`` output is the summary itself.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from pushcli.cli.common import say
+
+if TYPE_CHECKING:
+    from pushcli.config.types import ObjectSpec
+    from pushcli.log.reader import LogInfo
+    from pushcli.runner.offline import Analysis
+
+#: An exploration's parameters: summary key -> (label, unit).
+PARAMETER_LABELS = {
+    "mass": ("mass", "kg"),
+    "table_static": ("table mu static", ""),
+    "table_kinetic": ("table mu kinetic", ""),
+    "finger_static": ("finger mu static", ""),
+    "finger_kinetic": ("finger mu kinetic", ""),
+}
+#: A fit's parameters: summary key -> (label, unit).
+FIT_LABELS = {
+    "m_max_scale": ("m_max / f_max factor", ""),
+    "finger_static": ("finger mu", ""),
+    "cof_x": ("centre of friction x", "m"),
+    "cof_y": ("centre of friction y", "m"),
+    "finger_radius": ("probe radius", "m"),
+}
+
+
+def fmt(values: tuple[float, ...] | list[float], digits: int = 5) -> str:
+    """Numbers as ``(a, b, ...)`` with ``digits`` significant digits (no ``-0``)."""
+    return "(" + ", ".join(f"{v + 0.0:.{digits}g}" for v in values) + ")"
+
+
+def mm_or_deg(name: str, value: float | None) -> str:
+    """A metric value in the unit people read it in (mm for m, deg for rad)."""
+    if value is None or not math.isfinite(value):
+        return "-"
+    if name.endswith("_m"):
+        return f"{1000 * value:.2f} mm"
+    if name.endswith("_rad"):
+        return f"{math.degrees(value):.2f} deg"
+    return f"{value:.4g}"
+
+
+def show_prediction(metrics: dict[str, Any]) -> None:
+    """The prediction's errors beside the raw camera's (``predict``, ``replay``), "-" where missing."""
+
+    def mm(key: str) -> str:
+        value = metrics.get(key)
+        return "-" if value is None else f"{1000 * value:.2f} mm"
+
+    def deg(key: str) -> str:
+        value = metrics.get(key)
+        return "-" if value is None else f"{math.degrees(value):.2f} deg"
+
+    rmse, worst, final = mm("position_rmse_m"), mm("position_max_m"), mm("final_position_error_m")
+    say(f"prediction position RMSE {rmse}, max {worst}, final {final}")
+    rmse, worst, final = deg("angle_rmse_rad"), deg("angle_max_rad"), deg("final_angle_error_rad")
+    say(f"           angle RMSE {rmse}, max {worst}, final {final}")
+    say(f"camera     position RMSE {mm('camera_position_rmse_m')}, angle RMSE {deg('camera_angle_rmse_rad')}")
+
+
+def show_model(name: str, limits: dict[str, Any], answer: Any, to_stderr: bool) -> None:
+    """``pushcli model``: the model's answer as a table, each row with its equation."""
+    from rich.console import Console
+    from rich.table import Table
+
+    console = Console(stderr=to_stderr, highlight=False)
+    table = Table(title=f"what the model says for {name}", title_justify="left", box=None, pad_edge=False)
+    for header, style in (("", "bold"), ("", None), ("eq.", "dim")):
+        table.add_column(header, style=style)
+    f, m = limits["f_max_n"], limits["m_max_nm"]
+    table.add_row("f_max (N)", f"static {f['static']:.5g}, kinetic {f['kinetic']:.5g}", "2b")
+    table.add_row("m_max (N m)", f"static {m['static']:.5g}, kinetic {m['kinetic']:.5g}", "2a*")
+    table.add_row("m_max / f_max (m)", f"{limits['m_max_over_f_max_m']:.6g}", "")
+    table.add_row("contact (m)", f"{fmt(answer.contact)}, face {answer.face}, normal {fmt(answer.normal, 3)}", "")
+    if abs(answer.distance) > 1e-9:
+        side = "outside" if answer.distance > 0 else "inside"
+        where = f"projected from {fmt(answer.given_contact)}, {abs(answer.distance) * 1000:.3g} mm {side}"
+        table.add_row("", where, "")
+    state = answer.state.name.lower().replace("_", "-")
+    if state == "separate":
+        state = "no push: the finger does not move into the face"
+    table.add_row("finger (m/s)", f"{fmt(answer.v_finger)} -> [b]{state}[/b]", "19")
+    table.add_row("contact point (m/s)", fmt(answer.v_contact), "")
+    table.add_row("slip (m/s)", fmt(answer.v_slide), "20")
+    table.add_row("twist, object frame", f"{fmt(answer.twist)} m/s, m/s, rad/s", "16")
+    table.add_row("twist, table frame", f"{fmt(answer.twist_table)} at pose {fmt(answer.pose, 4)}", "17")
+    if answer.force is not None:
+        fa = answer.force
+        cone = "inside" if fa.inside_friction_cone else "outside"
+        table.add_row("force (N)", f"{fmt(fa.F_C)}, {cone} the finger friction cone", "18")
+        if fa.inside_friction_cone:
+            start = "starts to slide" if fa.starts_motion else "stays put"
+            keep = "keeps sliding" if fa.sustains_motion else "stops"
+            table.add_row("at rest", f"ratio {fa.ratio_static:.4g} (static): {start}", "8")
+            table.add_row("sliding", f"ratio {fa.ratio_kinetic:.4g} (kinetic): {keep}", "8")
+        else:
+            table.add_row("", "a point finger cannot apply this force here (it would pull or slip)", "")
+    console.print(table)
+    console.print("[dim]* eq. 2a with the corrected denominator 12 l1 l2 (paper/NOTES.md §1)[/dim]")
+
+
+def show_simulate(summary: dict[str, Any]) -> None:
+    """``pushcli simulate``: where the log is, how fast it ran, what the object did."""
+    metrics = summary["metrics"]
+    factor = summary["sim_time_s"] / max(summary["wall_time_s"], 1e-9)
+    travel, turn = metrics["object_travel_m"] * 1000, math.degrees(metrics["object_rotation_rad"])
+    say(f"log      {summary['log']}")
+    sim, wall, force = summary["sim_time_s"], summary["wall_time_s"], metrics["max_finger_force_n"]
+    say(f"ran      {sim:.2f} s simulated in {wall:.2f} s ({factor:.0f}x real time)")
+    say(f"stopped  {summary['stop_reason']}")
+    say(f"object   moved {travel:.1f} mm, turned {turn:.1f} deg; largest finger force {force:.3f} N")
+
+
+def show_predict(summary: dict[str, Any]) -> None:
+    """``pushcli predict``: the log, the run, the prediction's errors."""
+    sim, wall = summary["sim_time_s"], summary["wall_time_s"]
+    say(f"log        {summary['log']}")
+    say(f"ran        {sim:.2f} s simulated in {wall:.2f} s; predictor {summary['predictor']}")
+    show_prediction(summary["metrics"])
+
+
+def show_push(summary: dict[str, Any]) -> None:
+    """``pushcli push``: the log, the run, the program's account, where the object ended, the push."""
+    m = summary["metrics"]
+    sim, wall = summary["sim_time_s"], summary["wall_time_s"]
+    say(f"log        {summary['log']}")
+    say(f"ran        {sim:.2f} s simulated in {wall:.2f} s ({sim / max(wall, 1e-9):.0f}x real time)")
+    say(f"program    {summary['stop_reason']}; {summary['approaches']} approach(es): " + "; ".join(summary["pushes"]))
+    if m["final_position_error_m"] is not None:
+        verdict = "success" if summary["success"] else "missed (1 cm, 5 deg)"
+        say(
+            f"final      {1000 * m['final_position_error_m']:.1f} mm, "
+            f"{math.degrees(m['final_angle_error_rad']):.2f} deg from the goal (truth): {verdict}"
+        )
+    to_goal = m["time_to_goal_s"]
+    say(
+        f"push       path {1000 * (m['path_length_m'] or 0.0):.0f} mm, time to goal "
+        + ("-" if to_goal is None else f"{to_goal:.1f} s")
+        + f", slip at most {1000 * (m['max_slip_m'] or 0.0):.1f} mm, {m['contact_losses']} contact loss(es)"
+    )
+
+
+def show_sweep(summary: dict[str, Any]) -> None:
+    """``pushcli sweep``: trials done and failed, success rate and metric quantiles with intervals."""
+    agg = summary["aggregates"]
+    say(
+        f"sweep      {summary['folder']}: {summary['trials']} trials, {summary['completed']} done, "
+        f"{summary['failed']} failed" + (f", {summary['pending']} not run" if summary["pending"] else "")
+    )
+    say(f"results    {summary['results']}")
+    if agg["rated"]:
+        lo, hi = agg["success_interval"]
+        say(
+            f"success    {agg['successes']} of {agg['rated']} ({100 * agg['success_rate']:.1f} %; "
+            f"95 % interval {100 * lo:.1f}-{100 * hi:.1f} %)"
+        )
+    for name, q in agg["metrics"].items():
+        lo, hi = q["median_interval"]
+        say(
+            f"{name}  median {mm_or_deg(name, q['median'])} ({mm_or_deg(name, lo)} to "
+            f"{mm_or_deg(name, hi)}), 90th percentile {mm_or_deg(name, q['p90'])}"
+        )
+    say(f"ran        {summary['wall_time_s']:.1f} s, {summary['sim_time_s']:.0f} s simulated in all")
+
+
+def show_replay(summary: dict[str, Any]) -> None:
+    """``pushcli replay``: the new log, the predictor run on it, its errors."""
+    say(f"log        {summary['log']} (from {summary['source']}; {summary['camera_poses']} camera poses)")
+    loop = ", open loop (the first camera pose only)" if summary["open_loop"] else ""
+    say(f"predictor  {summary['predictor']}, contact from {summary['contact']}{loop}")
+    show_prediction(summary["metrics"])
+
+
+def show_import(summary: dict[str, Any]) -> None:
+    """One line per imported push: its name, force convention, repairs, outline fit and log."""
+    name = Path(summary["source"]).name
+    if "error" in summary:
+        say(f"refused  {summary['error']}")
+        return
+    dropped = sum(summary["repairs"].values())
+    outline = summary["outline"]
+    median = outline["median_distance_m"]
+    distance = "-" if median is None else f"{1000 * median:.1f} mm"
+    say(
+        f"ok       {name}: force {summary['force']}, {dropped} samples dropped (out of order or repeated), "
+        f"probe {distance} from the outline (deepest {1000 * outline['deepest_depth_m']:+.1f} mm) -> {summary['log']}"
+    )
+    for note in summary["notes"]:
+        say(f"         note: {note}")
+
+
+def show_explore(summary: dict[str, Any], object_name: str) -> None:
+    """``pushcli explore``: the run, each estimate beside the simulator's truth, what was written."""
+    from rich.console import Console
+    from rich.table import Table
+
+    sim, wall = summary["sim_time_s"], summary["wall_time_s"]
+    say(f"log      {summary['log']}")
+    say(f"ran      {sim:.2f} s simulated in {wall:.2f} s; {summary['repetitions']} repetitions")
+    table = Table(title=f"{object_name}: estimates (mean +- std over repetitions) and the simulator's truth")
+    for column in ("parameter", "estimate", "n", "truth", "error"):
+        table.add_column(column, justify="left" if column == "parameter" else "right")
+    for name, (label, unit) in PARAMETER_LABELS.items():
+        truth = summary["truth"][name]
+        found = summary["estimates"].get(name)
+        if found is None:
+            table.add_row(label, "[red]not measured[/red]", "0", f"{truth:.4g} {unit}".strip(), "")
+            continue
+        error = 100.0 * (found["value"] / truth - 1.0) if truth else math.nan
+        table.add_row(
+            label,
+            f"{found['value']:.4g} +- {found['std']:.2g} {unit}".strip(),
+            str(found["n"]),
+            f"{truth:.4g} {unit}".strip(),
+            f"{error:+.1f} %",
+        )
+    Console(stderr=True).print(table)
+    moved = summary.get("object_moved_max_m")
+    if moved is not None:
+        say(f"object   moved at most {1000 * moved:.1f} mm during the finger slides (camera; its noise included)")
+    if "estimates_file" in summary:
+        say(f"wrote    {summary['estimates_file']} (a trial's belief: may point here)")
+
+
+def show_fit(summary: dict[str, Any], obj: ObjectSpec) -> None:
+    """``pushcli fit``: the pushes, each fitted value beside the object config's, the errors before and after."""
+    from rich.console import Console
+    from rich.table import Table
+
+    recorded, took = summary["sim_time_s"], summary["wall_time_s"]
+    say(f"pushes     {summary['pushes']} ({recorded:.1f} s recorded), fit in {took:.1f} s")
+    table = Table(title=f"{obj.name}: fitted to {summary['pushes']} pushes (value +- std)")
+    for column in ("parameter", "value", "n", "object config"):
+        table.add_column(column, justify="left" if column == "parameter" else "right")
+    nominal = {"m_max_scale": "1", "finger_static": f"{obj.finger.static:.4g}", "cof_x": "0", "cof_y": "0"}
+    for key, (label, unit) in FIT_LABELS.items():
+        found = summary["estimates"].get(key)
+        if found is not None:
+            value = f"{found['value']:.4g} +- {found['std']:.2g} {unit}".strip()
+            table.add_row(label, value, str(found["n"]), nominal.get(key, "-"))
+    Console(stderr=True).print(table)
+    for label, key in (("nominal", "nominal"), ("fitted", "fit")):
+        q = summary["final_error"][key]
+        say(
+            f"{label:<10} open-loop final error median {1000 * q['position_median_m']:.2f} mm, "
+            f"{math.degrees(q['angle_median_rad']):.2f} deg; 90th percentile {1000 * q['position_p90_m']:.2f} mm, "
+            f"{math.degrees(q['angle_p90_rad']):.2f} deg (on the fitted pushes)"
+        )
+
+
+def show_info(log: Path, found: LogInfo) -> None:
+    """``pushcli info``: who wrote the log, its duration, each topic's count and rate, the config."""
+    meta = found.metadata
+    if found.finished:
+        say(f"log       {log}")
+    else:
+        say(f"log       {log}  (not finished: salvaged {sum(found.counts.values())} messages; {found.problem})")
+    say(f"written   by pushcli {meta.get('version', '?')}: {meta.get('command', '?')}, seed {meta.get('seed', '?')}")
+    say(f"duration  {found.duration:.3f} s")
+    for topic, count in sorted(found.counts.items()):
+        rate = f"{(count - 1) / found.duration:8.1f} Hz" if found.duration > 0 and count > 1 else ""
+        say(f"  {topic:22s} {count:8d}  {rate}")
+    say("config:")
+    for line in meta.get("config", "").splitlines():
+        say(f"  {line}")
+
+
+def show_analysis(log: Path, found: Analysis) -> None:
+    """``pushcli analyze``: the metrics (or an exploration's estimates) recomputed from the log."""
+    if not found.data.complete:
+        say(f"warning: {log}: {found.data.problem}; analysed what could be read")
+    say(f"log      {log} ({found.command}, seed {found.data.metadata.get('seed', '?')})")
+    for name, value in found.metrics.items():
+        if isinstance(value, dict):  # an exploration's estimate
+            text = f"{value['value']:.6g} +- {value['std']:.2g} (n = {value['n']})"
+        else:
+            text = "none" if value is None else f"{value:.6g}"
+        say(f"  {name:22s} {text}")
