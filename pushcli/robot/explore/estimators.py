@@ -7,6 +7,7 @@ value. They see only what the robot measures: times, fingertip positions and for
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -276,6 +277,29 @@ def breakaway_and_sliding(
     return found.value, _mean(f[found.sliding])
 
 
+def mass_window(
+    t: Array, force: Array, advance: Array, steady: int, sliding: int, lost: float, settle: float, speed: float
+) -> tuple[int, int]:
+    """The rows of a push on which :func:`mass_from_acceleration` may be fitted: ``F = mu_k m g + m a``
+    holds only while the object slides.
+
+    From the steady slide (``settle`` seconds before its end ``steady``, past its speed-up) until the
+    push is back to the sliding ``speed`` (row ``sliding``) or the force fell below ``lost`` (the
+    finger lost the object). A heavy object may stick and slip in the steady part (the finger's spring
+    throws it ahead, it stops, it is loaded again): the window starts after the last moment the finger
+    (on the object) was seen nearly still.
+    """
+    first = int(np.searchsorted(t, t[steady - 1] - settle))
+    smooth = np.convolve(advance, np.ones(9) / 9.0, mode="same")
+    speed_now = np.gradient(smooth, t)
+    still = np.flatnonzero(speed_now[first : steady - 4] < 0.3 * speed)
+    if len(still):
+        first += int(still[-1]) + 1
+    gone = np.flatnonzero(force[steady:sliding] < lost)
+    last = steady + int(gone[0]) if len(gone) else sliding
+    return first, last
+
+
 def mass_from_acceleration(t: ArrayLike, force: ArrayLike, position: ArrayLike) -> tuple[Measured, Measured]:
     """Separate mass from friction by pushing with a changing speed: ``F = mu_k m g + m a``.
 
@@ -395,3 +419,29 @@ def finger_friction(
     kinetic = slide_t.value / slide_n.value
     kinetic_std = kinetic * float(np.hypot(slide_t.std / slide_t.value, slide_n.std / slide_n.value))
     return Measured(static, static_std, found.value.n), Measured(kinetic, kinetic_std, slide_t.n)
+
+
+def resting_motion(positions: Array, sigmas: float, floor: float) -> tuple[float, float]:
+    """How far the camera saw a resting object move (its first third of poses to its last), and
+    how far the camera's own noise could make it seem to (``sigmas`` deviations of that difference,
+    the noise taken from the scatter of the poses about their thirds' means; at least ``floor``)."""
+    third = max(len(positions) // 3, 2)
+    first, last = positions[:third], positions[-third:]
+    moved = float(np.hypot(*(last.mean(axis=0) - first.mean(axis=0))))
+    scatter = np.concatenate([first - first.mean(axis=0), last - last.mean(axis=0)])
+    sigma = float(np.sqrt((scatter**2).sum() / max(2 * (len(scatter) - 2), 1)))  # per axis
+    limit = sigmas * sigma * math.sqrt(2.0 * (1.0 / len(first) + 1.0 / len(last)))
+    return moved, max(floor, limit)
+
+
+def force_ratio(raw: list[tuple[float, float, float, float, float]], normal: Array, along: Array) -> float:
+    """The force along the face over the force into it, over a few samples (t, fx, fy, x, y)."""
+    force = np.array([r[1:3] for r in raw]).sum(axis=0)
+    return float(force @ along) / max(float(force @ normal), 1e-12)
+
+
+def travel(positions: list[float], window: int = 5) -> float:
+    """How far a noisy position has moved: the mean of its last samples less that of its first."""
+    if len(positions) < 2 * window:
+        return 0.0
+    return (sum(positions[-window:]) - sum(positions[:window])) / window

@@ -26,8 +26,7 @@ sample; each action is a generator of its own, so the code reads as the robot's 
 from __future__ import annotations
 
 import math
-from collections.abc import Generator
-from dataclasses import dataclass, field
+from collections.abc import Callable, Generator
 
 import numpy as np
 from numpy.typing import NDArray
@@ -35,20 +34,21 @@ from numpy.typing import NDArray
 from pushcli.errors import EstimationError
 from pushcli.model.arm import ArmGeometry, reachable
 from pushcli.model.limit_surface import mean_distance, start_stop_ratio
-from pushcli.model.se2 import rotate, transform_points
+from pushcli.model.se2 import rotate
 from pushcli.model.shapes import Shape
 from pushcli.robot.explore.estimators import (
-    Measured,
     breakaway_and_sliding,
-    coefficient,
     finger_friction,
+    force_ratio,
     mass_from_acceleration,
+    mass_window,
+    resting_motion,
+    travel,
 )
+from pushcli.robot.explore.record import ExploreRecord, Face, Failure, PushTrace, Repetition, faces_to_push
 from pushcli.robot.program import CLEARANCE, CONTACT_SIGMAS, TOUCH_SPEED, Action, ActionError, ArmProgram, Velocity
 
 Array = NDArray[np.float64]
-
-PARAMETERS = ("mass", "table_static", "table_kinetic", "finger_static", "finger_kinetic")
 
 # The program's settings. Speeds in m/s, forces relative to the measured noise or limits.
 CORNER_MARGIN = 0.01  # m between a touched point and the face's corners (NOTES §2)
@@ -83,100 +83,6 @@ SLIP_TIME = 0.4  # s of sliding at least, once the slip is seen
 SLIP_TRAVEL = 0.0025  # m the finger slides along the face
 MOVED_SIGMAS = 4.5  # the object moved during the finger slide if the camera saw this much more than its noise
 MOVED_FLOOR = 0.002  # m: ... and at least this
-
-
-@dataclass(frozen=True)
-class Face:
-    """A face to push: where the line through the object's centre meets it, in the table frame."""
-
-    index: int
-    point: Array  # on the face (m)
-    inward: Array  # unit normal into the object
-    along: Array  # unit tangent
-    depth: float  # distance from the object's centre to the face (m)
-    point_O: Array  # the same point in the object frame
-    inward_O: Array
-    along_O: Array
-
-
-def faces_to_push(shape: Shape, pose: Array, margin: float) -> list[Face]:
-    """Faces the object can be pushed on through its centre, with the touched point away from corners."""
-    faces = shape.faces
-    found = []
-    for i in range(len(faces.length)):
-        normal, start = faces.normal[i], faces.start[i]
-        edge = (faces.end[i] - start) / faces.length[i]
-        depth = float(start @ normal)
-        foot = depth * normal  # where the line from the centre along the normal meets the face
-        along = float((foot - start) @ edge)
-        if margin <= along <= faces.length[i] - margin:
-            theta = float(pose[2])
-            found.append(
-                Face(
-                    i,
-                    transform_points(pose, foot),
-                    rotate(theta, -normal),
-                    rotate(theta, edge),
-                    depth,
-                    foot,
-                    -normal,
-                    edge,
-                )
-            )
-    return found
-
-
-@dataclass
-class Repetition:
-    """What one repetition measured (``None`` where it did not get that far)."""
-
-    index: int
-    face: int = -1
-    breakaway: Measured | None = None  # N
-    holds: float = math.nan  # N: the force the object was seen to hold at rest (eq. 8's f_max)
-    sliding: Measured | None = None  # N
-    mass: Measured | None = None  # kg
-    press: float = math.nan  # N, the finger's pressing force
-    finger_static: Measured | None = None
-    finger_kinetic: Measured | None = None
-    moved: float = math.nan  # m the camera saw the object move during the finger slide
-    samples: dict[str, Array] = field(default_factory=dict)  # what the estimators were given
-
-    def values(self) -> dict[str, float]:
-        """The five parameters, where this repetition measured all it needs for them."""
-        out: dict[str, float] = {}
-        if self.mass is not None:
-            out["mass"] = self.mass.value
-            if self.breakaway is not None:
-                out["table_static"] = coefficient(self.breakaway, self.mass).value
-            if self.sliding is not None:
-                out["table_kinetic"] = coefficient(self.sliding, self.mass).value
-        if self.finger_static is not None and self.finger_kinetic is not None:
-            out["finger_static"] = self.finger_static.value
-            out["finger_kinetic"] = self.finger_kinetic.value
-        return out
-
-
-@dataclass(frozen=True)
-class Failure:
-    """An action that could not give its measurement, and why."""
-
-    action: str
-    repetition: int  # 1-based; 0 before the first
-    reason: str
-
-    def __str__(self) -> str:
-        where = f" (repetition {self.repetition})" if self.repetition else ""
-        return f"{self.action}{where}: {self.reason}"
-
-
-@dataclass
-class ExploreRecord:
-    """Everything the program measured, repetition by repetition."""
-
-    noise: float = math.nan  # N, the force sensor's noise as measured at rest
-    repetitions: list[Repetition] = field(default_factory=list)
-    failure: Failure | None = None
 
 
 class Explorer(ArmProgram):
@@ -294,7 +200,7 @@ class Explorer(ArmProgram):
         speed, rise = PROBE_SPEED
         over = 0  # samples in a row above the force the arm may use
         deadline = self._deadline("table friction", 15.0)
-        while _travel(advances) <= 0.001:
+        while travel(advances) <= 0.001:
             self._late(deadline, "table friction", "the object's break-away")
             along = float(self._force @ d)
             advances.append(float(self._finger @ d))
@@ -322,7 +228,16 @@ class Explorer(ArmProgram):
         return peak
 
     def _push(self, face: Face, rep: Repetition) -> Action:
-        """Load the face until the object breaks away, slide it, then speed up and slow down.
+        """Load the face until the object breaks away and slide it (table friction), then speed up
+        and slow down (mass)."""
+        trace, speed = yield from self._table_friction(face, rep)
+        yield from self._mass(face, rep, trace, speed)
+        self._last_push = face.inward.copy()
+        yield from self._hold(0.1)
+
+    def _table_friction(self, face: Face, rep: Repetition) -> Generator[Velocity, None, tuple[PushTrace, float]]:
+        """Load the face until the object breaks away, then slide it steadily; return the push's
+        trace so far and the finger's speed.
 
         The load rises fast to most of the break-away force seen before, then slowly: a fast
         load overshoots, the force still rising while the object gets going, by about
@@ -336,23 +251,15 @@ class Explorer(ArmProgram):
         fast = float(np.clip(expected / (k * LOAD_FAST_TIME), 0.001, 0.05))
         slow = float(np.clip(math.sqrt(2.0 * LOAD_OVERSHOOT * 0.3 * expected / k), 0.0005, fast))
         slow_from = expected - max(LOAD_SLOW_SHARE * expected, LOAD_SLOW_TIME * k * slow)
-        contact = float(self._finger @ d)
-        rows: list[tuple[float, float, float]] = []
-
-        def sample() -> tuple[float, float]:
-            along, advance = float(self._force @ d), float(self._finger @ d) - contact
-            if not rows or rows[-1][0] != self.now:  # one row per sample, also across phases
-                rows.append((self.now, along, advance))
-            return along, advance
-
+        trace = PushTrace(float(self._finger @ d), d)
         refuse = FORCE_SAFETY * self._force_limit
         over = 0
         load_speed = fast
         deadline = self._deadline("table friction", 10.0 + LOAD_FAST_TIME)
         while True:  # load
             self._late(deadline, "table friction", "the object's break-away")
-            along, _ = sample()
-            if _travel([r[2] for r in rows]) > SLIDES:
+            along, _ = trace.sample(self.now, self._force, self._finger)
+            if travel([r[2] for r in trace.rows]) > SLIDES:
                 break
             over = over + 1 if along > refuse else 0
             if over >= REFUSE_SAMPLES:  # (a break-away can spike the force for a moment)
@@ -365,13 +272,13 @@ class Explorer(ArmProgram):
         deadline = self._deadline("table friction", 5.0)
         while True:  # slide steadily
             self._late(deadline, "table friction", "the steady slide")
-            _, advance = sample()
+            _, advance = trace.sample(self.now, self._force, self._finger)
             if advance > 0.001 + SLIDE_DISTANCE and self.now - gave > SLIDE_TIME:
                 break
             speed = min(SLIDE_SPEED, speed + 0.1 * self._period)  # 0.1 m/s^2: no jolt
             yield _scaled(d, speed)
-        steady = len(rows)
-        t, force, advance_ = (np.asarray(c) for c in zip(*rows, strict=True))
+        trace.steady = len(trace.rows)
+        t, force, advance_ = trace.arrays()
         try:
             breakaway, rep.sliding = breakaway_and_sliding(t, force, advance_, self.noise)
         except EstimationError as exc:
@@ -387,10 +294,16 @@ class Explorer(ArmProgram):
         else:
             rep.breakaway = breakaway
             self._say(f"table friction: break-away {breakaway.value:.3f} N, sliding {rep.sliding.value:.3f} N")
+        return trace, speed
+
+    def _mass(self, face: Face, rep: Repetition, trace: PushTrace, speed: float) -> Action:
+        """Speed the sliding object up and slow it down again: its mass from ``F = mu_k m g + m a``."""
+        d = face.inward
+        assert rep.sliding is not None
         up, down, duration = self._speed_up_profile()
         steps = round(duration / self._period)
         for step in range(steps):  # speed up ...
-            along, _ = sample()
+            along, _ = trace.sample(self.now, self._force, self._finger)
             if along > ACCELERATION_FORCE * self._force_limit:  # stay clear of the force limit
                 if step < 3:  # too little speed-up to tell the mass
                     raise ActionError(
@@ -403,25 +316,16 @@ class Explorer(ArmProgram):
             yield _scaled(d, speed)
         sliding = 0  # rows while the object surely still slides (F = mu_k m g + m a holds)
         while speed > 0.0:  # ... and slow down to a stop
-            sample()
+            trace.sample(self.now, self._force, self._finger)
             if speed >= SLIDE_SPEED:
-                sliding = len(rows)
+                sliding = len(trace.rows)
             speed = max(0.0, speed - down * self._period)
             yield _scaled(d, speed)
-        t, force, advance_ = (np.asarray(c) for c in zip(*rows, strict=True))
-        # From the steady slide (past its speed-up) until the push is back to the sliding speed,
-        # or the finger lost the object.
-        first = int(np.searchsorted(t, t[steady - 1] - 0.5 * SLIDE_DISTANCE / SLIDE_SPEED))
-        # F = mu_k m g + m a holds only while the object slides: a heavy one may stick and slip
-        # in the steady part (the finger's spring throws it ahead, it stops, it is loaded again).
-        # Start after the last moment the finger (on the object) was seen nearly still.
-        smooth = np.convolve(advance_, np.ones(9) / 9.0, mode="same")
-        speed_now = np.gradient(smooth, t)
-        still = np.flatnonzero(speed_now[first : steady - 4] < 0.3 * SLIDE_SPEED)
-        if len(still):
-            first += int(still[-1]) + 1
-        lost = np.flatnonzero(force[steady:sliding] < CONTACT_SIGMAS * self.noise)
-        last = steady + int(lost[0]) if len(lost) else sliding
+        t, force, advance_ = trace.arrays()
+        settle = 0.5 * SLIDE_DISTANCE / SLIDE_SPEED
+        first, last = mass_window(
+            t, force, advance_, trace.steady, sliding, CONTACT_SIGMAS * self.noise, settle, SLIDE_SPEED
+        )
         rep.samples["mass"] = np.stack([t[first:last], force[first:last], advance_[first:last]])
         rep.samples["push"] = np.stack([t, force, advance_])
         try:
@@ -435,8 +339,6 @@ class Explorer(ArmProgram):
                 f"the speed-up was too small to tell the mass ({found.value:.3g} +- {found.std:.2g} kg from the fit)",
             )
         self._say(f"mass: {rep.mass.value:.4f} kg")
-        self._last_push = d.copy()
-        yield from self._hold(0.1)
 
     def _speed_up_profile(self) -> tuple[float, float, float]:
         """Acceleration, deceleration (m/s^2) and duration (s) of the mass push.
@@ -479,19 +381,19 @@ class Explorer(ArmProgram):
         return math.sqrt(PRESS_RATIO / worst)
 
     def _press_and_slide(self, face: Face, rep: Repetition) -> Generator[Velocity, None, Array]:
-        """Press the face and move the finger along it until it slips and slides (Fig. 5)."""
+        """Press the face and move the finger along it until it slips and slides (Fig. 5); return the
+        object's pose the camera saw meanwhile."""
         mu_bound = self._finger_mu_bound()
         press = self._press_force(face, rep.holds, mu_bound)
         rep.press = press
-        d = face.inward
-        s = face.along if rep.index % 2 else -face.along  # alternate, so the finger stays central
-        gain = 1.0 / (self._stiffness * PRESS_TIME)
-        threshold = CONTACT_SIGMAS * self.noise
         if press < PRESS_SIGMAS * self.noise:
             raise ActionError(
                 "finger friction",
                 f"the safe press ({press:.3f} N) is too weak against the force noise ({self.noise:.3g} N)",
             )
+        d = face.inward
+        s = face.along if rep.index % 2 else -face.along  # alternate, so the finger stays central
+        gain = 1.0 / (self._stiffness * PRESS_TIME)
 
         def pressing() -> float:
             normal = float(self._force @ d)
@@ -506,24 +408,33 @@ class Explorer(ArmProgram):
             if self.now - begin > 2.0:
                 raise ActionError("finger friction", f"the press did not settle at {press:.3f} N")
             yield _scaled(d, pressing())
+        raw = yield from self._slide_along(d, s, press, mu_bound, pressing, begin)
+        return self._finger_friction(face, rep, raw, begin)
+
+    def _slide_along(
+        self, d: Array, s: Array, press: float, mu_bound: float, pressing: Callable[[], float], begin: float
+    ) -> Generator[Velocity, None, list[tuple[float, float, float, float, float]]]:
+        """Move the finger along the face (``s``) while pressing it: it sticks, then slips and slides.
+        Return the samples (t, force x y, finger x y)."""
+        threshold = CONTACT_SIGMAS * self.noise
         origin = float(self._finger @ s)
-        raw: list[tuple[float, float, float, float, float]] = []  # t, force x y, finger x y
+        raw: list[tuple[float, float, float, float, float]] = []
         advances: list[float] = []
         statics = [r.finger_static.value for r in self.record.repetitions if r.finger_static is not None]
         rate = min(SLIP_RATE, max(statics) / SLIP_RAMP_TIME) if statics else SLIP_RATE
         along_speed = rate * press / self._stiffness
         slipped: float | None = None  # when the slip was seen
-        while True:  # move along the face: stick, then slip and slide
+        while True:
             tangential = float(self._force @ s)
             advances.append(float(self._finger @ s) - origin)
             (fx, fy), (px, py) = self._force.tolist(), self._finger.tolist()
             raw.append((self.now, fx, fy, px, py))
             if advances[-1] > 0.002 + SLIP_TRAVEL and slipped is not None and self.now - slipped > SLIP_TIME:
-                break
-            if _travel(advances) > 0.0005:  # it slips
+                return raw
+            if travel(advances) > 0.0005:  # it slips
                 along_speed = SLIDE_ALONG_SPEED
                 slipped = self.now if slipped is None else slipped
-            elif len(raw) >= 5 and _ratio(raw[-5:], d, s) > mu_bound and tangential > threshold:
+            elif len(raw) >= 5 and force_ratio(raw[-5:], d, s) > mu_bound and tangential > threshold:
                 raise ActionError(
                     "finger friction",
                     f"the finger did not slip at a friction ratio of {mu_bound:.3g}, the most the "
@@ -533,11 +444,19 @@ class Explorer(ArmProgram):
                 raise ActionError("finger friction", "the finger did not slide along the face in time")
             v = d * pressing() + s * along_speed
             yield (float(v[0]), float(v[1]))
+
+    def _finger_friction(
+        self, face: Face, rep: Repetition, raw: list[tuple[float, float, float, float, float]], begin: float
+    ) -> Array:
+        """The finger friction from a press and slide begun at ``begin``, and the check that the
+        object stayed put; return the object's pose the camera saw meanwhile."""
         end = self.now
         # The face's direction as the camera saw it while the finger pressed (the push before may
         # have turned the object a little): a degree off reads a friction ratio near 1 two percent off.
         seen = [p for p in self._poses if begin <= p[0] <= end]
         theta = float(self._mean_pose(begin, end)[2]) if len(seen) >= 4 else None
+        d = face.inward
+        s = face.along if rep.index % 2 else -face.along
         if theta is not None:
             d = rotate(theta, face.inward_O)
             s = rotate(theta, face.along_O if rep.index % 2 else -face.along_O)
@@ -551,7 +470,7 @@ class Explorer(ArmProgram):
             raise ActionError("finger friction", f"the finger's force along the face: {exc}") from None
         # The object must not have moved: compare the camera's first and last poses of the action.
         if len(seen) >= 6:
-            rep.moved, limit = _moved(np.array([p[1:3] for p in seen]))
+            rep.moved, limit = resting_motion(np.array([p[1:3] for p in seen]), MOVED_SIGMAS, MOVED_FLOOR)
             if rep.moved > limit:
                 raise ActionError(
                     "finger friction",
@@ -559,7 +478,7 @@ class Explorer(ArmProgram):
                     f"(more than the camera's noise explains: {1000 * limit:.1f} mm)",
                 )
         self._say(
-            f"finger friction: press {press:.3f} N, static {rep.finger_static.value:.3f}, "
+            f"finger friction: press {rep.press:.3f} N, static {rep.finger_static.value:.3f}, "
             f"kinetic {rep.finger_kinetic.value:.3f}, "
             + (
                 f"object moved {1000 * rep.moved:.1f} mm (camera)"
@@ -568,32 +487,6 @@ class Explorer(ArmProgram):
             )
         )
         return self._mean_pose(begin, end) if seen else self._mean_pose(begin - 1.0, math.inf)
-
-
-def _moved(positions: Array) -> tuple[float, float]:
-    """How far the camera saw a resting object move (its first third of poses to its last), and
-    how far the camera's own noise could make it seem to (``MOVED_SIGMAS`` deviations of that
-    difference, the noise taken from the scatter of the poses about their thirds' means)."""
-    third = max(len(positions) // 3, 2)
-    first, last = positions[:third], positions[-third:]
-    moved = float(np.hypot(*(last.mean(axis=0) - first.mean(axis=0))))
-    scatter = np.concatenate([first - first.mean(axis=0), last - last.mean(axis=0)])
-    sigma = float(np.sqrt((scatter**2).sum() / max(2 * (len(scatter) - 2), 1)))  # per axis
-    limit = MOVED_SIGMAS * sigma * math.sqrt(2.0 * (1.0 / len(first) + 1.0 / len(last)))
-    return moved, max(MOVED_FLOOR, limit)
-
-
-def _ratio(raw: list[tuple[float, float, float, float, float]], normal: Array, along: Array) -> float:
-    """The force along the face over the force into it, over a few samples (t, fx, fy, x, y)."""
-    force = np.array([r[1:3] for r in raw]).sum(axis=0)
-    return float(force @ along) / max(float(force @ normal), 1e-12)
-
-
-def _travel(positions: list[float], window: int = 5) -> float:
-    """How far a noisy position has moved: the mean of its last samples less that of its first."""
-    if len(positions) < 2 * window:
-        return 0.0
-    return (sum(positions[-window:]) - sum(positions[:window])) / window
 
 
 def _scaled(direction: Array, speed: float) -> Velocity:

@@ -1,0 +1,146 @@
+"""What exploration finds out: the faces it pushes on, and what each repetition measured.
+
+The record of :class:`~pushcli.robot.explore.explorer.Explorer`, which the runner turns into the
+summary and the estimates file.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from pushcli.model.se2 import rotate, transform_points
+from pushcli.model.shapes import Shape
+from pushcli.robot.explore.estimators import Measured, coefficient
+
+Array = NDArray[np.float64]
+
+#: The parameters exploration measures (the estimates file's keys).
+PARAMETERS = ("mass", "table_static", "table_kinetic", "finger_static", "finger_kinetic")
+
+
+@dataclass(frozen=True)
+class Face:
+    """A face to push: where the line through the object's centre meets it, in the table frame."""
+
+    index: int
+    point: Array  # on the face (m)
+    inward: Array  # unit normal into the object
+    along: Array  # unit tangent
+    depth: float  # distance from the object's centre to the face (m)
+    point_O: Array  # the same point in the object frame
+    inward_O: Array
+    along_O: Array
+
+
+def faces_to_push(shape: Shape, pose: Array, margin: float) -> list[Face]:
+    """Faces the object can be pushed on through its centre, with the touched point away from corners."""
+    faces = shape.faces
+    found = []
+    for i in range(len(faces.length)):
+        normal, start = faces.normal[i], faces.start[i]
+        edge = (faces.end[i] - start) / faces.length[i]
+        depth = float(start @ normal)
+        foot = depth * normal  # where the line from the centre along the normal meets the face
+        along = float((foot - start) @ edge)
+        if margin <= along <= faces.length[i] - margin:
+            theta = float(pose[2])
+            found.append(
+                Face(
+                    i,
+                    transform_points(pose, foot),
+                    rotate(theta, -normal),
+                    rotate(theta, edge),
+                    depth,
+                    foot,
+                    -normal,
+                    edge,
+                )
+            )
+    return found
+
+
+@dataclass
+class Repetition:
+    """What one repetition measured (``None`` where it did not get that far)."""
+
+    index: int
+    face: int = -1
+    breakaway: Measured | None = None  # N
+    holds: float = math.nan  # N: the force the object was seen to hold at rest (eq. 8's f_max)
+    sliding: Measured | None = None  # N
+    mass: Measured | None = None  # kg
+    press: float = math.nan  # N, the finger's pressing force
+    finger_static: Measured | None = None
+    finger_kinetic: Measured | None = None
+    moved: float = math.nan  # m the camera saw the object move during the finger slide
+    samples: dict[str, Array] = field(default_factory=dict)  # what the estimators were given
+
+    def values(self) -> dict[str, float]:
+        """The five parameters, where this repetition measured all it needs for them."""
+        out: dict[str, float] = {}
+        if self.mass is not None:
+            out["mass"] = self.mass.value
+            if self.breakaway is not None:
+                out["table_static"] = coefficient(self.breakaway, self.mass).value
+            if self.sliding is not None:
+                out["table_kinetic"] = coefficient(self.sliding, self.mass).value
+        if self.finger_static is not None and self.finger_kinetic is not None:
+            out["finger_static"] = self.finger_static.value
+            out["finger_kinetic"] = self.finger_kinetic.value
+        return out
+
+
+@dataclass(frozen=True)
+class Failure:
+    """An action that could not give its measurement, and why."""
+
+    action: str
+    repetition: int  # 1-based; 0 before the first
+    reason: str
+
+    def __str__(self) -> str:
+        where = f" (repetition {self.repetition})" if self.repetition else ""
+        return f"{self.action}{where}: {self.reason}"
+
+
+@dataclass
+class ExploreRecord:
+    """Everything the program measured, repetition by repetition."""
+
+    noise: float = math.nan  # N, the force sensor's noise as measured at rest
+    repetitions: list[Repetition] = field(default_factory=list)
+    failure: Failure | None = None
+
+
+class PushTrace:
+    """A push on one face, sample by sample: time, the force into the face, the finger's advance.
+
+    Parameters
+    ----------
+    contact : float
+        Where the finger touched, along ``inward`` (m): the advance is measured from it.
+    inward : ndarray, shape (2,)
+        The face's inward normal, table frame.
+    """
+
+    def __init__(self, contact: float, inward: Array) -> None:
+        self._contact, self._inward = contact, inward
+        self.rows: list[tuple[float, float, float]] = []
+        self.steady = 0  # rows up to the end of the steady slide
+
+    def sample(self, now: float, force: Array, finger: Array) -> tuple[float, float]:
+        """Record a sample (once per time, also across phases); return its force and advance."""
+        d = self._inward
+        along, advance = float(force @ d), float(finger @ d) - self._contact
+        if not self.rows or self.rows[-1][0] != now:
+            self.rows.append((now, along, advance))
+        return along, advance
+
+    def arrays(self) -> tuple[Array, Array, Array]:
+        """Time (s), force (N) and advance (m) as arrays."""
+        t, force, advance = (np.asarray(c) for c in zip(*self.rows, strict=True))
+        return t, force, advance
