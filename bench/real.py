@@ -69,7 +69,7 @@ def fit_belief(files: list[Path], obj: Path, folder: Path, fitted: tuple[str, ..
 
 
 def imported(file: Path, obj: Path, folder: Path) -> Path:
-    from pushcli.runner.importer import import_push
+    from pushcli.runner.import_mcube import import_push
 
     out = folder / (file.stem + ".mcap")
     if not out.exists():

@@ -68,7 +68,7 @@ def breakdown() -> None:
     from pushcli.config import load_trial
     from pushcli.log.writer import LogWriter
     from pushcli.robot.predict.fused import FusedPredictor
-    from pushcli.robot.program import ArmProgram
+    from pushcli.robot.tasks.program import ArmProgram
     from pushcli.runner.push import push
     from pushcli.sim.sensors import Camera, FingertipSensor
     from pushcli.sim.world import World
@@ -141,7 +141,7 @@ def sweep_overhead(folder: Path, rounds: int) -> None:
     speed-up, and the fixed cost per trial (the sweep's wall time less the trials' own)."""
     import csv
 
-    from pushcli.runner.sweep import sweep
+    from pushcli.sweep.run import sweep
 
     spec = folder / "overhead.yaml"
     spec.write_text(

@@ -26,13 +26,14 @@ OWNERS = {
 }
 # pushcli subpackage -> pushcli subpackages it must not import (dependency direction)
 FORBIDDEN = {
-    "model": {"config", "robot", "sim", "analysis", "runner", "log", "cli"},
-    "robot": {"sim", "runner", "log", "cli", "config"},
-    "sim": {"robot", "runner", "cli"},
-    "analysis": {"runner", "cli", "sim"},
-    "log": {"runner", "cli", "sim", "robot"},
-    "data": {"runner", "cli", "sim", "robot", "log", "config", "analysis"},
-    "runner": {"cli"},
+    "model": {"config", "robot", "sim", "analysis", "runner", "sweep", "log", "cli"},
+    "robot": {"sim", "runner", "sweep", "log", "cli", "config"},
+    "sim": {"robot", "runner", "sweep", "cli"},
+    "analysis": {"runner", "sweep", "cli", "sim"},
+    "log": {"runner", "sweep", "cli", "sim", "robot"},
+    "data": {"runner", "sweep", "cli", "sim", "robot", "log", "config", "analysis"},
+    "runner": {"sweep", "cli"},
+    "sweep": {"cli"},
 }
 
 

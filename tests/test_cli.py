@@ -186,3 +186,13 @@ def test_model_force_a_finger_cannot_apply_gets_no_verdict() -> None:
     out = model_json(ICETEA, "--contact", "-0.045", "0", "--push", "0.01", "0", "--force", "-1", "0")
     assert out["force"]["inside_friction_cone"] is False
     assert out["force"]["starts_motion"] is None and out["force"]["sustains_motion"] is None
+
+
+@pytest.mark.parametrize("v_F", [[0.02, 0.0], [0.01, 0.02], [0.01, -0.02], [-0.01, 0.0]])
+def test_model_json_names_the_contact_state(v_F: list[float]) -> None:
+    from pushcli.cli.render import answer_json
+    from pushcli.config import load_object
+    from pushcli.model.query import query_push
+
+    answer = query_push(load_object(ICETEA).nominal_model(), [-0.05, 0.01], v_F, (0.3, -0.1, 0.4), (1.3, 0.1))
+    assert answer_json(answer)["contact_state"] == answer.state.name.lower()

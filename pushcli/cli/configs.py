@@ -11,7 +11,7 @@ from typing import Annotated, Any
 import typer
 
 from pushcli.cli.common import PANEL_CONFIG, JsonOption, SetOption, app, errors, overrides, say
-from pushcli.cli.render import show_model
+from pushcli.cli.render import answer_json, show_model
 
 
 def _config_files(paths: list[Path]) -> Iterator[tuple[Path, str | None]]:
@@ -123,7 +123,7 @@ def model(
             "m_max_nm": {"static": obj.m_max(), "kinetic": obj.m_max(kinetic=True)},
             "m_max_over_f_max_m": obj.rho,
         }
-        summary = {"command": "model", "object": spec.name, **limits, **answer.to_dict()}
+        summary = {"command": "model", "object": spec.name, **limits, **answer_json(answer)}
         show_model(spec.name, limits, answer, to_stderr=json_out)
         if json_out:
             print(json.dumps(summary, indent=2))

@@ -102,8 +102,8 @@ def import_mcube(
     and skipped; the others are converted, and the command then exits 2.
     """
     with errors():
-        from pushcli.runner.importer import default_folder, single_file
-        from pushcli.runner.importer import import_mcube as run_import
+        from pushcli.runner.import_mcube import default_folder, single_file
+        from pushcli.runner.import_mcube import import_mcube as run_import
 
         single = single_file(paths)
         folder = None if single else (out or default_folder())
@@ -304,7 +304,7 @@ def report(
     with errors():
         from rich.console import Console
 
-        from pushcli.runner.report import make_report, plot_report_file, report_json, report_table
+        from pushcli.sweep.report import make_report, plot_report_file, report_json, report_table
 
         found = make_report(folder, metric or (), by, bins)
         table = report_table(found)

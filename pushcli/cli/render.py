@@ -15,6 +15,7 @@ from pushcli.cli.common import say
 if TYPE_CHECKING:
     from pushcli.config.types import ObjectSpec
     from pushcli.log.reader import LogInfo
+    from pushcli.model.query import PushAnswer
     from pushcli.runner.offline import Analysis
 
 #: An exploration's parameters: summary key -> (label, unit).
@@ -69,7 +70,37 @@ def show_prediction(metrics: dict[str, Any]) -> None:
     say(f"camera     position RMSE {mm('camera_position_rmse_m')}, angle RMSE {deg('camera_angle_rmse_rad')}")
 
 
-def show_model(name: str, limits: dict[str, Any], answer: Any, to_stderr: bool) -> None:
+def answer_json(answer: PushAnswer) -> dict[str, Any]:
+    """``pushcli model --json``: the model's answer as plain data (DESIGN §6)."""
+    out: dict[str, Any] = {
+        "contact": {
+            "given": list(answer.given_contact),
+            "point": list(answer.contact),
+            "face": answer.face,
+            "normal": list(answer.normal),
+            "distance_m": answer.distance,
+        },
+        "v_finger": list(answer.v_finger),
+        "contact_state": answer.state.name.lower(),
+        "v_contact": list(answer.v_contact),
+        "slip_velocity": list(answer.v_slide),
+        "twist_object": list(answer.twist),
+        "pose": list(answer.pose),
+        "twist_table": list(answer.twist_table),
+    }
+    if answer.force is not None:
+        out["force"] = {
+            "F_C": list(answer.force.F_C),
+            "ratio_static": answer.force.ratio_static,
+            "ratio_kinetic": answer.force.ratio_kinetic,
+            "starts_motion": answer.force.starts_motion,
+            "sustains_motion": answer.force.sustains_motion,
+            "inside_friction_cone": answer.force.inside_friction_cone,
+        }
+    return out
+
+
+def show_model(name: str, limits: dict[str, Any], answer: PushAnswer, to_stderr: bool) -> None:
     """``pushcli model``: the model's answer as a table, each row with its equation."""
     from rich.console import Console
     from rich.table import Table

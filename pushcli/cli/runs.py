@@ -126,8 +126,8 @@ def sweep(
     """
     with errors(run=True):
         from pushcli.errors import InputError
-        from pushcli.runner.progress import ProgressBar
-        from pushcli.runner.sweep import sweep as run_sweep
+        from pushcli.sweep.progress import ProgressBar
+        from pushcli.sweep.run import sweep as run_sweep
 
         if workers is not None and scheduler is not None:
             raise InputError("--workers and --scheduler: give one (the cluster decides how many trials run at once)")

@@ -8,7 +8,6 @@ and how fast it slips; given the finger force, whether the object starts (or kee
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -58,35 +57,6 @@ class PushAnswer:
     pose: tuple[float, float, float]  # object pose in the table frame
     twist_table: tuple[float, float, float]  # object twist, table frame, eq. (17)
     force: ForceAnswer | None
-
-    def to_dict(self) -> dict[str, Any]:
-        """Plain data for JSON output."""
-        out: dict[str, Any] = {
-            "contact": {
-                "given": list(self.given_contact),
-                "point": list(self.contact),
-                "face": self.face,
-                "normal": list(self.normal),
-                "distance_m": self.distance,
-            },
-            "v_finger": list(self.v_finger),
-            "contact_state": self.state.name.lower(),
-            "v_contact": list(self.v_contact),
-            "slip_velocity": list(self.v_slide),
-            "twist_object": list(self.twist),
-            "pose": list(self.pose),
-            "twist_table": list(self.twist_table),
-        }
-        if self.force is not None:
-            out["force"] = {
-                "F_C": list(self.force.F_C),
-                "ratio_static": self.force.ratio_static,
-                "ratio_kinetic": self.force.ratio_kinetic,
-                "starts_motion": self.force.starts_motion,
-                "sustains_motion": self.force.sustains_motion,
-                "inside_friction_cone": self.force.inside_friction_cone,
-            }
-        return out
 
 
 def _pair(a: ArrayLike) -> tuple[float, float]:

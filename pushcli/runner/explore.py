@@ -9,9 +9,9 @@ from typing import Any
 from pushcli.config.types import Estimate, TrialSpec
 from pushcli.errors import LogWriteError
 from pushcli.log.writer import Keep, LogWriter
-from pushcli.robot.explore.estimators import combine
-from pushcli.robot.explore.explorer import Explorer
-from pushcli.robot.explore.record import PARAMETERS, ExploreRecord
+from pushcli.robot.estimators import combine
+from pushcli.robot.tasks.explore import Explorer
+from pushcli.robot.tasks.explore_record import PARAMETERS, ExploreRecord
 from pushcli.runner.trial import TrialLoop
 from pushcli.streams import NS
 

@@ -13,7 +13,7 @@ from pushcli.errors import InputError
 from pushcli.log.writer import Keep, LogWriter
 from pushcli.robot.predict.fused import FusedPredictor
 from pushcli.robot.predict.paper import PaperPredictor
-from pushcli.robot.script import ScriptedPath
+from pushcli.robot.tasks.script import ScriptedPath
 from pushcli.runner.trial import TrialLoop
 from pushcli.streams import NS, FingerCommand, Fingertip, JointState, Pose2D
 

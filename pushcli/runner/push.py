@@ -14,8 +14,8 @@ from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.log.writer import Keep, LogWriter
 from pushcli.robot.control.law import Gains
-from pushcli.robot.control.pusher import Pusher, Tolerance
 from pushcli.robot.control.pushing_point import faces_reachable
+from pushcli.robot.tasks.push import Pusher, Tolerance
 from pushcli.runner.predict import predictor_for, record_prediction
 from pushcli.runner.trial import TrialLoop
 from pushcli.streams import NS, FingerCommand, Fingertip, JointState, Pose2D

@@ -11,7 +11,7 @@ from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.log.writer import LogWriter
 from pushcli.model.arm import fingertip
-from pushcli.robot.script import ScriptedPath
+from pushcli.robot.tasks.script import ScriptedPath
 from pushcli.runner.trial import TrialLoop
 from pushcli.streams import NS
 

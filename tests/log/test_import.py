@@ -20,7 +20,7 @@ from typer.testing import CliRunner
 from pushcli.cli import app
 from pushcli.config import load_trial, load_trial_text
 from pushcli.log.reader import read_log
-from pushcli.runner.importer import import_mcube
+from pushcli.runner.import_mcube import import_mcube
 from pushcli.runner.replay import replay
 from pushcli.runner.simulate import simulate
 
@@ -249,7 +249,7 @@ import sys
 opened = []
 sys.addaudithook(lambda event, args: opened.append(str(args[0])) if event == "open" else None)
 from pathlib import Path
-from pushcli.runner.importer import import_mcube
+from pushcli.runner.import_mcube import import_mcube
 import_mcube([Path({str(path)!r})], Path("object.yaml"), Path("push.mcap"), probe_radius=0.008)
 print("\\n".join(opened))
 """

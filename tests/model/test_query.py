@@ -40,4 +40,3 @@ def test_query_push_wires_the_model(v_F: list[float]) -> None:
     assert answer.force.ratio_static == pytest.approx(float(start_stop_ratio(F_C, c, ICE_TEA.f_max(), ICE_TEA.m_max())))
     assert answer.force.ratio_kinetic > answer.force.ratio_static  # smaller kinetic semi-axes
     assert answer.force.inside_friction_cone  # 0.1 / 1.3 < 0.693
-    assert answer.to_dict()["contact_state"] == answer.state.name.lower()

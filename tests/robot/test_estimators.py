@@ -7,7 +7,7 @@ import pytest
 
 from pushcli.errors import EstimationError
 from pushcli.model.limit_surface import GRAVITY
-from pushcli.robot.explore.estimators import (
+from pushcli.robot.estimators import (
     breakaway_and_sliding,
     coefficient,
     combine,

@@ -22,7 +22,7 @@ from pushcli.config.types import TrialSpec
 from pushcli.log.reader import read_log
 from pushcli.log.writer import LogWriter
 from pushcli.robot.predict.paper import PaperPredictor
-from pushcli.robot.script import ScriptedPath
+from pushcli.robot.tasks.script import ScriptedPath
 from pushcli.runner.predict import Predicting, predict
 from pushcli.runner.trial import TrialLoop
 from pushcli.streams import NS, Pose2D

@@ -93,7 +93,7 @@ def test_dropout_fraction(idle: tuple[dict, Path]) -> None:  # type: ignore[type
 def test_camera_latency_is_honoured(tmp_path: Path) -> None:
     """The robot receives a camera pose `latency` after its capture (at the next simulator step)."""
     from pushcli.log.writer import LogWriter
-    from pushcli.robot.script import ScriptedPath
+    from pushcli.robot.tasks.script import ScriptedPath
     from pushcli.runner.trial import TrialLoop
     from pushcli.streams import Pose2D
 

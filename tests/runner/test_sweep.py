@@ -23,9 +23,9 @@ from pushcli.cli import app
 from pushcli.config import load_sweep
 from pushcli.config.types import TrialSpec
 from pushcli.errors import ConfigError
-from pushcli.runner.plan import plan_sweep, trial_seed
-from pushcli.runner.results import ResultsTable, read_rows
-from pushcli.runner.sweep import run_trial, sweep
+from pushcli.sweep.plan import plan_sweep, trial_seed
+from pushcli.sweep.results import ResultsTable, read_rows
+from pushcli.sweep.run import run_trial, sweep
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIGS = ROOT / "configs"

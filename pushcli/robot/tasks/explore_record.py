@@ -1,6 +1,6 @@
 """What exploration finds out: the faces it pushes on, and what each repetition measured.
 
-The record of :class:`~pushcli.robot.explore.explorer.Explorer`, which the runner turns into the
+The record of :class:`~pushcli.robot.tasks.explore.Explorer`, which the runner turns into the
 summary and the estimates file.
 """
 
@@ -12,9 +12,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from pushcli.model.limit_surface import mean_distance, start_stop_ratio
 from pushcli.model.se2 import rotate, transform_points
 from pushcli.model.shapes import Shape
-from pushcli.robot.explore.estimators import Measured, coefficient
+from pushcli.robot.estimators import Measured, coefficient
 
 Array = NDArray[np.float64]
 
@@ -34,6 +35,23 @@ class Face:
     point_O: Array  # the same point in the object frame
     inward_O: Array
     along_O: Array
+
+    def safe_press(self, shape: Shape, breakaway: float, mu: float, reach: float, ratio: float) -> float:
+        """The pressing force (N) whose worst case keeps eq. 8 at ``ratio`` (the object stays put).
+
+        Eq. 8 with the static limit surface of the break-away force measured: ``f_max`` is that
+        force, ``m_max = f_max rho`` (eq. 2a). Worst case: the finger friction at ``mu`` either way
+        along the face, the contact slid up to ``reach`` (m) either way along it.
+        """
+        f_max = breakaway
+        m_max = f_max * mean_distance(shape)
+        worst = 0.0
+        for sign in (-1.0, 1.0):
+            for shift in (-reach, reach):
+                force = self.inward_O + sign * mu * self.along_O  # per newton of press
+                point = self.point_O + shift * self.along_O
+                worst = max(worst, float(start_stop_ratio(force, point, f_max, m_max)))
+        return math.sqrt(ratio / worst)
 
 
 def faces_to_push(shape: Shape, pose: Array, margin: float) -> list[Face]:

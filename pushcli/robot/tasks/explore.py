@@ -33,10 +33,9 @@ from numpy.typing import NDArray
 
 from pushcli.errors import EstimationError
 from pushcli.model.arm import ArmGeometry, reachable
-from pushcli.model.limit_surface import mean_distance, start_stop_ratio
 from pushcli.model.se2 import rotate
 from pushcli.model.shapes import Shape
-from pushcli.robot.explore.estimators import (
+from pushcli.robot.estimators import (
     breakaway_and_sliding,
     finger_friction,
     force_ratio,
@@ -45,8 +44,16 @@ from pushcli.robot.explore.estimators import (
     resting_motion,
     travel,
 )
-from pushcli.robot.explore.record import ExploreRecord, Face, Failure, PushTrace, Repetition, faces_to_push
-from pushcli.robot.program import CLEARANCE, CONTACT_SIGMAS, TOUCH_SPEED, Action, ActionError, ArmProgram, Velocity
+from pushcli.robot.tasks.explore_record import ExploreRecord, Face, Failure, PushTrace, Repetition, faces_to_push
+from pushcli.robot.tasks.program import (
+    CLEARANCE,
+    CONTACT_SIGMAS,
+    TOUCH_SPEED,
+    Action,
+    ActionError,
+    ArmProgram,
+    Velocity,
+)
 
 Array = NDArray[np.float64]
 
@@ -362,29 +369,12 @@ class Explorer(ArmProgram):
         seen = [r.finger_static.value for r in self.record.repetitions if r.finger_static is not None]
         return min(FINGER_MU_LIMIT, FINGER_MU_MARGIN * max(seen)) if seen else FINGER_MU_LIMIT
 
-    def _press_force(self, face: Face, breakaway: float, mu: float) -> float:
-        """The pressing force whose worst case keeps eq. 8 at ``PRESS_RATIO`` (the object stays put).
-
-        Eq. 8 with the static limit surface of the break-away force just measured: ``f_max`` is
-        that force, ``m_max = f_max rho`` (eq. 2a). Worst case: the finger friction at ``mu``
-        either way along the face, the contact slid as far as the slide may take it.
-        """
-        f_max = breakaway
-        m_max = f_max * mean_distance(self._shape)
-        worst = 0.0
-        for sign in (-1.0, 1.0):
-            travel = 0.002 + SLIP_TRAVEL + SLIP_TIME * SLIDE_ALONG_SPEED  # as far as the slide may go
-            for shift in (-travel, travel):
-                force = face.inward_O + sign * mu * face.along_O  # per newton of press
-                point = face.point_O + shift * face.along_O
-                worst = max(worst, float(start_stop_ratio(force, point, f_max, m_max)))
-        return math.sqrt(PRESS_RATIO / worst)
-
     def _press_and_slide(self, face: Face, rep: Repetition) -> Generator[Velocity, None, Array]:
         """Press the face and move the finger along it until it slips and slides (Fig. 5); return the
         object's pose the camera saw meanwhile."""
         mu_bound = self._finger_mu_bound()
-        press = self._press_force(face, rep.holds, mu_bound)
+        reach = 0.002 + SLIP_TRAVEL + SLIP_TIME * SLIDE_ALONG_SPEED  # as far as the slide may go
+        press = face.safe_press(self._shape, rep.holds, mu_bound, reach, PRESS_RATIO)
         rep.press = press
         if press < PRESS_SIGMAS * self.noise:
             raise ActionError(

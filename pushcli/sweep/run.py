@@ -1,9 +1,9 @@
 """``pushcli sweep``: the trials of a sweep config, in parallel, into a results table (DESIGN §3, §4, §6).
 
 A sweep's folder ``DIR`` holds ``sweep.json`` (the sweep, its plan's fingerprint and what it
-varies), ``results.csv`` (one row per finished trial, see :mod:`pushcli.runner.results`) and
+varies), ``results.csv`` (one row per finished trial, see :mod:`pushcli.sweep.results`) and
 ``logs/`` (each trial's MCAP log, named after the trial). ``--resume`` plans the sweep again (the
-plan is deterministic, :mod:`pushcli.runner.plan`), refuses a folder made by a different sweep,
+plan is deterministic, :mod:`pushcli.sweep.plan`), refuses a folder made by a different sweep,
 and runs the trials the table does not hold.
 """
 
@@ -24,9 +24,9 @@ from pushcli.config import load_sweep
 from pushcli.config.overrides import Override
 from pushcli.config.types import SweepSpec, VarySpec
 from pushcli.errors import InputError
-from pushcli.runner.executors import Backend, DaskBackend, Job, Outcome, ProcessBackend, TrialFunction, run_jobs
-from pushcli.runner.plan import Plan, PlannedTrial, plan_sweep
-from pushcli.runner.results import (
+from pushcli.sweep.executors import Backend, DaskBackend, Job, Outcome, ProcessBackend, TrialFunction, run_jobs
+from pushcli.sweep.plan import Plan, PlannedTrial, plan_sweep
+from pushcli.sweep.results import (
     RESULTS,
     ResultsTable,
     cell,
@@ -35,7 +35,7 @@ from pushcli.runner.results import (
     read_sweep_info,
     write_sweep_info,
 )
-from pushcli.runner.tasks import run_trial
+from pushcli.sweep.tasks import run_trial
 
 LOGS = "logs"
 

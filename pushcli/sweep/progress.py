@@ -33,7 +33,7 @@ class _Rate(ProgressColumn):
 
 
 class ProgressBar:
-    """The :class:`~pushcli.runner.sweep.Progress` of the command line."""
+    """The :class:`~pushcli.sweep.run.Progress` of the command line."""
 
     def __init__(self) -> None:
         self._console = Console(stderr=True)

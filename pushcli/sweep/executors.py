@@ -86,7 +86,7 @@ def _pool_execute(run: TrialFunction, job: Job) -> Outcome:
 
 def _warm_up() -> None:
     """A worker's first call: import what its trials will run (the task runners)."""
-    importlib.import_module("pushcli.runner.tasks")
+    importlib.import_module("pushcli.sweep.tasks")
 
 
 def _watch(stop: Any, parent: int) -> None:

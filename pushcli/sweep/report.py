@@ -1,6 +1,6 @@
 """``pushcli report``: a sweep's success rates and error quantiles per varied value, and their figure.
 
-The numbers are :mod:`pushcli.analysis.sweeps`, the figure :mod:`pushcli.analysis.report`; this
+The numbers are :mod:`pushcli.analysis.sweeps`, the figure :mod:`pushcli.analysis.sweep_figure`; this
 module reads the sweep's folder and puts them together.
 """
 
@@ -26,7 +26,7 @@ from pushcli.analysis.sweeps import (
     value_label,
 )
 from pushcli.errors import InputError
-from pushcli.runner.results import RESULTS, read_rows, read_sweep_info
+from pushcli.sweep.results import RESULTS, read_rows, read_sweep_info
 
 
 @dataclass(frozen=True)
@@ -82,8 +82,8 @@ def make_report(folder: Path, metrics: Sequence[str] = (), by: str | None = None
 
 
 def plot_report_file(report: Report, out: Path | None = None) -> Path:
-    """Draw a report (see :func:`pushcli.analysis.report.plot_report`); default ``DIR/report.png``."""
-    from pushcli.analysis.report import plot_report  # matplotlib only when drawing
+    """Draw a report (see :func:`pushcli.analysis.sweep_figure.plot_report`); default ``DIR/report.png``."""
+    from pushcli.analysis.sweep_figure import plot_report  # matplotlib only when drawing
 
     title = f"{report.info.get('name', '?')} sweep: {report.overall.trials} of {report.info.get('trials', '?')} trials"
     return plot_report(report.parameters, report.metrics, title, out or report.folder / "report.png", report.by)
