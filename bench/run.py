@@ -99,6 +99,7 @@ def logging_cost() -> None:
     def quiet_init(self, path, *args, **kwargs):  # type: ignore[no-untyped-def]
         self.path = path
         self._closed = True
+        self._dropped = log_writer.KEEPS["full"]  # the run records (and here discards) everything
 
     log_writer.LogWriter.__init__ = quiet_init  # type: ignore[method-assign]
     log_writer.LogWriter._add = lambda self, *a: None  # type: ignore[method-assign]
