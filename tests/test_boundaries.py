@@ -34,6 +34,7 @@ FORBIDDEN = {
     "data": {"runner", "sweep", "cli", "sim", "robot", "log", "config", "analysis"},
     "runner": {"sweep", "cli"},
     "sweep": {"cli"},
+    "config": {"robot", "sim", "analysis", "runner", "sweep", "log", "data", "cli"},
 }
 
 
