@@ -1,7 +1,8 @@
 """The messages that flow between the world (simulated or recorded) and the robot-side stack.
 
 They are what a real robot sees: fingertip position and force, camera poses, joint state; and
-what it sends: a fingertip velocity. Times are integer nanoseconds since the trial start
+what it sends: a fingertip velocity, and what it publishes about itself (its prediction, its
+controller's view of a command) for the log. Times are integer nanoseconds since the trial start
 (DESIGN §5). Plain frozen dataclasses, so the simulator, the robot stack, the log writer and
 readers share them without depending on each other.
 """
@@ -10,8 +11,19 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any, NamedTuple
 
 NS = 1_000_000_000
+
+
+class Output(NamedTuple):
+    """A message a robot stack publishes for the log: its topic (``/predict/object``,
+    ``/predict/covariance``, ``/control/command``; DESIGN §5), time (ns) and its fields in the
+    topic's order."""
+
+    topic: str
+    t: int
+    fields: tuple[Any, ...]
 
 
 @dataclass(frozen=True)

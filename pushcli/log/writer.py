@@ -28,7 +28,7 @@ from pushcli import __version__
 from pushcli.errors import LogWriteError
 from pushcli.log import encode, scene
 from pushcli.log.schemas import LOG_FORMAT, PROFILE, TOPICS, schema
-from pushcli.streams import NS
+from pushcli.streams import NS, Output
 
 Keep = Literal["full", "lean", "summary"]
 #: What a log leaves out, by what it keeps: ``full`` everything; ``lean`` all but the visualisation
@@ -79,6 +79,8 @@ class _McapFile:
 # A batch item: (encoder, channel index, time, payload): payload is the JSON bytes for RAW, or
 # the numbers of a fixed-layout message that the writer process encodes itself.
 RAW, POSE, FINGERTIP, JOINTS, TF, SCENE, COMMAND, COVARIANCE = 0, 1, 2, 3, 4, 5, 6, 7
+#: The topics a robot stack publishes on, and how each is encoded.
+OUTPUTS = {"/predict/object": POSE, "/predict/covariance": COVARIANCE, "/control/command": COMMAND}
 Batch = list[tuple[int, int, int, Any]]
 
 
@@ -235,13 +237,14 @@ class LogWriter:
         """Add a message; ``t`` (ns) is its log and publish time (and its own ``t``/``timestamp``)."""
         self.write_json(topic, t, json.dumps(message, separators=(",", ":"), allow_nan=False))
 
-    def write_command(self, t: int, vx: float, vy: float, v_for: float, v_lat: float, phase: str) -> None:
-        """Add a ``pushcli.FingerCommand`` message on ``/control/command``."""
-        self._add(COMMAND, "/control/command", t, (vx, vy, v_for, v_lat, phase))
-
-    def write_covariance(self, t: int, values: list[float]) -> None:
-        """Add a ``pushcli.PoseCovariance2D`` message on ``/predict/covariance`` (3 x 3, row by row)."""
-        self._add(COVARIANCE, "/predict/covariance", t, values)
+    def write_output(self, output: Output) -> None:
+        """Add a message a robot stack published: ``/predict/object`` (x, y, theta),
+        ``/predict/covariance`` (3 x 3, row by row) or ``/control/command`` (vx, vy, v_for, v_lat,
+        phase)."""
+        kind = OUTPUTS.get(output.topic)
+        if kind is None:
+            raise LogWriteError(f"a robot stack published on {output.topic}, which is not a robot's topic")
+        self._add(kind, output.topic, output.t, output.fields)
 
     def write_json(self, topic: str, t: int, text: str) -> None:
         """Add a message already encoded as JSON text (see :func:`write`)."""

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Protocol
 
-from pushcli.streams import FingerCommand, Fingertip, JointState, Pose2D
+from pushcli.streams import FingerCommand, Fingertip, JointState, Output, Pose2D
 
 
 class RobotStack(Protocol):
@@ -35,4 +35,9 @@ class RobotStack(Protocol):
 
     def pop_events(self) -> list[tuple[int, str]]:
         """What the stack has to report since the last call, as (time ns, text), for ``/events``."""
+        ...
+
+    def pop_outputs(self) -> list[Output]:
+        """The messages the stack has published since the last call (its prediction, its
+        controller's view of a command), for the log."""
         ...

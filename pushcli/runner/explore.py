@@ -8,12 +8,12 @@ from typing import Any
 
 from pushcli.config.types import Estimate, TrialSpec
 from pushcli.errors import LogWriteError
-from pushcli.log.writer import Keep, LogWriter
+from pushcli.log.writer import Keep
 from pushcli.robot.estimators import combine
 from pushcli.robot.tasks.explore import Explorer
 from pushcli.robot.tasks.explore_record import PARAMETERS, ExploreRecord
-from pushcli.runner.trial import TrialLoop
-from pushcli.streams import NS
+from pushcli.runner.task import Task, run_task
+from pushcli.runner.trial import RunStats
 
 
 def explorer_for(trial: TrialSpec) -> Explorer:
@@ -80,26 +80,21 @@ def explore(
         When the simulation diverges; the log is finished first.
     """
     robot = explorer_for(trial)
-    summary: dict[str, Any] = {"command": "explore", "trial": trial.name, "seed": seed, "log": str(out)}
-    with LogWriter(out, "explore", seed, trial.resolved_yaml, keep=keep) as log:
-        loop = TrialLoop(trial, robot, log, seed)
-        loop.event(0, f"exploration: {trial.repetitions} repetitions of touch, push, speed-up, finger slide")
-        stats = loop.run_recorded(summary)
-        t = loop.clock.ns(stats.steps)
+    path = estimates_out or default_estimates_path(out)
+
+    def result(stats: RunStats) -> dict[str, Any]:
         record = robot.record
         found = estimates_of(record)
+        keys: dict[str, Any] = {}
         failure = record.failure
         if failure is None and not robot.done:
             failure_text = f"the time limit ({trial.time_limit:g} s) ended exploration"
-            summary["failure"] = {"action": "time", "repetition": len(record.repetitions), "reason": failure_text}
+            keys["failure"] = {"action": "time", "repetition": len(record.repetitions), "reason": failure_text}
         elif failure is not None:
-            summary["failure"] = {"action": failure.action, "repetition": failure.repetition, "reason": failure.reason}
-        success = "failure" not in summary and len(found) == len(PARAMETERS)
+            keys["failure"] = {"action": failure.action, "repetition": failure.repetition, "reason": failure.reason}
         moved = [r.moved for r in record.repetitions if not math.isnan(r.moved)]
-        summary.update(
-            sim_time_s=t / NS,
-            wall_time_s=stats.wall_time,
-            success=success,
+        keys.update(
+            success="failure" not in keys and len(found) == len(PARAMETERS),
             estimates={name: {"value": e.value, "std": e.std, "n": e.n} for name, e in found.items()},
             truth=truth_of(trial),
             repetitions=len(record.repetitions),
@@ -107,10 +102,14 @@ def explore(
             object_moved_max_m=max(moved) if moved else None,
             stop_reason=stats.stop_reason,
         )
-        path = estimates_out or default_estimates_path(out)
-        if success:
-            summary["estimates_file"] = str(path)
-        log.write("/summary", t, summary)
+        if keys["success"]:
+            keys["estimates_file"] = str(path)
+        return keys
+
+    opening = f"exploration: {trial.repetitions} repetitions of touch, push, speed-up, finger slide"
+    summary = run_task(trial, out, seed, Task("explore", robot, opening, result), keep)
+    success = bool(summary["success"])
+    found = estimates_of(robot.record)
     if success:  # once the log it names is finished
         source: dict[str, str | int | float] = {"trial": trial.name, "log": str(out), "seed": seed}
         from pushcli.config import estimates_text  # the loader (pydantic, yaml): only when writing

@@ -12,60 +12,17 @@ import numpy as np
 from pushcli.analysis.metrics import push_metrics
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
-from pushcli.log.writer import Keep, LogWriter
+from pushcli.log.writer import Keep
 from pushcli.robot.control.law import Gains
 from pushcli.robot.control.pushing_point import faces_reachable
 from pushcli.robot.tasks.push import Pusher, Tolerance
-from pushcli.runner.predict import predictor_for, record_prediction
-from pushcli.runner.trial import TrialLoop
-from pushcli.streams import NS, FingerCommand, Fingertip, JointState, Pose2D
+from pushcli.runner.predict import predictor_for
+from pushcli.runner.task import Task, run_task
+from pushcli.runner.trial import RunStats
+from pushcli.streams import NS
 
 #: The trial counts as a success when the object ends this close to the goal (m, rad): Control issue.
 SUCCESS = (0.01, math.radians(5.0))
-
-
-class Pushing:
-    """The pushing program as the runner's robot stack, recording what it does.
-
-    The predictor's pose goes to ``/predict/object`` (and its covariance), the command with the
-    controller's ``v_for``, ``v_lat`` and the program's phase to ``/control/command``.
-    """
-
-    def __init__(self, pusher: Pusher, log: LogWriter) -> None:
-        self.pusher, self._log = pusher, log
-        self.phases: list[tuple[float, str]] = []
-
-    @property
-    def done(self) -> bool:
-        """The program has finished (at the goal, or given up)."""
-        return self.pusher.done
-
-    def on_joints(self, msg: JointState) -> None:
-        """To the program."""
-        self.pusher.on_joints(msg)
-
-    def on_camera(self, msg: Pose2D) -> None:
-        """To the program (and its predictor)."""
-        self.pusher.on_camera(msg)
-
-    def on_fingertip(self, msg: Fingertip) -> None:
-        """To the program (and its predictor); record the prediction."""
-        self.pusher.on_fingertip(msg)
-        record_prediction(self._log, msg.t, self.pusher.predictor)
-
-    def command(self, t: int) -> FingerCommand:
-        """The program's command, recorded with the controller's view of it."""
-        command = self.pusher.command(t)
-        last = self.pusher.last if self.pusher.phase == "push" else None
-        phase = self.pusher.phase
-        v_for, v_lat = (last.v_for, last.v_lat) if last is not None else (0.0, 0.0)
-        self._log.write_command(t, command.vx, command.vy, v_for, v_lat, phase)
-        self.phases.append((t / NS, phase))
-        return command
-
-    def pop_events(self) -> list[tuple[int, str]]:
-        """The program's events."""
-        return self.pusher.pop_events()
 
 
 def check_goal(trial: TrialSpec) -> None:
@@ -134,22 +91,15 @@ def push(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict[st
     """
     check_goal(trial)
     assert trial.goal is not None
+    goal = trial.goal
     pusher = pusher_for(trial)
-    summary: dict[str, Any] = {"command": "push", "trial": trial.name, "seed": seed, "log": str(out)}
-    with LogWriter(out, "push", seed, trial.resolved_yaml, keep=keep) as log:
-        robot = Pushing(pusher, log)
-        loop = TrialLoop(trial, robot, log, seed)
-        goal = trial.goal
-        loop.event(
-            0,
-            f"push: goal ({goal[0]:.3f}, {goal[1]:.3f}) m, {math.degrees(goal[2]):.1f} deg; belief {trial.belief.kind}",
-        )
-        stats = loop.run_recorded(summary)
-        t = loop.clock.ns(stats.steps)
+
+    def result(stats: RunStats) -> dict[str, Any]:
+        times = np.asarray(stats.truth_time) / NS
         metrics = push_metrics(
-            np.column_stack([np.asarray(stats.truth_time) / NS, np.asarray(stats.truth_object).reshape(-1, 3)]),
-            np.column_stack([np.asarray(stats.truth_time) / NS, np.asarray(stats.truth_finger).reshape(-1, 2)]),
-            robot.phases,
+            np.column_stack([times, np.asarray(stats.truth_object).reshape(-1, 3)]),
+            np.column_stack([times, np.asarray(stats.truth_finger).reshape(-1, 2)]),
+            stats.phases,
             goal,
             gap_function(trial),
         )
@@ -159,17 +109,18 @@ def push(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict[st
             and metrics["final_position_error_m"] <= SUCCESS[0]
             and metrics["final_angle_error_rad"] <= SUCCESS[1]
         )
-        summary.update(
-            sim_time_s=t / NS,
-            wall_time_s=stats.wall_time,
-            success=bool(success),
-            metrics=metrics,
-            stop_reason=record.outcome or stats.stop_reason,
-            approaches=record.approaches,
-            pushes=list(record.pushes),
-        )
-        log.write("/summary", t, summary)
-    return summary
+        return {
+            "success": bool(success),
+            "metrics": metrics,
+            "stop_reason": record.outcome or stats.stop_reason,
+            "approaches": record.approaches,
+            "pushes": list(record.pushes),
+        }
+
+    opening = (
+        f"push: goal ({goal[0]:.3f}, {goal[1]:.3f}) m, {math.degrees(goal[2]):.1f} deg; belief {trial.belief.kind}"
+    )
+    return run_task(trial, out, seed, Task("push", pusher, opening, result), keep)
 
 
 def gap_function(trial: TrialSpec) -> Callable[[np.ndarray], np.ndarray]:

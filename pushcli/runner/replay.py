@@ -19,7 +19,6 @@ from pushcli.errors import InputError
 from pushcli.log.reader import read_log
 from pushcli.log.writer import LogWriter
 from pushcli.robot.base import RobotStack
-from pushcli.robot.predict.fused import FusedPredictor
 from pushcli.runner.predict import predictor_for
 from pushcli.streams import NS, Clock, Fingertip, JointState, Pose2D
 
@@ -135,13 +134,10 @@ def replay(
                 t = m["t"]
                 writer.write_fingertip(t, m["x"], m["y"], m["fx"], m["fy"])
                 model.on_fingertip(Fingertip(t, m["x"], m["y"], m["fx"], m["fy"]))
-                estimate = model.estimate
-                if estimate is not None:
-                    writer.write_pose("/predict/object", t, *estimate)
-                    predictions.append((t / NS, *estimate))
-                    if isinstance(model, FusedPredictor):
-                        covariance = [float(v) for v in model.pose_covariance.ravel()]
-                        writer.write("/predict/covariance", t, {"t": t, "covariance": covariance})
+                for output in model.outputs(t):
+                    writer.write_output(output)
+                    if output.topic == "/predict/object":
+                        predictions.append((t / NS, *output.fields))
         truth = [(m["t"] / NS, m["x"], m["y"], m["theta"]) for m in data.messages.get("/truth/object", [])]
         seen = [(m["t"] / NS, m["x"], m["y"], m["theta"]) for m in camera]
         end = events[-1][0]

@@ -9,11 +9,10 @@ from typing import Any
 from pushcli.analysis.metrics import simulate_metrics
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
-from pushcli.log.writer import LogWriter
 from pushcli.model.arm import fingertip
 from pushcli.robot.tasks.script import ScriptedPath
-from pushcli.runner.trial import TrialLoop
-from pushcli.streams import NS
+from pushcli.runner.task import Task, run_task
+from pushcli.runner.trial import RunStats
 
 
 def default_log_path(trial: TrialSpec, folder: Path = Path("logs")) -> Path:
@@ -43,18 +42,10 @@ def simulate(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
     home = fingertip(arm, trial.robot.arm.home)
     waypoints = [(w.to[0], w.to[1], w.speed) for w in trial.finger_path]
     robot = ScriptedPath(waypoints, arm, 1.0 / trial.robot.sensors.fingertip.rate)
-    summary: dict[str, Any] = {"command": "simulate", "trial": trial.name, "seed": seed, "log": str(out)}
-    with LogWriter(out, "simulate", seed, trial.resolved_yaml) as log:
-        loop = TrialLoop(trial, robot, log, seed)
-        loop.event(0, f"finger path from the home fingertip ({home[0]:.3f}, {home[1]:.3f}) m")
-        stats = loop.run_recorded(summary)
-        t = loop.clock.ns(stats.steps)
-        summary.update(
-            sim_time_s=t / NS,
-            wall_time_s=stats.wall_time,
-            success=None,
-            metrics=simulate_metrics(stats.truth_object, stats.fingertip_force),
-            stop_reason=stats.stop_reason,
-        )
-        log.write("/summary", t, summary)
-    return summary
+
+    def result(stats: RunStats) -> dict[str, Any]:
+        metrics = simulate_metrics(stats.truth_object, stats.fingertip_force)
+        return {"success": None, "metrics": metrics, "stop_reason": stats.stop_reason}
+
+    opening = f"finger path from the home fingertip ({home[0]:.3f}, {home[1]:.3f}) m"
+    return run_task(trial, out, seed, Task("simulate", robot, opening, result))

@@ -26,7 +26,7 @@ from pushcli.model.shapes import Rectangle
 from pushcli.robot.base import RobotStack
 from pushcli.sim.sensors import Camera, FingertipSensor
 from pushcli.sim.world import World
-from pushcli.streams import NS, Clock, JointState, Schedule
+from pushcli.streams import NS, Clock, JointState, Output, Schedule
 
 TRUTH_RATE = 120.0  # Hz, /truth/* (DESIGN §5)
 SCENE_RATE = 30.0  # Hz, /tf and /scene
@@ -50,6 +50,9 @@ class RunStats:
     truth_finger: list[tuple[float, float]] = field(default_factory=list)  # /truth/finger x, y
     fingertip_force: list[tuple[float, float]] = field(default_factory=list)
     camera: list[tuple[float, float, float, float]] = field(default_factory=list)  # capture s, x, y, theta
+    # ... and of what the robot stack published: /predict/object poses, /control/command phases.
+    predictions: list[tuple[float, float, float, float]] = field(default_factory=list)  # t s, x, y, theta
+    phases: list[tuple[float, str]] = field(default_factory=list)  # t s, the program's phase
 
 
 def sensor_generators(seed: int) -> tuple[np.random.Generator, np.random.Generator]:
@@ -171,6 +174,8 @@ class TrialLoop:
             self.robot.on_joints(joints)
             self.robot.on_fingertip(tip)
             command = self.robot.command(t)
+            for output in self.robot.pop_outputs():
+                self._publish(output)
             for when, text in self.robot.pop_events():
                 self.event(when, text)
             world.arm.command((command.vx, command.vy), self._period)
@@ -200,6 +205,14 @@ class TrialLoop:
         arrival = self.camera.next_delivery
         if arrival is not None:
             self._next_sense = min(self._next_sense, self.clock.step_at(arrival))
+
+    def _publish(self, output: Output) -> None:
+        """Log what the robot stack published, and keep what the metrics use."""
+        self.log.write_output(output)
+        if output.topic == "/predict/object":
+            self.stats.predictions.append((output.t / NS, *output.fields))
+        elif output.topic == "/control/command":
+            self.stats.phases.append((output.t / NS, output.fields[4]))
 
     def _record_truth(self, t: int) -> None:
         world = self.world

@@ -22,8 +22,9 @@ from pushcli.config.types import TrialSpec
 from pushcli.log.reader import read_log
 from pushcli.log.writer import LogWriter
 from pushcli.robot.predict.paper import PaperPredictor
+from pushcli.robot.tasks.predict import PredictingPath
 from pushcli.robot.tasks.script import ScriptedPath
-from pushcli.runner.predict import Predicting, predict
+from pushcli.runner.predict import predict
 from pushcli.runner.trial import TrialLoop
 from pushcli.streams import NS, Pose2D
 
@@ -38,7 +39,7 @@ def trial_with(*overrides: str) -> TrialSpec:
     return load_trial(TRIAL, [parse_override(o) for o in overrides])
 
 
-class FirstPoseOnly(Predicting):
+class FirstPoseOnly(PredictingPath):
     """The predictor gets the camera's first pose and no other."""
 
     seen = False
@@ -49,14 +50,14 @@ class FirstPoseOnly(Predicting):
             super().on_camera(msg)
 
 
-def run(trial: TrialSpec, tmp_path: Path, stack: type[Predicting] = Predicting) -> tuple[Predicting, dict]:  # type: ignore[type-arg]
+def run(trial: TrialSpec, tmp_path: Path, stack: type[PredictingPath] = PredictingPath) -> tuple[PredictingPath, dict]:  # type: ignore[type-arg]
     path = ScriptedPath([(w.to[0], w.to[1], w.speed) for w in trial.finger_path], trial.robot.arm.geometry, 1 / 120)
     with LogWriter(tmp_path / "run.mcap", "predict", 0, trial.resolved_yaml) as log:
-        robot = stack(path, PaperPredictor(trial.belief.model(trial.object), trial.robot.finger.radius), log)
+        robot = stack(path, PaperPredictor(trial.belief.model(trial.object), trial.robot.finger.radius))
         loop = TrialLoop(trial, robot, log, 0)
         stats = loop.run()
     truth = np.column_stack([np.asarray(stats.truth_time) / NS, np.asarray(stats.truth_object)])
-    return robot, predict_metrics(truth, robot.predictions, stats.camera)
+    return robot, predict_metrics(truth, stats.predictions, stats.camera)
 
 
 def test_a_perfect_fast_camera_leaves_one_sample_of_model_error(tmp_path: Path) -> None:

@@ -249,7 +249,7 @@ def test_an_unreachable_centre_of_pressure_is_bad_input(tmp_path: Path) -> None:
 
 def test_writing_in_process_gives_the_same_log(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """The background writer process and the in-process writer (daemonic workers) agree exactly."""
-    import pushcli.runner.simulate as sim_module
+    import pushcli.runner.task as task_module
     from pushcli.log.writer import LogWriter
 
     _, background = run(tmp_path, ["time_limit=2.0"], name="bg.mcap")
@@ -257,7 +257,7 @@ def test_writing_in_process_gives_the_same_log(tmp_path: Path, monkeypatch: pyte
     def in_process(*args, **kwargs):  # type: ignore[no-untyped-def]
         return LogWriter(*args, **kwargs, background=False)
 
-    monkeypatch.setattr(sim_module, "LogWriter", in_process)
+    monkeypatch.setattr(task_module, "LogWriter", in_process)
     _, direct = run(tmp_path, ["time_limit=2.0"], name="direct.mcap")
     a, b = messages(background), messages(direct)
     for logged in (a, b):

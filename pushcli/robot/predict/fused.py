@@ -27,7 +27,7 @@ from numpy.typing import NDArray
 from pushcli.model.params import ObjectModel
 from pushcli.model.se2 import wrap, wrap_angle
 from pushcli.robot.predict.paper import SMOOTHING, Contact, ModelStep, Tip, finger_motion
-from pushcli.streams import NS, Fingertip, Pose2D
+from pushcli.streams import NS, Fingertip, Output, Pose2D
 
 Array = NDArray[np.float64]
 
@@ -267,6 +267,15 @@ class FusedPredictor:
         (a, b), (_, d) = self.cov[:2, :2].tolist()
         half_sum, half_difference = 0.5 * (a + d), 0.5 * (a - d)
         return math.sqrt(max(half_sum + math.sqrt(half_difference * half_difference + b * b), 0.0))
+
+    def outputs(self, t: int) -> list[Output]:
+        """What the filter publishes at time ``t`` (ns): its pose and the pose's covariance (row by
+        row), once it has a pose."""
+        estimate = self.estimate
+        if estimate is None:
+            return []
+        covariance = tuple(self.pose_covariance.ravel().tolist())
+        return [Output("/predict/object", t, estimate), Output("/predict/covariance", t, covariance)]
 
     @property
     def rho_scale(self) -> float:

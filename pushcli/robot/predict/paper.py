@@ -31,7 +31,7 @@ from pushcli.model.limit_surface import ratio_at
 from pushcli.model.params import ObjectModel
 from pushcli.model.se2 import integrate_twist, rotate_xy
 from pushcli.model.shapes import FaceRow, Shape, closest_face, loaded_face
-from pushcli.streams import NS, Fingertip, Pose2D
+from pushcli.streams import NS, Fingertip, Output, Pose2D
 
 Array = NDArray[np.float64]
 
@@ -286,3 +286,13 @@ class PaperPredictor:
         if self.pose is None:
             return None
         return (float(self.pose[0]), float(self.pose[1]), float(self.pose[2]))
+
+    @property
+    def position_std(self) -> float:
+        """The estimate's position uncertainty (m): none reported, 0."""
+        return 0.0
+
+    def outputs(self, t: int) -> list[Output]:
+        """What the predictor publishes at time ``t`` (ns): its pose, once it has one."""
+        estimate = self.estimate
+        return [] if estimate is None else [Output("/predict/object", t, estimate)]

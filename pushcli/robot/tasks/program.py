@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 from pushcli.model.arm import ArmGeometry, fingertip, reachable
 from pushcli.model.se2 import to_frame, wrap_angle
 from pushcli.model.shapes import Shape
-from pushcli.streams import NS, FingerCommand, Fingertip, JointState, Pose2D
+from pushcli.streams import NS, FingerCommand, Fingertip, JointState, Output, Pose2D
 
 Array = NDArray[np.float64]
 Velocity = tuple[float, float]
@@ -63,6 +63,7 @@ class ArmProgram:
     def __init__(self, shape: Shape, arm: ArmGeometry, radius: float, period: float) -> None:
         self._shape, self._arm, self._radius, self._period = shape, arm, radius, period
         self.events: list[tuple[int, str]] = []
+        self.outputs: list[Output] = []  # published since the last pop_outputs
         self.noise = math.nan  # N, the force sensor's noise as measured at rest
         self.now = 0.0  # s, time of the latest fingertip sample
         self._t = 0  # ns
@@ -128,6 +129,11 @@ class ArmProgram:
         """Events since the last call: (time ns, text)."""
         events, self.events = self.events, []
         return events
+
+    def pop_outputs(self) -> list[Output]:
+        """Messages published since the last call."""
+        outputs, self.outputs = self.outputs, []
+        return outputs
 
     def _say(self, text: str) -> None:
         self.events.append((self._t, text))

@@ -40,7 +40,7 @@ from pushcli.robot.control.pushing_point import corner_limits, faces_reachable, 
 from pushcli.robot.predict.fused import FusedPredictor
 from pushcli.robot.predict.paper import PaperPredictor
 from pushcli.robot.tasks.program import CLEARANCE, CONTACT_SIGMAS, Action, ActionError, ArmProgram, Velocity
-from pushcli.streams import Fingertip, Pose2D
+from pushcli.streams import FingerCommand, Fingertip, Output, Pose2D
 
 Array = NDArray[np.float64]
 
@@ -127,14 +127,25 @@ class Pusher(ArmProgram):
         self._corners: dict[int, tuple[float, float]] = {}
         self.record = PushRecord()
         self.phase = "start"
-        self.last: Command | None = None  # the controller's latest output (for the log)
+        self.last: Command | None = None  # the controller's latest output
 
     # Messages go to the predictor too ------------------------------------------------------------
 
     def on_fingertip(self, msg: Fingertip) -> None:
-        """The fingertip's measured position and force, to the program and the predictor."""
+        """The fingertip's measured position and force, to the program and the predictor (which
+        publishes its prediction)."""
         super().on_fingertip(msg)
         self.predictor.on_fingertip(msg)
+        self.outputs.extend(self.predictor.outputs(msg.t))
+
+    def command(self, t: int) -> FingerCommand:
+        """The program's command, published with the controller's ``v_for`` and ``v_lat`` while it
+        pushes (else 0) and the program's phase."""
+        command = super().command(t)
+        last = self.last if self.phase == "push" else None
+        v_for, v_lat = (last.v_for, last.v_lat) if last is not None else (0.0, 0.0)
+        self.outputs.append(Output("/control/command", t, (command.vx, command.vy, v_for, v_lat, self.phase)))
+        return command
 
     def on_camera(self, msg: Pose2D) -> None:
         """A camera pose, to the program and the predictor."""
@@ -279,9 +290,7 @@ class Pusher(ArmProgram):
     def _uncertainty(self) -> float:
         """The estimate's position uncertainty (m, the larger axis' standard deviation); 0 for a
         predictor that reports none."""
-        if isinstance(self.predictor, FusedPredictor):
-            return self.predictor.position_std
-        return 0.0
+        return self.predictor.position_std
 
     def _contact(self, pose: Array, uncertainty: float | None = None) -> Closest | None:
         """Where the finger touches the object by the estimate (the boundary point in frame O, the

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from pushcli.model.arm import ArmGeometry, fingertip
-from pushcli.streams import FingerCommand, Fingertip, JointState, Pose2D
+from pushcli.streams import FingerCommand, Fingertip, JointState, Output, Pose2D
 
 #: Distance (m) at which a waypoint counts as reached.
 REACHED = 5e-4
@@ -38,6 +38,10 @@ class ScriptedPath:
 
     def pop_events(self) -> list[tuple[int, str]]:
         """A scripted path has nothing to report."""
+        return []
+
+    def pop_outputs(self) -> list[Output]:
+        """... nor to publish."""
         return []
 
     def on_fingertip(self, msg: Fingertip) -> None:

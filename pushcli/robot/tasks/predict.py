@@ -1,0 +1,64 @@
+"""Prediction as a task: a scripted finger path with a predictor running on the same messages.
+
+The predictor's pose (and a fused filter's covariance) is published at every fingertip sample,
+once a camera pose has arrived; changes of what it believes the finger does become events.
+"""
+
+from __future__ import annotations
+
+from pushcli.robot.predict.fused import FusedPredictor
+from pushcli.robot.predict.paper import PaperPredictor
+from pushcli.robot.tasks.script import ScriptedPath
+from pushcli.streams import NS, FingerCommand, Fingertip, JointState, Output, Pose2D
+
+
+class PredictingPath:
+    """A robot stack that follows a scripted path and runs a predictor on the same messages."""
+
+    def __init__(self, path: ScriptedPath, predictor: PaperPredictor | FusedPredictor) -> None:
+        self._path, self.predictor = path, predictor
+        self.beliefs: list[tuple[float, bool, bool]] = []  # t s, the finger pushes, it slips
+        self._events: list[tuple[int, str]] = []
+        self._outputs: list[Output] = []
+        self._state = (False, False)
+
+    @property
+    def done(self) -> bool:
+        """The scripted path is done."""
+        return self._path.done
+
+    def on_joints(self, msg: JointState) -> None:
+        """To the path (its own kinematics)."""
+        self._path.on_joints(msg)
+
+    def on_camera(self, msg: Pose2D) -> None:
+        """To the predictor."""
+        self.predictor.on_camera(msg)
+
+    def on_fingertip(self, msg: Fingertip) -> None:
+        """To the predictor; publish its prediction, and say when its belief about the finger changes."""
+        self.predictor.on_fingertip(msg)
+        self._outputs.extend(self.predictor.outputs(msg.t))
+        state = (self.predictor.pushing, self.predictor.slipping)
+        self.beliefs.append((msg.t / NS, *state))
+        if state != self._state:
+            pushing, slipping = state
+            text = "pushes" if pushing else "does not push"
+            if pushing:
+                text += ", slipping" if slipping else ", sticking"
+            self._events.append((msg.t, f"prediction: the finger {text}"))
+            self._state = state
+
+    def command(self, t: int) -> FingerCommand:
+        """The scripted path's command."""
+        return self._path.command(t)
+
+    def pop_events(self) -> list[tuple[int, str]]:
+        """The predictor's belief changes since the last call."""
+        events, self._events = self._events, []
+        return events
+
+    def pop_outputs(self) -> list[Output]:
+        """The predictions since the last call."""
+        outputs, self._outputs = self._outputs, []
+        return outputs
