@@ -1,5 +1,9 @@
 """Run metrics computed from recorded streams (DESIGN §6).
 
+:class:`Recorded` is what the metrics read: the run's streams as rows, filled online by the trial
+loop (``RunStats.recorded``) and offline from the log (``pushcli analyze``); :func:`run_metrics`
+gives each command's metrics from it.
+
 The same functions make the summary a run writes when it ends and the numbers ``pushcli
 analyze`` recomputes from its log, so the two can never disagree.
 """
@@ -8,12 +12,62 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from pushcli.model.se2 import wrap_angle
+
+Array = np.ndarray
+
+
+@dataclass(frozen=True)
+class Recorded:
+    """A run's streams as its metrics read them: rows in time order, each with its time (s) first."""
+
+    truth: Array  # /truth/object: t, x, y, theta
+    finger: Array  # /truth/finger: t, x, y
+    force: Array  # /sensors/fingertip: t, fx, fy
+    camera: Array  # /sensors/camera: capture time, x, y, theta
+    prediction: Array  # /predict/object: t, x, y, theta
+    phases: list[tuple[float, str]]  # /control/command: t, the program's phase
+
+    @classmethod
+    def of(
+        cls,
+        truth: ArrayLike,
+        finger: ArrayLike,
+        force: ArrayLike,
+        camera: ArrayLike,
+        prediction: ArrayLike,
+        phases: list[tuple[float, str]],
+    ) -> Recorded:
+        """From rows of any array-like kind (an empty stream has no rows)."""
+
+        def rows(values: ArrayLike, width: int) -> Array:
+            return np.asarray(values, dtype=float).reshape(-1, width)
+
+        return cls(rows(truth, 4), rows(finger, 3), rows(force, 3), rows(camera, 4), rows(prediction, 4), phases)
+
+
+def run_metrics(
+    command: str,
+    recorded: Recorded,
+    goal: ArrayLike | None = None,
+    boundary_gap: Callable[[np.ndarray], ArrayLike] | None = None,
+) -> dict[str, Any]:
+    """The metrics of a ``simulate``, ``predict`` (or ``replay``) or ``push`` run (a push needs its
+    goal and the footprint's :func:`push_metrics` gap)."""
+    if command == "simulate":
+        return simulate_metrics(recorded.truth[:, 1:], recorded.force[:, 1:])
+    if command in ("predict", "replay"):
+        return predict_metrics(recorded.truth, recorded.prediction, recorded.camera)
+    if command == "push":
+        assert goal is not None and boundary_gap is not None
+        return push_metrics(recorded.truth, recorded.finger, recorded.phases, goal, boundary_gap)
+    raise ValueError(f"no metrics for a '{command}' run")
 
 
 def simulate_metrics(truth_object: ArrayLike, fingertip_force: ArrayLike) -> dict[str, Any]:

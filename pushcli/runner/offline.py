@@ -9,10 +9,11 @@ from typing import Any
 
 import numpy as np
 
-from pushcli.analysis.metrics import predict_metrics, push_metrics, simulate_metrics
+from pushcli.analysis.metrics import Recorded, run_metrics
 from pushcli.config import load_trial_text, make_override
 from pushcli.errors import InputError
 from pushcli.log.reader import LogData, read_log
+from pushcli.streams import NS
 
 
 @dataclass(frozen=True)
@@ -41,22 +42,14 @@ def analyze_log(log: Path) -> Analysis:
     data = read_log(log)
     _has_streams(log, data, "recompute")
     command = data.metadata.get("command", "")
-    if command == "simulate":
-        metrics = simulate_metrics(
-            data.column("/truth/object", "x", "y", "theta"), data.column("/sensors/fingertip", "fx", "fy")
-        )
-    elif command in ("predict", "replay"):
-        metrics = predict_metrics(
-            _timed(data, "/truth/object"), _timed(data, "/predict/object"), _timed(data, "/sensors/camera")
-        )
+    if command in ("simulate", "predict", "replay"):
+        metrics = run_metrics(command, recorded(data))
     elif command == "push":
         from pushcli.runner.push import gap_function
 
         nominal = make_override("belief", "nominal", f"{log} (analyze)", Path.cwd())
         trial = load_trial_text(data.metadata.get("config", ""), f"{log} (its config)", [nominal])
-        finger = _timed(data, "/truth/finger")[:, :3]
-        phases = [(m["t"] / 1e9, str(m.get("phase", ""))) for m in data.messages.get("/control/command", [])]
-        metrics = push_metrics(_timed(data, "/truth/object"), finger, phases, trial.goal, gap_function(trial))
+        metrics = run_metrics(command, recorded(data), trial.goal, gap_function(trial))
     elif command == "explore":
         metrics = _explore_estimates(log, data)
     else:
@@ -86,11 +79,24 @@ def _explore_estimates(log: Path, data: LogData) -> dict[str, Any]:
     return {name: {"value": e.value, "std": e.std, "n": e.n} for name, e in estimates_of(robot.record).items()}
 
 
-def _timed(data: LogData, topic: str) -> np.ndarray:
-    """A pose topic as rows (t s, x, y, theta), as the run itself kept them."""
-    rows = data.column(topic, "t", "x", "y", "theta")
-    rows[:, 0] = np.array([m["t"] for m in data.messages.get(topic, [])]) / 1e9 if len(rows) else rows[:, 0]
-    return rows
+def recorded(data: LogData) -> Recorded:
+    """A log's streams as the metrics read them: the rows the run itself kept (``RunStats``)."""
+
+    def rows(topic: str, *fields: str) -> np.ndarray:
+        values = data.column(topic, "t", *fields)
+        if len(values):  # times exactly as the run divided them: integer ns / 10^9
+            values[:, 0] = [m["t"] / NS for m in data.messages.get(topic, [])]
+        return values
+
+    phases = [(m["t"] / NS, str(m.get("phase", ""))) for m in data.messages.get("/control/command", [])]
+    return Recorded.of(
+        rows("/truth/object", "x", "y", "theta"),
+        rows("/truth/finger", "x", "y"),
+        rows("/sensors/fingertip", "fx", "fy"),
+        rows("/sensors/camera", "x", "y", "theta"),
+        rows("/predict/object", "x", "y", "theta"),
+        phases,
+    )
 
 
 def _slips(data: LogData) -> tuple[tuple[float, float], ...]:

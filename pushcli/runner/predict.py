@@ -5,9 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from pushcli.analysis.metrics import predict_metrics
+from pushcli.analysis.metrics import run_metrics
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.log.writer import Keep
@@ -17,7 +15,6 @@ from pushcli.robot.tasks.predict import PredictingPath
 from pushcli.robot.tasks.script import ScriptedPath
 from pushcli.runner.task import Task, run_task
 from pushcli.runner.trial import RunStats
-from pushcli.streams import NS
 
 
 def predictor_for(trial: TrialSpec) -> PaperPredictor | FusedPredictor:
@@ -55,8 +52,7 @@ def predict(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict
     robot = PredictingPath(path, predictor_for(trial))
 
     def result(stats: RunStats) -> dict[str, Any]:
-        truth = np.column_stack([np.asarray(stats.truth_time) / NS, np.asarray(stats.truth_object).reshape(-1, 3)])
-        metrics = predict_metrics(truth, stats.predictions, stats.camera)
+        metrics = run_metrics("predict", stats.recorded())
         return {"success": None, "metrics": metrics, "stop_reason": stats.stop_reason}
 
     opening = f"prediction: the {kind} predictor, belief {trial.belief.kind}"

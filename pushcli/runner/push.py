@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from pushcli.analysis.metrics import push_metrics
+from pushcli.analysis.metrics import run_metrics
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.log.writer import Keep
@@ -19,7 +19,6 @@ from pushcli.robot.tasks.push import Pusher, Tolerance
 from pushcli.runner.predict import predictor_for
 from pushcli.runner.task import Task, run_task
 from pushcli.runner.trial import RunStats
-from pushcli.streams import NS
 
 #: The trial counts as a success when the object ends this close to the goal (m, rad): Control issue.
 SUCCESS = (0.01, math.radians(5.0))
@@ -95,14 +94,7 @@ def push(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict[st
     pusher = pusher_for(trial)
 
     def result(stats: RunStats) -> dict[str, Any]:
-        times = np.asarray(stats.truth_time) / NS
-        metrics = push_metrics(
-            np.column_stack([times, np.asarray(stats.truth_object).reshape(-1, 3)]),
-            np.column_stack([times, np.asarray(stats.truth_finger).reshape(-1, 2)]),
-            stats.phases,
-            goal,
-            gap_function(trial),
-        )
+        metrics = run_metrics("push", stats.recorded(), goal, gap_function(trial))
         record = pusher.record
         success = (
             metrics["final_position_error_m"] is not None

@@ -12,7 +12,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from pushcli.analysis.metrics import predict_metrics
+from pushcli.analysis.metrics import Recorded, run_metrics
 from pushcli.config import load_trial_text, make_override
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
@@ -145,7 +145,7 @@ def replay(
             sim_time_s=end / NS,
             wall_time_s=time.perf_counter() - started,
             success=None,
-            metrics=predict_metrics(truth, predictions, seen),
+            metrics=run_metrics("replay", Recorded.of(truth, [], [], seen, predictions, [])),
             camera_poses=len(camera),
         )
         writer.write("/summary", end, summary)

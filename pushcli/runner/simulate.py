@@ -6,7 +6,7 @@ import datetime
 from pathlib import Path
 from typing import Any
 
-from pushcli.analysis.metrics import simulate_metrics
+from pushcli.analysis.metrics import run_metrics
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.model.arm import fingertip
@@ -44,7 +44,7 @@ def simulate(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
     robot = ScriptedPath(waypoints, arm, 1.0 / trial.robot.sensors.fingertip.rate)
 
     def result(stats: RunStats) -> dict[str, Any]:
-        metrics = simulate_metrics(stats.truth_object, stats.fingertip_force)
+        metrics = run_metrics("simulate", stats.recorded())
         return {"success": None, "metrics": metrics, "stop_reason": stats.stop_reason}
 
     opening = f"finger path from the home fingertip ({home[0]:.3f}, {home[1]:.3f}) m"

@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from pushcli.analysis.metrics import Recorded
 from pushcli.config.types import TrialSpec
 from pushcli.errors import SimulationError
 from pushcli.log import scene
@@ -43,16 +44,18 @@ class RunStats:
     camera_captured: int = 0
     camera_dropped: int = 0
     events: list[str] = field(default_factory=list)
-    # What the log records, kept for the metrics (pushcli.analysis computes them the same way
-    # from the log): /truth/object poses and /sensors/fingertip forces.
-    truth_object: list[tuple[float, float, float]] = field(default_factory=list)
-    truth_time: list[int] = field(default_factory=list)  # ns, one per truth_object sample
-    truth_finger: list[tuple[float, float]] = field(default_factory=list)  # /truth/finger x, y
-    fingertip_force: list[tuple[float, float]] = field(default_factory=list)
-    camera: list[tuple[float, float, float, float]] = field(default_factory=list)  # capture s, x, y, theta
-    # ... and of what the robot stack published: /predict/object poses, /control/command phases.
-    predictions: list[tuple[float, float, float, float]] = field(default_factory=list)  # t s, x, y, theta
-    phases: list[tuple[float, str]] = field(default_factory=list)  # t s, the program's phase
+    # What the log records of the streams the metrics read, as analysis.metrics.Recorded's rows
+    # (pushcli analyze reads the same rows from the log): time (s) first.
+    truth: list[tuple[float, float, float, float]] = field(default_factory=list)  # /truth/object
+    finger: list[tuple[float, float, float]] = field(default_factory=list)  # /truth/finger
+    force: list[tuple[float, float, float]] = field(default_factory=list)  # /sensors/fingertip fx, fy
+    camera: list[tuple[float, float, float, float]] = field(default_factory=list)  # capture time
+    predictions: list[tuple[float, float, float, float]] = field(default_factory=list)  # /predict/object
+    phases: list[tuple[float, str]] = field(default_factory=list)  # /control/command's phase
+
+    def recorded(self) -> Recorded:
+        """The streams as the metrics read them."""
+        return Recorded.of(self.truth, self.finger, self.force, self.camera, self.predictions, self.phases)
 
 
 def sensor_generators(seed: int) -> tuple[np.random.Generator, np.random.Generator]:
@@ -169,7 +172,7 @@ class TrialLoop:
             q, qd = world.arm.q.tolist(), world.arm.qd.tolist()
             joints = JointState(t, tuple(q), tuple(qd))
             log.write_fingertip(t, tip.x, tip.y, tip.fx, tip.fy)
-            self.stats.fingertip_force.append((tip.fx, tip.fy))
+            self.stats.force.append((t / NS, tip.fx, tip.fy))
             log.write_joints(t, q, qd)
             self.robot.on_joints(joints)
             self.robot.on_fingertip(tip)
@@ -220,10 +223,9 @@ class TrialLoop:
         fx, fy = world.finger_position
         self._check(t, (x, y, theta), (fx, fy))
         self.log.write_pose("/truth/object", t, x, y, theta)
-        self.stats.truth_object.append((x, y, theta))
-        self.stats.truth_time.append(t)
+        self.stats.truth.append((t / NS, x, y, theta))
         self.log.write_pose("/truth/finger", t, fx, fy, 0.0)
-        self.stats.truth_finger.append((fx, fy))
+        self.stats.finger.append((t / NS, fx, fy))
         contact = world.contact
         if contact.touching != self._touching:
             self._touching = contact.touching

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from pushcli.analysis.metrics import predict_metrics
+from pushcli.analysis.metrics import run_metrics
 from pushcli.cli import app
 from pushcli.config import load_trial, parse_override
 from pushcli.config.types import TrialSpec
@@ -56,8 +56,7 @@ def run(trial: TrialSpec, tmp_path: Path, stack: type[PredictingPath] = Predicti
         robot = stack(path, PaperPredictor(trial.belief.model(trial.object), trial.robot.finger.radius))
         loop = TrialLoop(trial, robot, log, 0)
         stats = loop.run()
-    truth = np.column_stack([np.asarray(stats.truth_time) / NS, np.asarray(stats.truth_object)])
-    return robot, predict_metrics(truth, stats.predictions, stats.camera)
+    return robot, run_metrics("predict", stats.recorded())
 
 
 def test_a_perfect_fast_camera_leaves_one_sample_of_model_error(tmp_path: Path) -> None:
