@@ -116,13 +116,11 @@ def module_name(path: Path) -> str:
     return ".".join(parts)
 
 
-def top_level_imports(path: Path, known: set[str]) -> set[str]:
-    """The pushcli modules a file imports when it is imported (module level, outside functions;
-    ``from package import module`` counts the module)."""
+def pushcli_imports(path: Path, known: set[str]) -> set[str]:
+    """The pushcli modules a file imports anywhere in it (lazy imports inside functions included):
+    ``from package import module`` counts the module."""
     found: set[str] = set()
-    for node in ast.parse(path.read_text(encoding="utf-8")).body:
-        if isinstance(node, ast.If):  # if TYPE_CHECKING: imports that never run
-            continue
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
         if isinstance(node, ast.Import):
             found.update(alias.name for alias in node.names if alias.name in known)
         elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
@@ -156,8 +154,9 @@ def cycle_in(graph: dict[str, set[str]]) -> list[str] | None:
 
 
 def test_no_module_imports_itself_through_others() -> None:
+    # Lazy imports count too: a cycle broken only by importing inside a function is still one.
     known = {module_name(p) for p in MODULES}
-    graph = {module_name(p): top_level_imports(p, known) - {module_name(p)} for p in MODULES}
+    graph = {module_name(p): pushcli_imports(p, known) - {module_name(p)} for p in MODULES}
     # A package's __init__ is imported before any of its modules: an edge from a module to its own
     # package is not a cycle Python would run into.
     for name, targets in graph.items():

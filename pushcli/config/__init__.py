@@ -12,12 +12,12 @@ from __future__ import annotations
 from typing import Any
 
 _LAZY = {
-    "load": "loader",
+    "load": "files",
     "load_object": "loader",
     "load_robot": "loader",
     "load_trial": "loader",
     "load_trial_text": "loader",
-    "load_sweep": "loader",
+    "load_sweep": "sweeps",
     "load_estimates": "loader",
     "estimates_text": "loader",
     "detect_kind": "loader",

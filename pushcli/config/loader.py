@@ -27,7 +27,6 @@ from pushcli.config.types import (
     EstimatesSpec,
     ObjectSpec,
     RobotSpec,
-    SweepSpec,
     TrialSpec,
 )
 from pushcli.errors import ConfigError, ConfigIssue
@@ -239,8 +238,8 @@ def load_document(
     return kind, doc
 
 
-def validate_document(kind: Kind, doc: Document, source: Path | None = None) -> ConfigSpec:
-    """Validate a loaded document and build its frozen dataclass.
+def validated(kind: Kind, doc: Document) -> BaseModel:
+    """A loaded document's paths resolved and its keys and values checked against its kind's schema.
 
     Raises
     ------
@@ -251,7 +250,19 @@ def validate_document(kind: Kind, doc: Document, source: Path | None = None) -> 
     _resolve_paths(doc, kind, issues)
     if issues:
         raise ConfigError(issues)
-    config = _validate(doc, SCHEMAS[kind])
+    return _validate(doc, SCHEMAS[kind])
+
+
+def validate_document(kind: Kind, doc: Document, source: Path | None = None) -> ConfigSpec:
+    """Validate a loaded document (any kind but a sweep: :mod:`pushcli.config.sweeps`) and build its
+    frozen dataclass.
+
+    Raises
+    ------
+    ConfigError
+        With one located issue per problem found.
+    """
+    config = validated(kind, doc)
     if isinstance(config, EstimatesConfig):
         problems = check_estimates(config)
     elif isinstance(config, ObjectConfig):
@@ -270,11 +281,9 @@ def validate_document(kind: Kind, doc: Document, source: Path | None = None) -> 
         return build.robot_spec(config)
     if isinstance(config, EstimatesConfig):
         return build.estimates_spec(config, source)
-    if isinstance(config, TrialConfig):
-        estimates = _estimates_of(config, doc)
-        return build.trial_spec(config, source, dump_yaml(config.model_dump(mode="json")), estimates)
-    assert isinstance(config, SweepConfig)
-    return _sweep(config, doc, source)
+    assert isinstance(config, TrialConfig), f"a {kind} is validated by its own module"
+    estimates = _estimates_of(config, doc)
+    return build.trial_spec(config, source, dump_yaml(config.model_dump(mode="json")), estimates)
 
 
 def _estimates_of(config: TrialConfig, doc: Document) -> EstimatesSpec | None:
@@ -291,37 +300,20 @@ def _estimates_of(config: TrialConfig, doc: Document) -> EstimatesSpec | None:
     return estimates
 
 
-def _sweep(config: SweepConfig, doc: Document, source: Path | None) -> SweepSpec:
-    """Check that the base is a valid trial and that the varied values keep it valid (see
-    :func:`pushcli.config.sweeps.checked_sweep`)."""
-    from pushcli.config.sweeps import checked_sweep  # it loads trials with this module
-
-    return checked_sweep(config, doc, source)
-
-
-def load(path: Path | str, overrides: Iterable[Override] = (), expect: Kind | None = None) -> ConfigSpec:
-    """Load, check and build any config file; its kind is told from its keys.
-
-    Parameters
-    ----------
-    path : Path or str
-        The YAML file.
-    overrides : iterable of Override
-        Applied in order before validation (``--set``).
-    expect : str, optional
-        Require this kind (``object``, ``robot``, ``trial``, ``sweep``).
+def _load(path: Path | str, overrides: Iterable[Override], kind: Kind) -> ConfigSpec:
+    """Load, check and build a config file of one kind (not a sweep: :mod:`pushcli.config.sweeps`).
 
     Raises
     ------
     ConfigError
         With every problem found, each at its file, line, column and key.
     """
-    kind, doc = load_document(path, overrides, expect)
-    return validate_document(kind, doc, Path(path).resolve())
+    found, doc = load_document(path, overrides, kind)
+    return validate_document(found, doc, Path(path).resolve())
 
 
 def load_trial_text(text: str, source: str, overrides: Iterable[Override] = ()) -> TrialSpec:
-    """Load a trial from YAML text, e.g. the resolved config a log carries (see :func:`load`).
+    """Load a trial from YAML text, e.g. the resolved config a log carries (see :func:`load_trial`).
 
     Parameters
     ----------
@@ -345,18 +337,18 @@ def load_trial_text(text: str, source: str, overrides: Iterable[Override] = ()) 
 
 
 def load_object(path: Path | str, overrides: Iterable[Override] = ()) -> ObjectSpec:
-    """Load an object config (see :func:`load`)."""
-    return typing.cast(ObjectSpec, load(path, overrides, "object"))
+    """Load an object config (see :func:`pushcli.config.files.load`)."""
+    return typing.cast(ObjectSpec, _load(path, overrides, "object"))
 
 
 def load_robot(path: Path | str, overrides: Iterable[Override] = ()) -> RobotSpec:
-    """Load a robot config (see :func:`load`)."""
-    return typing.cast(RobotSpec, load(path, overrides, "robot"))
+    """Load a robot config (see :func:`pushcli.config.files.load`)."""
+    return typing.cast(RobotSpec, _load(path, overrides, "robot"))
 
 
 def load_trial(path: Path | str, overrides: Iterable[Override] = ()) -> TrialSpec:
-    """Load a trial config with its object and robot (see :func:`load`)."""
-    return typing.cast(TrialSpec, load(path, overrides, "trial"))
+    """Load a trial config with its object and robot (see :func:`pushcli.config.files.load`)."""
+    return typing.cast(TrialSpec, _load(path, overrides, "trial"))
 
 
 def check_trial_keys(path: Path | str, overrides: Iterable[Override] = ()) -> None:
@@ -426,10 +418,5 @@ def estimates_text(
 
 
 def load_estimates(path: Path | str, overrides: Iterable[Override] = ()) -> EstimatesSpec:
-    """Load an estimates file written by exploration (see :func:`load`)."""
-    return typing.cast(EstimatesSpec, load(path, overrides, "estimates"))
-
-
-def load_sweep(path: Path | str, overrides: Iterable[Override] = ()) -> SweepSpec:
-    """Load a sweep config and check its base trial and varied values (see :func:`load`)."""
-    return typing.cast(SweepSpec, load(path, overrides, "sweep"))
+    """Load an estimates file written by exploration (see :func:`pushcli.config.files.load`)."""
+    return typing.cast(EstimatesSpec, _load(path, overrides, "estimates"))

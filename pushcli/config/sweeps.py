@@ -12,19 +12,38 @@ planned, and here only keys, types and single-value limits.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
 from pushcli.config import build
 from pushcli.config.document import Document
-from pushcli.config.loader import check_trial_keys, load_document, load_trial
+from pushcli.config.loader import check_trial_keys, load_document, load_trial, validated
 from pushcli.config.overrides import Override, make_override, parse_key
 from pushcli.config.schema import SweepConfig
 from pushcli.config.types import RelativeSpec, SweepSpec, VarySpec
 from pushcli.errors import ConfigError, ConfigIssue
 
 Check = Callable[[Path, list[Override]], object]
+
+
+def load_sweep(path: Path | str, overrides: Iterable[Override] = ()) -> SweepSpec:
+    """Load a sweep config and check its base trial and varied values (see :func:`checked_sweep`).
+
+    Raises
+    ------
+    ConfigError
+        With every problem found, each at its file, line, column and key.
+    """
+    _, doc = load_document(path, overrides, "sweep")
+    return sweep_of(doc, Path(path).resolve())
+
+
+def sweep_of(doc: Document, source: Path | None) -> SweepSpec:
+    """A loaded sweep document validated, built and checked."""
+    config = validated("sweep", doc)
+    assert isinstance(config, SweepConfig)
+    return checked_sweep(config, doc, source)
 
 
 def checked_sweep(config: SweepConfig, doc: Document, source: Path | None) -> SweepSpec:
