@@ -49,8 +49,7 @@ def object_file(name: str) -> Path:
 def sample(n: int, seed: int, objects: tuple[str, ...] = OBJECTS) -> list[dict[str, Any]]:
     """``n`` trials: object, start, goal; the same for the same seed."""
     from pushcli.config import load_object, load_trial
-    from pushcli.model.arm import fingertip
-    from pushcli.robot.control.pushing_point import faces_reachable
+    from pushcli.model.arm import faces_reachable, fingertip
 
     rng = np.random.default_rng(seed)
     base = load_trial(TRIAL)
@@ -67,7 +66,7 @@ def sample(n: int, seed: int, objects: tuple[str, ...] = OBJECTS) -> list[dict[s
         goal = start + np.array([distance * math.cos(heading), distance * math.sin(heading), turn])
         goal[2] = (goal[2] + math.pi) % (2.0 * math.pi) - math.pi
         if clear_of(shape, start, home, radius) and all(
-            on_table(shape, pose, base) and faces_reachable(shape, pose, arm, radius) for pose in (start, goal)
+            on_table(shape, pose, base) and faces_reachable(arm, shape, pose, radius) for pose in (start, goal)
         ):
             trials.append({"id": len(trials), "object": obj, "start": start.tolist(), "goal": goal.tolist()})
     return trials

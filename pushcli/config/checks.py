@@ -19,7 +19,7 @@ from pushcli.config.schema import (
     RobotConfig,
     TrialConfig,
 )
-from pushcli.model.arm import ArmGeometry, fingertip, reachable
+from pushcli.model.arm import ArmGeometry, faces_reachable, fingertip, reachable
 from pushcli.model.se2 import to_frame, transform_points
 from pushcli.model.shapes import Polygon, Rectangle, Shape
 
@@ -179,6 +179,13 @@ def _reach(trial: TrialConfig) -> Problems:
         for (key, p), fine in zip(points, ok, strict=True)
         if not fine
     ]
+    # A push may have to come from any side: at the goal the arm must reach the middle of every face.
+    goal = trial.goal
+    if goal is not None and ok[1]:
+        shape = shape_of(trial.object.shape)
+        if not faces_reachable(geometry, shape, np.asarray(goal, dtype=float), trial.robot.finger.radius):
+            at = f"({goal[0]:.3f}, {goal[1]:.3f}) m"
+            problems.append((("goal",), f"the arm cannot reach around the object at the goal {at} to push it there"))
     # The finger starts at the arm's home position: the object must not stand on it.
     if len(arm.home) == len(arm.links):
         home = fingertip(geometry, np.asarray(arm.home, dtype=float))

@@ -17,7 +17,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pushcli.errors import GeometryError
-from pushcli.model.se2 import to_frame, wrap_angle
+from pushcli.model.se2 import to_frame, transform_points, wrap_angle
+from pushcli.model.shapes import Shape
 
 Array = NDArray[np.float64]
 
@@ -238,3 +239,11 @@ def reachable(arm: ArmGeometry, p_T: ArrayLike, angle_steps: int = 360) -> NDArr
                 ok &= _fit_limits(absolute[:, 0] - q1 - q2, *arm.joint_limits[2])[1]
             result[start : start + chunk] |= ok.any(axis=-1)
     return result.reshape(p.shape[:-1])
+
+
+def faces_reachable(arm: ArmGeometry, shape: Shape, pose: ArrayLike, radius: float) -> bool:
+    """The arm reaches every face of the footprint at ``pose`` (table frame) from outside: a finger
+    of ``radius`` just off each face's middle. A push may have to come from any side."""
+    faces = shape.faces
+    middles = 0.5 * (faces.start + faces.end) + faces.normal * (radius + 0.002)
+    return bool(reachable(arm, transform_points(np.asarray(pose, dtype=float), middles)).all())

@@ -14,7 +14,6 @@ from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.log.writer import Keep
 from pushcli.robot.control.law import Gains
-from pushcli.robot.control.pushing_point import faces_reachable
 from pushcli.robot.tasks.push import Pusher, Tolerance
 from pushcli.runner.predict import predictor_for
 from pushcli.runner.task import Task, run_task
@@ -22,27 +21,6 @@ from pushcli.runner.trial import RunStats
 
 #: The trial counts as a success when the object ends this close to the goal (m, rad): Control issue.
 SUCCESS = (0.01, math.radians(5.0))
-
-
-def check_goal(trial: TrialSpec) -> None:
-    """Refuse a push trial whose goal the arm cannot push the object to (before running): the config
-    check has made sure that the object at the goal lies on the table and its centre is in reach;
-    here the arm must reach the middle of every face there (it may have to push from any side).
-
-    Raises
-    ------
-    InputError
-        Naming the trial file and key.
-    """
-    where = f"{trial.source}: goal" if trial.source is not None else "goal"
-    if trial.goal is None:
-        raise InputError(f"{where}: a push trial needs a goal pose [x, y, theta]")
-    goal = np.asarray(trial.goal, dtype=float)
-    if not faces_reachable(trial.object.shape, goal, trial.robot.arm.geometry, trial.robot.finger.radius):
-        raise InputError(
-            f"{where}: the arm cannot reach around the object at the goal "
-            f"({goal[0]:.3f}, {goal[1]:.3f}) m to push it there"
-        )
 
 
 def gains_for(trial: TrialSpec) -> Gains:
@@ -84,12 +62,14 @@ def push(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict[st
     Raises
     ------
     InputError
-        When the goal is missing, off the table or out of reach (nothing is run).
+        When the trial has no goal (nothing is run; the config checks that a goal lies on the table
+        and that the arm can reach around the object there).
     SimulationError
         When the simulation diverges; the log is finished first.
     """
-    check_goal(trial)
-    assert trial.goal is not None
+    if trial.goal is None:  # a push trial has one (the config checks); a trial of another task may not
+        where = f"{trial.source}: goal" if trial.source is not None else "goal"
+        raise InputError(f"{where}: a push trial needs a goal pose [x, y, theta]")
     goal = trial.goal
     pusher = pusher_for(trial)
 

@@ -10,7 +10,7 @@ The plan depends on the sweep config and its seed only, never on how or where th
   sample i the value i mod n without a draw. Drawn numbers are kept to 9 significant digits, so
   the results table's text is the trial's value exactly.
 - with ``resample``, a sample is drawn again until the trial it makes at every grid point passes
-  the config checks, the task's own check (a push goal the arm can push the object to) and the
+  the config checks (among them: the arm can push the object to a goal from any side) and the
   ``reachable`` poses; after ``attempts`` draws the sweep is refused (exit 2).
 - a trial's seed is its ``seed`` value when the sweep varies ``seed``, otherwise drawn from a
   ``numpy.random.SeedSequence`` of the sweep seed and the sample's index, so that every grid
@@ -31,9 +31,8 @@ import numpy as np
 
 from pushcli.config import load_trial, make_override
 from pushcli.config.types import RelativeSpec, SweepSpec, TrialSpec, VarySpec
-from pushcli.errors import ConfigError, ConfigIssue, InputError
-from pushcli.robot.control.pushing_point import faces_reachable
-from pushcli.runner.push import check_goal
+from pushcli.errors import ConfigError, ConfigIssue
+from pushcli.model.arm import faces_reachable
 
 #: Significant digits drawn numbers are kept to.
 DIGITS = 9
@@ -141,18 +140,13 @@ def trial_values(
 
 
 def _refusal(spec: SweepSpec, trial: TrialSpec) -> str | None:
-    """What the task's own check and the ``reachable`` poses say against a trial that loaded."""
-    try:
-        if trial.task == "push":
-            check_goal(trial)
-    except InputError as exc:
-        return str(exc)
+    """What the ``reachable`` poses say against a trial that loaded (the config checks passed)."""
     for key in spec.resample.reachable if spec.resample is not None else ():
         pose = trial.start if key == "start" else trial.goal
         if pose is None:
             return f"{key}: the trial has no {key} pose"
         arm, radius = trial.robot.arm.geometry, trial.robot.finger.radius
-        if not faces_reachable(trial.object.shape, np.asarray(pose), arm, radius):
+        if not faces_reachable(arm, trial.object.shape, np.asarray(pose), radius):
             return f"{key}: the arm cannot reach every face of the object at ({pose[0]:.3f}, {pose[1]:.3f}) m"
     return None
 

@@ -15,8 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pushcli.errors import GeometryError
-from pushcli.model.arm import ArmGeometry, reachable
-from pushcli.model.se2 import rotate, to_frame, transform_points, wrap_angle
+from pushcli.model.se2 import rotate, to_frame, wrap_angle
 from pushcli.model.shapes import Shape
 
 Array = NDArray[np.float64]
@@ -128,11 +127,3 @@ def pushing_point(
     _, face, point = best
     through = -point / float(np.hypot(*point))
     return PushingPoint(face, point, -faces.normal[face], through)
-
-
-def faces_reachable(shape: Shape, pose: ArrayLike, arm: ArmGeometry, radius: float) -> bool:
-    """The arm reaches every face of the footprint at ``pose`` (table frame) from outside: a finger
-    of ``radius`` just off each face's middle. A push may have to come from any side."""
-    faces = shape.faces
-    middles = 0.5 * (faces.start + faces.end) + faces.normal * (radius + 0.002)
-    return bool(reachable(arm, transform_points(np.asarray(pose, dtype=float), middles)).all())

@@ -30,13 +30,13 @@ from numpy.typing import NDArray
 
 from pushcli.errors import GeometryError
 from pushcli.model._ops import ScalarOps
-from pushcli.model.arm import ArmGeometry, reachable
+from pushcli.model.arm import ArmGeometry, faces_reachable, reachable
 from pushcli.model.limit_surface import start_stop_ratio
 from pushcli.model.params import ObjectModel
 from pushcli.model.se2 import rotate, rotate_xy, transform_points, wrap_angle
 from pushcli.model.shapes import Closest, closest_face
 from pushcli.robot.control.law import CONE_SHARE, Command, Gains, push_command
-from pushcli.robot.control.pushing_point import corner_limits, faces_reachable, pushing_point
+from pushcli.robot.control.pushing_point import corner_limits, pushing_point
 from pushcli.robot.predict.fused import FusedPredictor
 from pushcli.robot.predict.paper import PaperPredictor
 from pushcli.robot.tasks.program import CLEARANCE, CONTACT_SIGMAS, Action, ActionError, ArmProgram, Velocity
@@ -218,7 +218,7 @@ class Pusher(ArmProgram):
         for k in range(12):
             heading = float(self.goal[2]) + k * math.pi / 6.0
             target: Array = self.goal + np.array([DETOUR * math.cos(heading), DETOUR * math.sin(heading), 0.0])
-            if faces_reachable(self._shape, target, self._arm, self._radius):
+            if faces_reachable(self._arm, self._shape, target, self._radius):
                 return target
         return self.goal
 
