@@ -11,7 +11,6 @@ from pushcli.config.schema import (
     BeliefConfig,
     ChoiceVary,
     CycleVary,
-    Estimate,
     EstimatesConfig,
     GridVary,
     ObjectConfig,
@@ -21,7 +20,8 @@ from pushcli.config.schema import (
     SweepConfig,
     TrialConfig,
 )
-from pushcli.model.params import FrictionPair
+from pushcli.config.schema import Estimate as EstimateConfig
+from pushcli.model.params import Estimate, FrictionPair
 from pushcli.model.shapes import Rectangle, Shape
 
 
@@ -81,8 +81,8 @@ def estimates_spec(c: EstimatesConfig, source: Path | None) -> t.EstimatesSpec:
     """Build an :class:`~pushcli.config.types.EstimatesSpec`."""
     e = c.estimates
 
-    def one(value: Estimate | None) -> t.Estimate | None:
-        return None if value is None else t.Estimate(value.value, value.std, value.n)
+    def one(value: EstimateConfig | None) -> Estimate | None:
+        return None if value is None else Estimate(value.value, value.std, value.n)
 
     return t.EstimatesSpec(
         object=c.object,

@@ -23,13 +23,13 @@ from pushcli.config.schema import EstimatesConfig, ObjectConfig, RobotConfig, Sw
 from pushcli.config.types import (
     ESTIMATE_NAMES,
     ConfigSpec,
-    Estimate,
     EstimatesSpec,
     ObjectSpec,
     RobotSpec,
     TrialSpec,
 )
 from pushcli.errors import ConfigError, ConfigIssue
+from pushcli.model.params import Estimate
 
 Kind = Literal["object", "robot", "trial", "sweep", "estimates"]
 SCHEMAS: dict[Kind, type[BaseModel]] = {

@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from pushcli.model.arm import ArmGeometry
-from pushcli.model.params import FrictionPair, ObjectModel
+from pushcli.model.params import Estimate, FrictionPair, ObjectModel
 from pushcli.model.se2 import wrap_angle
 from pushcli.model.shapes import Shape
 
@@ -89,15 +89,6 @@ class RobotSpec:
     arm: ArmSpec
     finger: FingerSpec
     sensors: SensorsSpec
-
-
-@dataclass(frozen=True)
-class Estimate:
-    """One explored parameter: mean, standard deviation, number of measurements."""
-
-    value: float
-    std: float
-    n: int
 
 
 #: What an estimates file may hold: exploration's five, and what a fit of pushes adds.

@@ -17,6 +17,16 @@ from pushcli.model.shapes import Shape
 
 
 @dataclass(frozen=True)
+class Estimate:
+    """A measured parameter: its value (the mean of its measurements), their standard deviation and
+    how many there were (exploration's estimators, a fit of pushes, an estimates file alike)."""
+
+    value: float
+    std: float
+    n: int
+
+
+@dataclass(frozen=True)
 class FrictionPair:
     """Static and kinetic Coulomb coefficients of one pair of surfaces.
 

@@ -1,6 +1,6 @@
 """Estimators of the model's parameters from recorded fingertip streams (paper Sec. V, NOTES §4).
 
-Pure functions over arrays, each returning a :class:`Measured` (value, standard deviation,
+Pure functions over arrays, each returning a :class:`Estimate` (value, standard deviation,
 sample count) or raising :class:`~pushcli.errors.EstimationError` when the data cannot give a
 value. They see only what the robot measures: times, fingertip positions and forces.
 """
@@ -16,20 +16,12 @@ from numpy.typing import ArrayLike, NDArray
 
 from pushcli.errors import EstimationError
 from pushcli.model.limit_surface import normal_force
+from pushcli.model.params import Estimate
 
 Array = NDArray[np.float64]
 
 
-@dataclass(frozen=True)
-class Measured:
-    """An estimate: its value, standard deviation and the number of samples behind it."""
-
-    value: float
-    std: float
-    n: int
-
-
-def combine(repetitions: Sequence[float], trim: float = 0.1) -> Measured:
+def combine(repetitions: Sequence[float], trim: float = 0.1) -> Estimate:
     """A robust mean, the sample standard deviation and the count of repeated estimates.
 
     The mean leaves out ``int(trim * n)`` values at each end (with the default, one at each end of
@@ -47,13 +39,13 @@ def combine(repetitions: Sequence[float], trim: float = 0.1) -> Measured:
     std = float(values.std(ddof=1)) if len(values) > 1 else 0.0
     cut = int(trim * len(values)) if len(values) >= 5 else 0
     kept = values[cut : len(values) - cut]
-    return Measured(float(kept.mean()), std, len(values))
+    return Estimate(float(kept.mean()), std, len(values))
 
 
 @dataclass(frozen=True)
 class _Breakaway:
     peak: int  # sample where the force tops out, just before the object gives
-    value: Measured  # the force there (fitted to the ramp)
+    value: Estimate  # the force there (fitted to the ramp)
     sliding: NDArray[np.bool_]  # samples of steady sliding after it
     begin: int  # first sample of the ramp fitted
 
@@ -106,7 +98,7 @@ FINGER_RAMP = 1.2
 
 def _ramp_top(
     t: Array, f: Array, begin: int, end: int, near: int, motion: Array, noise: float, window: float, late: bool
-) -> tuple[int, Measured]:
+) -> tuple[int, Estimate]:
     """Where a rising force stops rising, and its value there.
 
     A change point: the force in ``[begin, end]`` is a line (the ramp, fitted over the last
@@ -122,7 +114,7 @@ def _ramp_top(
     ts, fs = t[begin : end + 1], f[begin : end + 1]
     n = len(ts)
     if n < 4:
-        return end, Measured(float(f[end]), 0.0, 1)
+        return end, Estimate(float(f[end]), 0.0, 1)
     c = ts - ts[0]  # centred times keep the sums well conditioned
     zero = np.zeros(1)
     S1, St, Sf = (np.concatenate([zero, np.cumsum(v)]) for v in (np.ones(n), c, fs))
@@ -205,7 +197,7 @@ def _ramp_top(
     mean_c = float(st[best] / mb)
     spread = float(stt[best] - mb * mean_c**2)
     var = sigma2 * (1.0 / mb + (at - mean_c) ** 2 / spread) if spread > 0 else sigma2
-    return begin + kb, Measured(top, float(np.sqrt(var + spread_of_place)), mb)
+    return begin + kb, Estimate(top, float(np.sqrt(var + spread_of_place)), mb)
 
 
 def _hinge(t: Array, x: Array, begin: int, end: int) -> tuple[int, Array]:
@@ -236,13 +228,13 @@ def _hinge(t: Array, x: Array, begin: int, end: int) -> tuple[int, Array]:
     return begin + best, cost
 
 
-def _mean(values: Array) -> Measured:
-    return Measured(float(values.mean()), float(values.std() / np.sqrt(len(values))), len(values))
+def _mean(values: Array) -> Estimate:
+    return Estimate(float(values.mean()), float(values.std() / np.sqrt(len(values))), len(values))
 
 
 def breakaway_and_sliding(
     t: ArrayLike, force: ArrayLike, advance: ArrayLike, noise: float, settle: float = 0.3
-) -> tuple[Measured, Measured]:
+) -> tuple[Estimate, Estimate]:
     """The force at which a pushed object breaks away, and the force that keeps it sliding.
 
     A slow push through the centre loads the object until static friction gives (``mu_s m g``,
@@ -253,7 +245,7 @@ def breakaway_and_sliding(
     t : array_like, shape (n,)
         Sample times (s).
     force : array_like, shape (n,)
-        Measured force along the push (N).
+        Estimate force along the push (N).
     advance : array_like, shape (n,)
         Fingertip travel along the push (m): it stalls against the resting object and moves once
         the object slides.
@@ -264,7 +256,7 @@ def breakaway_and_sliding(
 
     Returns
     -------
-    breakaway, sliding : Measured
+    breakaway, sliding : Estimate
         The peak force before the object moves, and the mean force while it slides (N).
 
     Raises
@@ -300,7 +292,7 @@ def mass_window(
     return first, last
 
 
-def mass_from_acceleration(t: ArrayLike, force: ArrayLike, position: ArrayLike) -> tuple[Measured, Measured]:
+def mass_from_acceleration(t: ArrayLike, force: ArrayLike, position: ArrayLike) -> tuple[Estimate, Estimate]:
     """Separate mass from friction by pushing with a changing speed: ``F = mu_k m g + m a``.
 
     While the finger pushes the sliding object, the object moves with the fingertip, so
@@ -315,14 +307,14 @@ def mass_from_acceleration(t: ArrayLike, force: ArrayLike, position: ArrayLike) 
     t : array_like, shape (n,)
         Sample times (s) of one push, the finger in contact throughout.
     force : array_like, shape (n,)
-        Measured force along the push (N), each the mean over the interval since the sample
+        Estimate force along the push (N), each the mean over the interval since the sample
         before (as the fingertip sensor reports it).
     position : array_like, shape (n,)
         Fingertip travel along the push (m).
 
     Returns
     -------
-    mass, friction_force : Measured
+    mass, friction_force : Estimate
         Mass (kg) and ``mu_k m g`` (N), each with its fit standard error.
 
     Raises
@@ -360,21 +352,21 @@ def mass_from_acceleration(t: ArrayLike, force: ArrayLike, position: ArrayLike) 
     grad = np.array([mass, -mu_g * mass**2])  # dF/dc, dF/dw
     std_friction = float(np.sqrt(max(grad @ np.array([[var_c, cov_cw], [cov_cw, var_w]]) @ grad, 0.0)))
     n = len(x)
-    return Measured(mass, std_mass, n), Measured(friction, std_friction, n)
+    return Estimate(mass, std_mass, n), Estimate(friction, std_friction, n)
 
 
-def coefficient(force: float | Measured, mass: float | Measured) -> Measured:
+def coefficient(force: float | Estimate, mass: float | Estimate) -> Estimate:
     """A friction coefficient from a friction force and the mass: ``mu = F / (m g)``, errors propagated."""
-    F = force if isinstance(force, Measured) else Measured(float(force), 0.0, 1)
-    m = mass if isinstance(mass, Measured) else Measured(float(mass), 0.0, 1)
+    F = force if isinstance(force, Estimate) else Estimate(float(force), 0.0, 1)
+    m = mass if isinstance(mass, Estimate) else Estimate(float(mass), 0.0, 1)
     mu = F.value / float(normal_force(m.value))
     relative = np.hypot(F.std / F.value if F.value else 0.0, m.std / m.value)
-    return Measured(float(mu), float(abs(mu) * relative), min(F.n, m.n))
+    return Estimate(float(mu), float(abs(mu) * relative), min(F.n, m.n))
 
 
 def finger_friction(
     t: ArrayLike, normal: ArrayLike, tangential: ArrayLike, advance: ArrayLike, noise: float, settle: float = 0.2
-) -> tuple[Measured, Measured]:
+) -> tuple[Estimate, Estimate]:
     """Finger-object friction from sliding the finger along a pressed face (paper Fig. 5).
 
     The finger presses the resting object's face and is moved along it: the force along the face
@@ -399,7 +391,7 @@ def finger_friction(
 
     Returns
     -------
-    static, kinetic : Measured
+    static, kinetic : Estimate
         ``mu_s``: the force along the face at the slip (the ramp's line) over the mean pressing
         force during the ramp; ``mu_k``: the mean force along the face while sliding over the
         mean pressing force (a ratio of means, unbiased by the noise, unlike a mean of ratios).
@@ -418,7 +410,7 @@ def finger_friction(
     slide_t, slide_n = _mean(f[found.sliding]), _mean(n[found.sliding])
     kinetic = slide_t.value / slide_n.value
     kinetic_std = kinetic * float(np.hypot(slide_t.std / slide_t.value, slide_n.std / slide_n.value))
-    return Measured(static, static_std, found.value.n), Measured(kinetic, kinetic_std, slide_t.n)
+    return Estimate(static, static_std, found.value.n), Estimate(kinetic, kinetic_std, slide_t.n)
 
 
 def resting_motion(positions: Array, sigmas: float, floor: float) -> tuple[float, float]:

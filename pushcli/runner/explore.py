@@ -6,9 +6,10 @@ import math
 from pathlib import Path
 from typing import Any
 
-from pushcli.config.types import Estimate, TrialSpec
+from pushcli.config.types import TrialSpec
 from pushcli.errors import LogWriteError
 from pushcli.log.writer import Keep
+from pushcli.model.params import Estimate
 from pushcli.robot.estimators import combine
 from pushcli.robot.tasks.explore import Explorer
 from pushcli.robot.tasks.explore_record import PARAMETERS, ExploreRecord
@@ -36,12 +37,7 @@ def estimates_of(record: ExploreRecord) -> dict[str, Estimate]:
     for repetition in record.repetitions:
         for name, value in repetition.values().items():
             values[name].append(value)
-    out = {}
-    for name in PARAMETERS:
-        if values[name]:
-            found = combine(values[name])
-            out[name] = Estimate(found.value, found.std, found.n)
-    return out
+    return {name: combine(values[name]) for name in PARAMETERS if values[name]}
 
 
 def truth_of(trial: TrialSpec) -> dict[str, float]:

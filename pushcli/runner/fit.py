@@ -18,10 +18,11 @@ import numpy as np
 
 from pushcli.config import load_object, load_trial_text, make_override
 from pushcli.config.loader import estimates_text
-from pushcli.config.types import Estimate, ObjectSpec
+from pushcli.config.types import ObjectSpec
 from pushcli.data import PROBE_RADIUS, OutlineFit, outline_fit
 from pushcli.errors import InputError
 from pushcli.log.reader import read_log
+from pushcli.model.params import Estimate
 from pushcli.model.se2 import wrap_angle
 from pushcli.model.shapes import Shape
 from pushcli.robot.fit import Batch, Fit, Parameters, RecordedPush, fit, require_scipy

@@ -13,9 +13,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from pushcli.model.limit_surface import mean_distance, start_stop_ratio
+from pushcli.model.params import Estimate
 from pushcli.model.se2 import rotate, transform_points
 from pushcli.model.shapes import Shape
-from pushcli.robot.estimators import Measured, coefficient
+from pushcli.robot.estimators import coefficient
 
 Array = NDArray[np.float64]
 
@@ -87,13 +88,13 @@ class Repetition:
 
     index: int
     face: int = -1
-    breakaway: Measured | None = None  # N
+    breakaway: Estimate | None = None  # N
     holds: float = math.nan  # N: the force the object was seen to hold at rest (eq. 8's f_max)
-    sliding: Measured | None = None  # N
-    mass: Measured | None = None  # kg
+    sliding: Estimate | None = None  # N
+    mass: Estimate | None = None  # kg
     press: float = math.nan  # N, the finger's pressing force
-    finger_static: Measured | None = None
-    finger_kinetic: Measured | None = None
+    finger_static: Estimate | None = None
+    finger_kinetic: Estimate | None = None
     moved: float = math.nan  # m the camera saw the object move during the finger slide
     samples: dict[str, Array] = field(default_factory=dict)  # what the estimators were given
 
