@@ -2,8 +2,15 @@
 
 from __future__ import annotations
 
+import dataclasses
+import functools
+import types
+import typing
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
+
+from pydantic import BaseModel
 
 from pushcli.config import types as t
 from pushcli.config.checks import shape_of
@@ -20,52 +27,74 @@ from pushcli.config.schema import (
     SweepConfig,
     TrialConfig,
 )
-from pushcli.config.schema import Estimate as EstimateConfig
-from pushcli.model.params import Estimate, FrictionPair
+from pushcli.model.params import FrictionPair
 from pushcli.model.shapes import Rectangle, Shape
 
-
-def _vec2(values: list[float]) -> t.Vec2:
-    return (float(values[0]), float(values[1]))
+D = TypeVar("D")
 
 
-def _pose(values: list[float]) -> t.Pose:
-    return (float(values[0]), float(values[1]), float(values[2]))
+def built(cls: type[D], config: BaseModel, **given: Any) -> D:
+    """The frozen dataclass ``cls`` from a validated config: each field from the config's field of the
+    same name (a nested config into the field's own dataclass, a list into a tuple), unless ``given``.
+
+    Every spec of :mod:`pushcli.config.types` is built this way; its builder names only the fields
+    whose config differs in shape (a footprint, the friction pairs, the belief, a default that
+    depends on the task).
+    """
+    values = dict(given)
+    names = type(config).model_fields
+    for name, convert in _fields(typing.cast(type, cls)):
+        if name not in values and name in names:
+            values[name] = convert(getattr(config, name))
+    return cls(**values)
+
+
+Convert = Callable[[Any], Any]
+
+
+@functools.cache
+def _fields(cls: type) -> tuple[tuple[str, Convert], ...]:
+    """A dataclass's fields, each with how a config value becomes its value (worked out once)."""
+    hints = typing.get_type_hints(cls)  # the specs' annotations are text
+    return tuple((f.name, _converter(hints[f.name])) for f in dataclasses.fields(cls))
+
+
+def _converter(hint: Any) -> Convert:
+    """How a validated config value becomes a value of type ``hint`` (None stays None)."""
+    origin, args = typing.get_origin(hint), typing.get_args(hint)
+    if origin in (typing.Union, types.UnionType):
+        arms = [a for a in args if a is not type(None)]
+        if len(arms) != 1:
+            return _same
+        inner = _converter(arms[0])
+        return lambda value: None if value is None else inner(value)
+    if origin is tuple:
+        if len(args) == 2 and args[1] is Ellipsis:
+            each = _converter(args[0])
+            return lambda value: tuple(each(v) for v in value)
+        parts = [_converter(a) for a in args]
+        return lambda value: tuple(part(v) for part, v in zip(parts, value, strict=True))
+    if dataclasses.is_dataclass(hint):
+        return lambda value: built(hint, value) if isinstance(value, BaseModel) else value  # type: ignore[arg-type]
+    if hint is float:
+        return float
+    return _same
+
+
+def _same(value: Any) -> Any:
+    return value
 
 
 def object_spec(c: ObjectConfig) -> t.ObjectSpec:
     """Build an :class:`~pushcli.config.types.ObjectSpec`."""
-    return t.ObjectSpec(
-        name=c.name,
-        shape=shape_of(c.shape),
-        height=c.height,
-        mass=c.mass,
-        com_offset=_vec2(c.com_offset),
-        table=FrictionPair(c.friction.table.static, c.friction.table.kinetic),
-        finger=FrictionPair(c.friction.finger.static, c.friction.finger.kinetic),
-    )
+    friction = c.friction
+    table, finger = built(FrictionPair, friction.table), built(FrictionPair, friction.finger)
+    return built(t.ObjectSpec, c, shape=shape_of(c.shape), table=table, finger=finger)
 
 
 def robot_spec(c: RobotConfig) -> t.RobotSpec:
     """Build a :class:`~pushcli.config.types.RobotSpec`."""
-    arm, tip, cam = c.arm, c.sensors.fingertip, c.sensors.camera
-    return t.RobotSpec(
-        name=c.name,
-        arm=t.ArmSpec(
-            base=_pose(arm.base),
-            links=tuple(arm.links),
-            joint_limits=tuple(_vec2(limit) for limit in arm.joint_limits),
-            joint_speed_limits=tuple(arm.joint_speed_limits),
-            home=tuple(arm.home),
-        ),
-        finger=t.FingerSpec(c.finger.radius, c.finger.stiffness, c.finger.damping, c.finger.mass, c.finger.force_limit),
-        sensors=t.SensorsSpec(
-            fingertip=t.FingertipSensorSpec(tip.rate, tip.force_noise, tip.position_noise),
-            camera=t.CameraSpec(
-                cam.rate, cam.position_noise, cam.angle_noise, cam.latency, cam.dropout, _pose(cam.bias)
-            ),
-        ),
-    )
+    return built(t.RobotSpec, c)
 
 
 def belief_spec(belief: str | BeliefConfig, estimates: t.EstimatesSpec | None = None) -> t.BeliefSpec:
@@ -79,54 +108,22 @@ def belief_spec(belief: str | BeliefConfig, estimates: t.EstimatesSpec | None = 
 
 def estimates_spec(c: EstimatesConfig, source: Path | None) -> t.EstimatesSpec:
     """Build an :class:`~pushcli.config.types.EstimatesSpec`."""
-    e = c.estimates
-
-    def one(value: EstimateConfig | None) -> Estimate | None:
-        return None if value is None else Estimate(value.value, value.std, value.n)
-
-    return t.EstimatesSpec(
-        object=c.object,
-        shape=shape_of(c.shape),
-        source=source,
-        **{name: one(getattr(e, name)) for name in t.ESTIMATE_NAMES},
-    )
+    return built(t.EstimatesSpec, c.estimates, object=c.object, shape=shape_of(c.shape), source=source)
 
 
 def trial_spec(
     c: TrialConfig, source: Path | None, resolved_yaml: str, estimates: t.EstimatesSpec | None = None
 ) -> t.TrialSpec:
     """Build a :class:`~pushcli.config.types.TrialSpec` (with the belief's estimates, if a file)."""
-    return t.TrialSpec(
-        name=c.name,
-        task=c.task,
+    # A push runs on the fused filter's state unless the trial says otherwise (Control issue).
+    kind = c.predictor.type if "predictor" in c.model_fields_set or c.task != "push" else "fused"
+    return built(
+        t.TrialSpec,
+        c,
         object=object_spec(c.object),
         robot=robot_spec(c.robot),
         belief=belief_spec(c.belief, estimates),
-        table=t.TableSpec(_vec2(c.table.min), _vec2(c.table.max)),
-        start=_pose(c.start),
-        goal=None if c.goal is None else _pose(c.goal),
-        seed=c.seed,
-        time_limit=c.time_limit,
-        sim=t.SimSpec(c.sim.rate, (c.sim.support_grid[0], c.sim.support_grid[1])),
-        perturbations=tuple(t.PerturbationSpec(p.time, _vec2(p.impulse), _vec2(p.point)) for p in c.perturbations),
-        controller=t.ControllerSpec(
-            c.controller.s1,
-            c.controller.s2,
-            c.controller.b,
-            c.controller.speed,
-            c.controller.d_extra,
-            c.controller.stop_distance,
-            c.controller.max_slip_speed,
-            c.controller.reapproaches,
-            (c.controller.tolerance[0], c.controller.tolerance[1]),
-        ),
-        finger_path=tuple(t.WaypointSpec(_vec2(w.to), w.speed) for w in c.finger_path),
-        # A push runs on the fused filter's state unless the trial says otherwise (Control issue).
-        predictor=t.PredictorSpec(
-            c.predictor.type if "predictor" in c.model_fields_set or c.task != "push" else "fused",
-            c.predictor.contact,
-        ),
-        repetitions=c.repetitions,
+        predictor=t.PredictorSpec(kind, c.predictor.contact),
         source=source,
         resolved_yaml=resolved_yaml,
     )
