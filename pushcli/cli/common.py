@@ -6,6 +6,7 @@ traceback); 130 interrupted; 143 terminated.
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import sys
@@ -62,6 +63,12 @@ OutOption = Annotated[
 def say(message: str) -> None:
     """A line of human output (stderr: stdout is for ``--json``)."""
     print(message, file=sys.stderr)
+
+
+def emit_json(payload: Any, json_out: bool) -> None:
+    """``--json``: the command's one JSON object on stdout."""
+    if json_out:
+        print(json.dumps(payload, indent=2))
 
 
 def fail(message: str, code: int) -> NoReturn:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Iterator
 from pathlib import Path
@@ -10,7 +9,7 @@ from typing import Annotated, Any
 
 import typer
 
-from pushcli.cli.common import PANEL_CONFIG, JsonOption, SetOption, app, errors, overrides, say
+from pushcli.cli.common import PANEL_CONFIG, JsonOption, SetOption, app, emit_json, errors, overrides, say
 from pushcli.cli.render import answer_json, show_model
 
 
@@ -67,8 +66,7 @@ def validate(
             for line in r["errors"]:
                 say(line)
         say(f"{len(results) - len(bad)} of {len(results)} config files valid")
-        if json_out:
-            print(json.dumps({"command": "validate", "ok": not bad, "files": results}, indent=2))
+        emit_json({"command": "validate", "ok": not bad, "files": results}, json_out)
         if bad:
             raise typer.Exit(2)
 
@@ -125,5 +123,4 @@ def model(
         }
         summary = {"command": "model", "object": spec.name, **limits, **answer_json(answer)}
         show_model(spec.name, limits, answer, to_stderr=json_out)
-        if json_out:
-            print(json.dumps(summary, indent=2))
+        emit_json(summary, json_out)

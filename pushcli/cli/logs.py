@@ -10,7 +10,7 @@ from typing import Annotated, Literal
 
 import typer
 
-from pushcli.cli.common import PANEL_LOGS, JsonOption, app, errors, import_app, say
+from pushcli.cli.common import PANEL_LOGS, JsonOption, app, emit_json, errors, import_app, say
 from pushcli.cli.render import show_analysis, show_fit, show_import, show_info, show_replay
 
 #: ``pushcli fit --fit`` words -> the fit's parameter names.
@@ -54,8 +54,7 @@ def replay(
         target = out or log.with_name(f"{name}.replay.mcap")
         summary = run_replay(log, target, predictor, belief, camera_rate, open_loop, contact)
         show_replay(summary)
-        if json_out:
-            print(json.dumps(summary, indent=2))
+        emit_json(summary, json_out)
 
 
 @import_app.command("mcube")
@@ -190,8 +189,7 @@ def fit(
             out.write_text(belief_text(summary, obj, paths))
             summary["belief"] = str(out)
             say(f"wrote      {out} (belief: for a trial, or replay --belief)")
-        if json_out:
-            print(json.dumps(summary, indent=2))
+        emit_json(summary, json_out)
 
 
 @app.command(rich_help_panel=PANEL_LOGS)
@@ -276,8 +274,7 @@ def plot(
         if not data.complete:
             say(f"warning: {log}: {data.problem}; plotted what could be read")
         say(f"wrote    {target}")
-        if json_out:
-            print(json.dumps({"command": "plot", "log": str(log), "png": str(target)}, indent=2))
+        emit_json({"command": "plot", "log": str(log), "png": str(target)}, json_out)
 
 
 @app.command(rich_help_panel=PANEL_LOGS)
@@ -314,5 +311,4 @@ def report(
         console.print(table)
         png = plot_report_file(found, out)
         say(f"wrote    {png}")
-        if json_out:
-            print(json.dumps(report_json(found, png), indent=2))
+        emit_json(report_json(found, png), json_out)

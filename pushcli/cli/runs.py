@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -15,6 +14,7 @@ from pushcli.cli.common import (
     SeedOption,
     SetOption,
     app,
+    emit_json,
     errors,
     fail,
     overrides,
@@ -37,8 +37,7 @@ def simulate(
 
         _, summary = run_trial_file(trial_file, set_, out, seed, run_simulate)
         show_simulate(summary)
-        if json_out:
-            print(json.dumps(summary, indent=2))
+        emit_json(summary, json_out)
 
 
 @app.command(rich_help_panel=PANEL_RUN)
@@ -60,8 +59,7 @@ def predict(
 
         _, summary = run_trial_file(trial_file, set_, out, seed, run_predict)
         show_predict(summary)
-        if json_out:
-            print(json.dumps(summary, indent=2))
+        emit_json(summary, json_out)
 
 
 @app.command(rich_help_panel=PANEL_RUN)
@@ -85,8 +83,7 @@ def push(
 
         _, summary = run_trial_file(trial_file, set_, out, seed, run_push)
         show_push(summary)
-        if json_out:
-            print(json.dumps(summary, indent=2))
+        emit_json(summary, json_out)
 
 
 @app.command(rich_help_panel=PANEL_RUN)
@@ -137,8 +134,7 @@ def sweep(
         finally:
             progress.stop()
         show_sweep(summary)
-        if json_out:
-            print(json.dumps(summary, indent=2))
+        emit_json(summary, json_out)
 
 
 @app.command(rich_help_panel=PANEL_RUN)
@@ -175,8 +171,7 @@ def explore(
 
         trial, summary = run_trial_file(trial_file, set_, out, seed, run)
         show_explore(summary, trial.object.name)
-        if json_out:
-            print(json.dumps(summary, indent=2))
+        emit_json(summary, json_out)
         failure = summary.get("failure")
         if failure is not None:
             where = f" (repetition {failure['repetition']})" if failure["repetition"] else ""

@@ -104,9 +104,8 @@ def explore(
 
     opening = f"exploration: {trial.repetitions} repetitions of touch, push, speed-up, finger slide"
     summary = run_task(trial, out, seed, Task("explore", robot, opening, result), keep)
-    success = bool(summary["success"])
-    found = estimates_of(robot.record)
-    if success:  # once the log it names is finished
+    if summary["success"]:  # once the log it names is finished
+        found = estimates_of(robot.record)
         source: dict[str, str | int | float] = {"trial": trial.name, "log": str(out), "seed": seed}
         from pushcli.config import estimates_text  # the loader (pydantic, yaml): only when writing
 
