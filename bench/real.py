@@ -86,7 +86,8 @@ def score(log: Path, belief: Path | None, folder: Path, open_loop: bool) -> dict
     """
     from pushcli.log.reader import read_log
     from pushcli.model.se2 import wrap_angle
-    from pushcli.runner.replay import replay, thin
+    from pushcli.runner.playback import thin
+    from pushcli.runner.replay import replay
 
     out = folder / f"replay-{time.monotonic_ns()}.mcap"
     summary = replay(log, out, "paper", belief, None if open_loop else 5.0, open_loop)

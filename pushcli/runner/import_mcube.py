@@ -38,7 +38,7 @@ from pushcli.data import (
 from pushcli.data.files import label, stem
 from pushcli.errors import InputError
 from pushcli.log.writer import LogWriter
-from pushcli.runner.replay import thin
+from pushcli.runner.playback import thin
 from pushcli.streams import NS
 
 #: The shipped arm (configs/robots/rosie.yaml), as data: no file of the source tree is read.

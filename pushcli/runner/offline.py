@@ -64,7 +64,7 @@ def _explore_estimates(log: Path, data: LogData) -> dict[str, Any]:
     run fed them (it is deterministic, so it takes the same decisions and measures the same samples);
     ``{name: {value, std, n}}`` for the parameters measured, as in the run's summary."""
     from pushcli.runner.explore import estimates_of, explorer_for
-    from pushcli.runner.replay import arrivals, feed
+    from pushcli.runner.playback import Playback, arrivals
 
     trial = load_trial_text(data.metadata.get("config", ""), f"{log} (its config)")
     streams = {
@@ -75,7 +75,7 @@ def _explore_estimates(log: Path, data: LogData) -> dict[str, Any]:
     if not streams["tip"] or not streams["joints"]:
         raise InputError(f"{log}: no fingertip or joint stream to explore from")
     robot = explorer_for(trial)
-    feed(robot, arrivals(trial, streams))
+    Playback(robot, arrivals(trial, streams)).run()
     return {name: {"value": e.value, "std": e.std, "n": e.n} for name, e in estimates_of(robot.record).items()}
 
 

@@ -11,7 +11,7 @@ from pushcli.errors import InputError
 from pushcli.log.writer import Keep
 from pushcli.robot.predict.fused import FusedPredictor
 from pushcli.robot.predict.paper import PaperPredictor
-from pushcli.robot.tasks.predict import PredictingPath
+from pushcli.robot.tasks.predict import Predicting
 from pushcli.robot.tasks.script import ScriptedPath
 from pushcli.runner.task import Task, run_task
 from pushcli.runner.trial import RunStats
@@ -49,7 +49,7 @@ def predict(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict
     arm = trial.robot.arm.geometry
     waypoints = [(w.to[0], w.to[1], w.speed) for w in trial.finger_path]
     path = ScriptedPath(waypoints, arm, 1.0 / trial.robot.sensors.fingertip.rate)
-    robot = PredictingPath(path, predictor_for(trial))
+    robot = Predicting(path, predictor_for(trial))
 
     def result(stats: RunStats) -> dict[str, Any]:
         metrics = run_metrics("predict", stats.recorded())

@@ -1,9 +1,10 @@
-"""One run of a task in the simulator, the same for every command that runs one: the log opened,
-the trial loop run with the task's robot stack, the summary made and written.
+"""One run of a task, the same for every command that runs one: the log opened, the world (the
+simulator, or a recorded run played back) run with the task's robot stack, the summary made and
+written.
 
 Each command says what differs in a :class:`Task`: its robot stack, its first event, the keys of
 its summary (DESIGN §6). The commands' own modules (``simulate``, ``predict``, ``push``,
-``explore``) build their task and call :func:`run_task`.
+``explore``, ``replay``) build their task and call :func:`run_task`.
 """
 
 from __future__ import annotations
@@ -11,13 +12,25 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 from pushcli.config.types import TrialSpec
 from pushcli.log.writer import Keep, LogWriter
 from pushcli.robot.base import RobotStack
 from pushcli.runner.trial import RunStats, TrialLoop
 from pushcli.streams import NS
+
+
+class World(Protocol):
+    """What a task runs in: :class:`~pushcli.runner.trial.TrialLoop` (the simulator) or
+    :class:`~pushcli.runner.playback.Playback` (a recording)."""
+
+    def event(self, t: int, message: str) -> None:
+        """Record a message about the run."""
+
+    def run_recorded(self, summary: dict[str, Any]) -> RunStats:
+        """Run to the end; if the run ends early, record ``summary`` with the error first."""
+        ...
 
 
 @dataclass
@@ -30,8 +43,8 @@ class Task:
         The command's name (the log's metadata and the summary's ``command``).
     robot : RobotStack
         The robot side of the run.
-    opening : str
-        The run's first event.
+    opening : str or None
+        The run's first event (none for a playback: the recorded run's events are its own).
     result : callable
         ``result(stats) -> dict``: the summary's keys after its times (``success``, ``metrics``,
         ``stop_reason`` and the command's own), from what the run recorded.
@@ -41,14 +54,22 @@ class Task:
 
     command: str
     robot: RobotStack
-    opening: str
+    opening: str | None
     result: Callable[[RunStats], dict[str, Any]]
     header: dict[str, Any] = field(default_factory=dict)
 
 
-def run_task(trial: TrialSpec, out: Path, seed: int, task: Task, keep: Keep = "full") -> dict[str, Any]:
-    """Run ``task`` on ``trial``: the log at ``out`` (keeping what ``keep`` says), the sensors' noise
-    from ``seed``; return the summary (also the log's ``/summary``).
+def run_task(
+    trial: TrialSpec,
+    out: Path,
+    seed: int,
+    task: Task,
+    keep: Keep = "full",
+    world: Callable[[LogWriter], World] | None = None,
+) -> dict[str, Any]:
+    """Run ``task`` on ``trial``: the log at ``out`` (keeping what ``keep`` says), in the simulator
+    with the sensors' noise from ``seed`` unless ``world(log)`` makes another world; return the
+    summary (also the log's ``/summary``).
 
     Raises
     ------
@@ -59,10 +80,11 @@ def run_task(trial: TrialSpec, out: Path, seed: int, task: Task, keep: Keep = "f
     summary: dict[str, Any] = {"command": task.command, "trial": trial.name, "seed": seed, "log": str(out)}
     summary.update(task.header)
     with LogWriter(out, task.command, seed, trial.resolved_yaml, keep=keep) as log:
-        loop = TrialLoop(trial, task.robot, log, seed)
-        loop.event(0, task.opening)
+        loop = TrialLoop(trial, task.robot, log, seed) if world is None else world(log)
+        if task.opening is not None:
+            loop.event(0, task.opening)
         stats = loop.run_recorded(summary)
-        t = loop.clock.ns(stats.steps)
+        t = stats.end
         summary.update(sim_time_s=t / NS, wall_time_s=stats.wall_time)
         summary.update(task.result(stats))
         log.write("/summary", t, summary)

@@ -39,6 +39,7 @@ class RunStats:
     """What a run measured of the truth, for the summary metrics."""
 
     steps: int = 0
+    end: int = 0  # ns: the run's last time
     stop_reason: str = ""
     wall_time: float = 0.0
     camera_captured: int = 0
@@ -56,6 +57,13 @@ class RunStats:
     def recorded(self) -> Recorded:
         """The streams as the metrics read them."""
         return Recorded.of(self.truth, self.finger, self.force, self.camera, self.predictions, self.phases)
+
+    def keep(self, output: Output) -> None:
+        """Keep what the metrics use of a message the robot stack published."""
+        if output.topic == "/predict/object":
+            self.predictions.append((output.t / NS, *output.fields))
+        elif output.topic == "/control/command":
+            self.phases.append((output.t / NS, output.fields[4]))
 
 
 def sensor_generators(seed: int) -> tuple[np.random.Generator, np.random.Generator]:
@@ -144,7 +152,7 @@ class TrialLoop:
                     step_world()
                     step += 1
         finally:
-            self.stats.steps = step
+            self.stats.steps, self.stats.end = step, self.clock.ns(step)
             self.stats.wall_time = time.perf_counter() - started
             self.stats.camera_captured, self.stats.camera_dropped = self.camera.captured, self.camera.dropped
         self.event(self.clock.ns(step), f"stop: {self.stats.stop_reason}")
@@ -156,7 +164,7 @@ class TrialLoop:
         try:
             return self.run()
         except BaseException as exc:
-            t = self.clock.ns(self.stats.steps)
+            t = self.stats.end
             self.event(t, f"run stopped: {exc or type(exc).__name__}", scene.ERROR)
             summary.update(sim_time_s=t / NS, wall_time_s=self.stats.wall_time, success=None, error=str(exc))
             self.log.write("/summary", t, summary)
@@ -178,7 +186,8 @@ class TrialLoop:
             self.robot.on_fingertip(tip)
             command = self.robot.command(t)
             for output in self.robot.pop_outputs():
-                self._publish(output)
+                log.write_output(output)
+                self.stats.keep(output)
             for when, text in self.robot.pop_events():
                 self.event(when, text)
             world.arm.command((command.vx, command.vy), self._period)
@@ -208,14 +217,6 @@ class TrialLoop:
         arrival = self.camera.next_delivery
         if arrival is not None:
             self._next_sense = min(self._next_sense, self.clock.step_at(arrival))
-
-    def _publish(self, output: Output) -> None:
-        """Log what the robot stack published, and keep what the metrics use."""
-        self.log.write_output(output)
-        if output.topic == "/predict/object":
-            self.stats.predictions.append((output.t / NS, *output.fields))
-        elif output.topic == "/control/command":
-            self.stats.phases.append((output.t / NS, output.fields[4]))
 
     def _record_truth(self, t: int) -> None:
         world = self.world

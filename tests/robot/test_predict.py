@@ -22,7 +22,7 @@ from pushcli.config.types import TrialSpec
 from pushcli.log.reader import read_log
 from pushcli.log.writer import LogWriter
 from pushcli.robot.predict.paper import PaperPredictor
-from pushcli.robot.tasks.predict import PredictingPath
+from pushcli.robot.tasks.predict import Predicting
 from pushcli.robot.tasks.script import ScriptedPath
 from pushcli.runner.predict import predict
 from pushcli.runner.trial import TrialLoop
@@ -39,7 +39,7 @@ def trial_with(*overrides: str) -> TrialSpec:
     return load_trial(TRIAL, [parse_override(o) for o in overrides])
 
 
-class FirstPoseOnly(PredictingPath):
+class FirstPoseOnly(Predicting):
     """The predictor gets the camera's first pose and no other."""
 
     seen = False
@@ -50,7 +50,7 @@ class FirstPoseOnly(PredictingPath):
             super().on_camera(msg)
 
 
-def run(trial: TrialSpec, tmp_path: Path, stack: type[PredictingPath] = PredictingPath) -> tuple[PredictingPath, dict]:  # type: ignore[type-arg]
+def run(trial: TrialSpec, tmp_path: Path, stack: type[Predicting] = Predicting) -> tuple[Predicting, dict]:  # type: ignore[type-arg]
     path = ScriptedPath([(w.to[0], w.to[1], w.speed) for w in trial.finger_path], trial.robot.arm.geometry, 1 / 120)
     with LogWriter(tmp_path / "run.mcap", "predict", 0, trial.resolved_yaml) as log:
         robot = stack(path, PaperPredictor(trial.belief.model(trial.object), trial.robot.finger.radius))

@@ -26,14 +26,28 @@ from pushcli.config import load_trial, parse_override
 from pushcli.runner.explore import explore
 from pushcli.runner.predict import predict
 from pushcli.runner.push import push
+from pushcli.runner.replay import replay
 from pushcli.runner.simulate import simulate
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs" / "trials"
 DIGESTS = Path(__file__).with_name("golden_logs.json")
 #: What a summary holds that differs between two runs of the same trial: the clock and the paths.
-UNSTABLE = ("wall_time_s", "log", "estimates_file")
+UNSTABLE = ("wall_time_s", "log", "estimates_file", "source")
 
 Runner = Callable[[Any, Path, int], dict[str, Any]]
+
+
+def replayed(run: Runner, **options: Any) -> Runner:
+    """A case that runs ``run`` into a log beside ``out`` and replays that log into ``out``."""
+
+    def task(trial: Any, out: Path, seed: int) -> dict[str, Any]:
+        source = out.with_name(out.stem + "-source.mcap")
+        run(trial, source, seed)
+        return replay(source, out, **options)
+
+    return task
+
+
 #: case -> (trial file, overrides, the task that runs it)
 CASES: dict[str, tuple[str, list[str], Runner]] = {
     "push-icetea": ("push-icetea.yaml", [], push),
@@ -41,6 +55,8 @@ CASES: dict[str, tuple[str, list[str], Runner]] = {
     "predict-icetea-fused": ("predict-icetea.yaml", ["predictor.type=fused"], predict),
     "explore-icetea": ("explore-icetea.yaml", [], lambda trial, out, seed: explore(trial, out, seed)),
     "simulate-poke-coffee": ("poke-coffee.yaml", [], simulate),
+    "replay-predict-fused-5hz": ("predict-icetea.yaml", [], replayed(predict, predictor="fused", camera_rate=5.0)),
+    "replay-push-open-loop": ("push-icetea.yaml", [], replayed(push, open_loop=True, contact="geometry")),
 }
 
 

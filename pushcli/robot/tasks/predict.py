@@ -1,4 +1,5 @@
-"""Prediction as a task: a scripted finger path with a predictor running on the same messages.
+"""Prediction as a task: a predictor running on the messages, beside a scripted finger path online
+(``pushcli predict``) or alone on a recorded run's messages (``pushcli replay``).
 
 The predictor's pose (and a fused filter's covariance) is published at every fingertip sample,
 once a camera pose has arrived; changes of what it believes the finger does become events.
@@ -12,10 +13,11 @@ from pushcli.robot.tasks.script import ScriptedPath
 from pushcli.streams import NS, FingerCommand, Fingertip, JointState, Output, Pose2D
 
 
-class PredictingPath:
-    """A robot stack that follows a scripted path and runs a predictor on the same messages."""
+class Predicting:
+    """A robot stack that runs a predictor on its messages and follows ``path`` (a scripted path; with
+    ``None`` it commands nothing and is done: the finger's motion is a recording's)."""
 
-    def __init__(self, path: ScriptedPath, predictor: PaperPredictor | FusedPredictor) -> None:
+    def __init__(self, path: ScriptedPath | None, predictor: PaperPredictor | FusedPredictor) -> None:
         self._path, self.predictor = path, predictor
         self.beliefs: list[tuple[float, bool, bool]] = []  # t s, the finger pushes, it slips
         self._events: list[tuple[int, str]] = []
@@ -24,12 +26,13 @@ class PredictingPath:
 
     @property
     def done(self) -> bool:
-        """The scripted path is done."""
-        return self._path.done
+        """The scripted path is done (at once without one)."""
+        return self._path is None or self._path.done
 
     def on_joints(self, msg: JointState) -> None:
         """To the path (its own kinematics)."""
-        self._path.on_joints(msg)
+        if self._path is not None:
+            self._path.on_joints(msg)
 
     def on_camera(self, msg: Pose2D) -> None:
         """To the predictor."""
@@ -50,8 +53,8 @@ class PredictingPath:
             self._state = state
 
     def command(self, t: int) -> FingerCommand:
-        """The scripted path's command."""
-        return self._path.command(t)
+        """The scripted path's command (a standstill without one)."""
+        return FingerCommand(t, 0.0, 0.0) if self._path is None else self._path.command(t)
 
     def pop_events(self) -> list[tuple[int, str]]:
         """The predictor's belief changes since the last call."""
