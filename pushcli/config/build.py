@@ -1,4 +1,8 @@
-"""Turn checked pydantic configs into the frozen dataclasses of :mod:`pushcli.config.types`."""
+"""Turn checked pydantic configs into the frozen dataclasses of :mod:`pushcli.config.types`.
+
+The configs here are the models :mod:`pushcli.config.schema` made from those dataclasses (typed
+``Any``: they are made at run time); :func:`built` maps each back field by field.
+"""
 
 from __future__ import annotations
 
@@ -8,27 +12,24 @@ import types
 import typing
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any, Literal, TypeVar
 
 from pydantic import BaseModel
 
 from pushcli.config import types as t
-from pushcli.config.checks import shape_of
 from pushcli.config.schema import (
     BeliefConfig,
     ChoiceVary,
     CycleVary,
-    EstimatesConfig,
     GridVary,
-    ObjectConfig,
+    PolygonShape,
+    RectangleShape,
     RelativeVary,
     ResampleConfig,
-    RobotConfig,
     SweepConfig,
-    TrialConfig,
 )
 from pushcli.model.params import FrictionPair
-from pushcli.model.shapes import Rectangle, Shape
+from pushcli.model.shapes import Polygon, Rectangle, Shape
 
 D = TypeVar("D")
 
@@ -85,45 +86,54 @@ def _same(value: Any) -> Any:
     return value
 
 
-def object_spec(c: ObjectConfig) -> t.ObjectSpec:
+def shape_of(config: RectangleShape | PolygonShape) -> Shape:
+    """Build the model's shape from a (schema-checked) shape config."""
+    if isinstance(config, RectangleShape):
+        return Rectangle((config.size[0], config.size[1]))
+    return Polygon(tuple((x, y) for x, y in config.vertices))
+
+
+def object_spec(c: Any) -> t.ObjectSpec:
     """Build an :class:`~pushcli.config.types.ObjectSpec`."""
     friction = c.friction
     table, finger = built(FrictionPair, friction.table), built(FrictionPair, friction.finger)
     return built(t.ObjectSpec, c, shape=shape_of(c.shape), table=table, finger=finger)
 
 
-def robot_spec(c: RobotConfig) -> t.RobotSpec:
+def robot_spec(c: Any) -> t.RobotSpec:
     """Build a :class:`~pushcli.config.types.RobotSpec`."""
     return built(t.RobotSpec, c)
 
 
-def belief_spec(belief: str | BeliefConfig, estimates: t.EstimatesSpec | None = None) -> t.BeliefSpec:
+def belief_spec(belief: Any, estimates: t.EstimatesSpec | None = None) -> t.BeliefSpec:
     """Build a :class:`~pushcli.config.types.BeliefSpec` (a path is already absolute here)."""
     if isinstance(belief, BeliefConfig):
-        return t.BeliefSpec("inline", None, **belief.model_dump())
+        return built(t.BeliefSpec, belief, kind="inline")
     if belief == "nominal":
-        return t.BeliefSpec("nominal")
-    return t.BeliefSpec("file", Path(belief), estimates=estimates)
+        return t.BeliefSpec(kind="nominal")
+    return t.BeliefSpec(kind="file", path=Path(belief), estimates=estimates)
 
 
-def estimates_spec(c: EstimatesConfig, source: Path | None) -> t.EstimatesSpec:
+def estimates_spec(c: Any, source: Path | None) -> t.EstimatesSpec:
     """Build an :class:`~pushcli.config.types.EstimatesSpec`."""
     return built(t.EstimatesSpec, c.estimates, object=c.object, shape=shape_of(c.shape), source=source)
 
 
 def trial_spec(
-    c: TrialConfig, source: Path | None, resolved_yaml: str, estimates: t.EstimatesSpec | None = None
+    c: Any, source: Path | None, resolved_yaml: str, estimates: t.EstimatesSpec | None = None
 ) -> t.TrialSpec:
     """Build a :class:`~pushcli.config.types.TrialSpec` (with the belief's estimates, if a file)."""
     # A push runs on the fused filter's state unless the trial says otherwise (Control issue).
-    kind = c.predictor.type if "predictor" in c.model_fields_set or c.task != "push" else "fused"
+    kind: Literal["paper", "fused"] = (
+        c.predictor.type if "predictor" in c.model_fields_set or c.task != "push" else "fused"
+    )
     return built(
         t.TrialSpec,
         c,
         object=object_spec(c.object),
         robot=robot_spec(c.robot),
         belief=belief_spec(c.belief, estimates),
-        predictor=t.PredictorSpec(kind, c.predictor.contact),
+        predictor=t.PredictorSpec(type=kind, contact=c.predictor.contact),
         source=source,
         resolved_yaml=resolved_yaml,
     )
@@ -171,7 +181,7 @@ def sweep_spec(
 
 
 def shape_config(shape: Shape) -> dict[str, Any]:
-    """The config mapping of a footprint (the inverse of :func:`~pushcli.config.checks.shape_of`)."""
+    """The config mapping of a footprint (the inverse of :func:`shape_of`)."""
     if isinstance(shape, Rectangle):
         return {"type": "rectangle", "size": [shape.size[0], shape.size[1]]}
     return {"type": "polygon", "vertices": [[float(x), float(y)] for x, y in shape.vertices]}

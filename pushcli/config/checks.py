@@ -1,7 +1,10 @@
 """Physical checks that relate several config values, each reported at the exact key.
 
-They run after the schema has accepted the types, so every value here is present and typed.
-Each function returns ``(key path, message)`` pairs; messages give expected and received values.
+They run on the built dataclasses of :mod:`pushcli.config.types`, after the schema has accepted
+every value's type and range (and what a model type refuses to be built from: a friction pair's
+kinetic coefficient above its static one, a polygon that is not convex). Each function returns
+``(key path, message)`` pairs, the key as the file writes it; messages give expected and received
+values. The loader puts them at their file, line and column.
 """
 
 from __future__ import annotations
@@ -9,19 +12,10 @@ from __future__ import annotations
 import numpy as np
 
 from pushcli.config.document import Key
-from pushcli.config.schema import (
-    BeliefConfig,
-    EstimatesConfig,
-    FrictionPairConfig,
-    ObjectConfig,
-    PolygonShape,
-    RectangleShape,
-    RobotConfig,
-    TrialConfig,
-)
-from pushcli.model.arm import ArmGeometry, faces_reachable, fingertip, reachable
+from pushcli.config.types import BeliefSpec, EstimatesSpec, ObjectSpec, RobotSpec, TrialSpec
+from pushcli.model.arm import faces_reachable, fingertip, reachable
 from pushcli.model.se2 import to_frame, transform_points
-from pushcli.model.shapes import Polygon, Rectangle, Shape
+from pushcli.model.shapes import Polygon, Shape
 
 Problems = list[tuple[Key, str]]
 
@@ -29,24 +23,10 @@ Problems = list[tuple[Key, str]]
 CENTROID_TOLERANCE = 1e-4
 
 
-def shape_of(config: RectangleShape | PolygonShape) -> Shape:
-    """Build the model's shape from a (schema-checked) shape config."""
-    if isinstance(config, RectangleShape):
-        return Rectangle((config.size[0], config.size[1]))
-    return Polygon(tuple((x, y) for x, y in config.vertices))
-
-
-def _friction_pair(pair: FrictionPairConfig, key: Key) -> Problems:
-    if pair.kinetic > pair.static:
-        return [((*key, "kinetic"), f"kinetic {pair.kinetic} > static {pair.static}; need 0 <= kinetic <= static")]
-    return []
-
-
-def check_object(obj: ObjectConfig, key: Key = ()) -> Problems:
-    """Friction order, a centred polygon, and a centre of pressure inside the footprint."""
-    problems = _friction_pair(obj.friction.table, (*key, "friction", "table"))
-    problems += _friction_pair(obj.friction.finger, (*key, "friction", "finger"))
-    shape = shape_of(obj.shape)
+def check_object(obj: ObjectSpec, key: Key = ()) -> Problems:
+    """A centred polygon, and a centre of pressure inside the footprint."""
+    problems: Problems = []
+    shape = obj.shape
     centred = True
     if isinstance(shape, Polygon):
         cx, cy = shape.centroid
@@ -60,11 +40,11 @@ def check_object(obj: ObjectConfig, key: Key = ()) -> Problems:
                 )
             )
     if centred and shape.closest_boundary_point(obj.com_offset).distance >= 0.0:
-        problems.append(((*key, "com_offset"), f"{obj.com_offset} m is not inside the footprint"))
+        problems.append(((*key, "com_offset"), f"{list(obj.com_offset)} m is not inside the footprint"))
     return problems
 
 
-def check_robot(robot: RobotConfig, key: Key = ()) -> Problems:
+def check_robot(robot: RobotSpec, key: Key = ()) -> Problems:
     """One limit, speed limit and home angle per link; home inside the joint limits."""
     arm, here = robot.arm, (*key, "arm")
     n = len(arm.links)
@@ -83,15 +63,15 @@ def check_robot(robot: RobotConfig, key: Key = ()) -> Problems:
     return problems
 
 
-def _footprint_on_table(shape: Shape, pose: list[float], lo: list[float], hi: list[float]) -> bool:
+def _footprint_on_table(shape: Shape, pose: tuple[float, ...], lo: tuple[float, ...], hi: tuple[float, ...]) -> bool:
     corners = transform_points(np.asarray(pose), shape.vertices)
     return bool(np.all(corners >= np.asarray(lo)) and np.all(corners <= np.asarray(hi)))
 
 
-def _belief(belief: BeliefConfig, obj: ObjectConfig) -> Problems:
+def _belief(belief: BeliefSpec, obj: ObjectSpec) -> Problems:
     problems: Problems = []
     for surface in ("table", "finger"):
-        nominal = getattr(obj.friction, surface)
+        nominal = getattr(obj, surface)
         static = getattr(belief, f"{surface}_static")
         kinetic = getattr(belief, f"{surface}_kinetic")
         static = nominal.static if static is None else static
@@ -106,32 +86,35 @@ def _belief(belief: BeliefConfig, obj: ObjectConfig) -> Problems:
     return problems
 
 
-def check_trial(trial: TrialConfig) -> Problems:
+def check_trial(trial: TrialSpec) -> Problems:
     """Object and robot checks, the task's required keys, and poses and points on the table."""
     problems = check_object(trial.object, ("object",)) + check_robot(trial.robot, ("robot",))
     lo, hi = trial.table.min, trial.table.max
     if not (lo[0] < hi[0] and lo[1] < hi[1]):
-        return [*problems, (("table",), f"needs min < max on both axes, got min {lo} and max {hi}")]
-    shape = shape_of(trial.object.shape)
+        return [*problems, (("table",), f"needs min < max on both axes, got min {list(lo)} and max {list(hi)}")]
+    shape = trial.object.shape
+    table = f"(min {list(lo)}, max {list(hi)})"
     if not _footprint_on_table(shape, trial.start, lo, hi):
-        problems.append((("start",), f"the object at {trial.start} does not lie on the table (min {lo}, max {hi})"))
+        problems.append((("start",), f"the object at {list(trial.start)} does not lie on the table {table}"))
     if trial.task == "push" and trial.goal is None:
         problems.append((("goal",), "a push trial needs a goal pose [x, y, theta]"))
     if trial.goal is not None and not _footprint_on_table(shape, trial.goal, lo, hi):
-        problems.append((("goal",), f"the object at {trial.goal} does not lie on the table (min {lo}, max {hi})"))
+        problems.append((("goal",), f"the object at {list(trial.goal)} does not lie on the table {table}"))
     if trial.task == "predict" and not trial.finger_path:
         problems.append((("finger_path",), "a predict trial needs a finger_path (a list of {to: [x, y], speed})"))
     for i, waypoint in enumerate(trial.finger_path):
         if not (lo[0] <= waypoint.to[0] <= hi[0] and lo[1] <= waypoint.to[1] <= hi[1]):
-            problems.append((("finger_path", i, "to"), f"{waypoint.to} is off the table (min {lo}, max {hi})"))
+            problems.append((("finger_path", i, "to"), f"{list(waypoint.to)} is off the table {table}"))
     for i, poke in enumerate(trial.perturbations):
         if shape.closest_boundary_point(poke.point).distance > 0.0:
-            problems.append((("perturbations", i, "point"), f"{poke.point} m (object frame) is outside the object"))
+            problems.append(
+                (("perturbations", i, "point"), f"{list(poke.point)} m (object frame) is outside the object")
+            )
         if poke.time > trial.time_limit:
             problems.append(
                 (("perturbations", i, "time"), f"{poke.time} s is after the time limit {trial.time_limit} s")
             )
-    if isinstance(trial.belief, BeliefConfig):
+    if trial.belief.kind == "inline":
         problems += _belief(trial.belief, trial.object)
     return problems + _reach(trial) + _rates(trial)
 
@@ -140,7 +123,7 @@ def check_trial(trial: TrialConfig) -> Problems:
 TRUTH_RATE = 120.0
 
 
-def _rates(trial: TrialConfig) -> Problems:
+def _rates(trial: TrialSpec) -> Problems:
     """Every stream samples on simulator steps, so none may be faster than the simulator."""
     sim = trial.sim.rate
     problems: Problems = []
@@ -158,15 +141,13 @@ def _rates(trial: TrialConfig) -> Problems:
     return problems
 
 
-def _reach(trial: TrialConfig) -> Problems:
+def _reach(trial: TrialSpec) -> Problems:
     """The start, the goal and every scripted fingertip point must be within the arm's reach."""
     arm = trial.robot.arm
     if len(arm.joint_limits) != len(arm.links) or any(lo >= hi for lo, hi in arm.joint_limits):
         return []  # reported by check_robot
-    geometry = ArmGeometry(
-        (arm.base[0], arm.base[1], arm.base[2]), tuple(arm.links), tuple((lo, hi) for lo, hi in arm.joint_limits)
-    )
-    points: list[tuple[Key, list[float]]] = [(("start",), trial.start[:2])]
+    geometry = arm.geometry
+    points: list[tuple[Key, tuple[float, ...]]] = [(("start",), trial.start[:2])]
     if trial.goal is not None:
         points.append((("goal",), trial.goal[:2]))
     points += [(("finger_path", i, "to"), w.to) for i, w in enumerate(trial.finger_path)]
@@ -182,30 +163,29 @@ def _reach(trial: TrialConfig) -> Problems:
     # A push may have to come from any side: at the goal the arm must reach the middle of every face.
     goal = trial.goal
     if goal is not None and ok[1]:
-        shape = shape_of(trial.object.shape)
+        shape = trial.object.shape
         if not faces_reachable(geometry, shape, np.asarray(goal, dtype=float), trial.robot.finger.radius):
             at = f"({goal[0]:.3f}, {goal[1]:.3f}) m"
             problems.append((("goal",), f"the arm cannot reach around the object at the goal {at} to push it there"))
     # The finger starts at the arm's home position: the object must not stand on it.
     if len(arm.home) == len(arm.links):
         home = fingertip(geometry, np.asarray(arm.home, dtype=float))
-        shape = shape_of(trial.object.shape)
+        shape = trial.object.shape
         start = np.asarray(trial.start, dtype=float)
         gap = float(shape.closest_boundary_point(to_frame(start, home)).distance)
         if gap < trial.robot.finger.radius + 0.002:
             problems.append(
                 (
                     ("start",),
-                    f"the object at {trial.start} would stand on the fingertip, which starts at the arm's home "
+                    f"the object at {list(trial.start)} would stand on the fingertip, which starts at the arm's home "
                     f"position ({home[0]:.3f}, {home[1]:.3f}) m: start the object elsewhere",
                 )
             )
     return problems
 
 
-def check_estimates(estimates: EstimatesConfig) -> Problems:
+def check_estimates(values: EstimatesSpec) -> Problems:
     """Estimated kinetic coefficients no larger than the static ones; values in their ranges."""
-    values = estimates.estimates
     problems: Problems = []
     for surface in ("table", "finger"):
         static, kinetic = getattr(values, f"{surface}_static"), getattr(values, f"{surface}_kinetic")

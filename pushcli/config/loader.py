@@ -6,6 +6,7 @@ column of the offending value and its dotted key, so ``pushcli validate`` can pr
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import re
 import typing
@@ -263,30 +264,30 @@ def validate_document(kind: Kind, doc: Document, source: Path | None = None) -> 
         With one located issue per problem found.
     """
     config = validated(kind, doc)
-    if isinstance(config, EstimatesConfig):
-        problems = check_estimates(config)
-    elif isinstance(config, ObjectConfig):
-        problems = check_object(config)
-    elif isinstance(config, RobotConfig):
-        problems = check_robot(config)
-    elif isinstance(config, TrialConfig):
-        problems = check_trial(config)
+    spec: ConfigSpec
+    if kind == "object":
+        spec = build.object_spec(config)
+        problems = check_object(spec)
+    elif kind == "robot":
+        spec = build.robot_spec(config)
+        problems = check_robot(spec)
+    elif kind == "estimates":
+        spec = build.estimates_spec(config, source)
+        problems = check_estimates(spec)
     else:
-        problems = []
+        assert kind == "trial", f"a {kind} is validated by its own module"
+        spec = build.trial_spec(config, source, dump_yaml(config.model_dump(mode="json")))
+        problems = check_trial(spec)
     if problems:
         raise ConfigError([doc.issue(key, message) for key, message in problems])
-    if isinstance(config, ObjectConfig):
-        return build.object_spec(config)
-    if isinstance(config, RobotConfig):
-        return build.robot_spec(config)
-    if isinstance(config, EstimatesConfig):
-        return build.estimates_spec(config, source)
-    assert isinstance(config, TrialConfig), f"a {kind} is validated by its own module"
-    estimates = _estimates_of(config, doc)
-    return build.trial_spec(config, source, dump_yaml(config.model_dump(mode="json")), estimates)
+    if isinstance(spec, TrialSpec) and spec.belief.kind == "file":
+        # The belief's file is read once the trial is sound (its object's name is checked against it).
+        belief = dataclasses.replace(spec.belief, estimates=_estimates_of(config, doc))
+        spec = dataclasses.replace(spec, belief=belief)
+    return spec
 
 
-def _estimates_of(config: TrialConfig, doc: Document) -> EstimatesSpec | None:
+def _estimates_of(config: Any, doc: Document) -> EstimatesSpec | None:
     """Read the estimates file a trial's belief names; it must be about the trial's object."""
     if not isinstance(config.belief, str) or config.belief == "nominal":
         return None

@@ -1,25 +1,41 @@
-"""Pydantic models of the config files: the keys, their types, units and single-value checks.
+"""The validation of the config files: the keys, their types, units and single-value checks.
 
-Checks that relate several values (kinetic <= static, a home posture inside the joint limits,
-a start pose on the table) live in :mod:`pushcli.config.checks`, which reports each at the
+Each config is defined once, as its dataclass in :mod:`pushcli.config.types`; :func:`config_model`
+makes the pydantic model that checks a file against it: every field a key, of the field's type with
+its constraints and default (numbers strict and finite, tuples as lists, nested dataclasses as their
+own models). Written by hand here are only what is not a spec: the footprints, friction pairs and
+estimates (types of :mod:`pushcli.model`), the few keys whose file form differs from the field (an
+object's ``friction:``, a trial's ``belief:``), and the sweep files.
+
+Checks that relate several values (a home posture inside the joint limits, a start pose on the
+table) run on the built dataclasses, in :mod:`pushcli.config.checks`, which reports each at the
 exact key. Every model forbids unknown keys. SI units throughout (m, s, kg, N, rad).
 """
 
 from __future__ import annotations
 
+import dataclasses
+import functools
+import operator
+import types
+import typing
+from collections.abc import Mapping
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, field_validator
+from annotated_types import Len
+from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, ValidationInfo, create_model, field_validator
 
+from pushcli.config import types as t
 from pushcli.errors import GeometryError
-from pushcli.model.shapes import check_polygon
+from pushcli.model.params import Estimate as EstimateValue
+from pushcli.model.params import FrictionPair
+from pushcli.model.shapes import Shape, check_polygon
 
 Number = Annotated[float, Field(strict=True, allow_inf_nan=False)]
 Positive = Annotated[float, Field(strict=True, gt=0, allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(strict=True, ge=0, allow_inf_nan=False)]
 FiniteFloat = Annotated[float, Field(strict=True, allow_inf_nan=False)]
-Vec2 = Annotated[list[Number], Field(min_length=2, max_length=2)]
-Pose = Annotated[list[Number], Field(min_length=3, max_length=3, description="x (m), y (m), theta (rad)")]
+Integer = Annotated[int, Field(strict=True)]
 
 
 class Strict(BaseModel):
@@ -28,7 +44,7 @@ class Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
-# --- objects -------------------------------------------------------------------------------
+# --- what is not a spec: the model's types, written by hand -----------------------------------
 
 
 class RectangleShape(Strict):
@@ -39,7 +55,7 @@ class RectangleShape(Strict):
 class PolygonShape(Strict):
     type: Literal["polygon"]
     vertices: Annotated[
-        list[Vec2],
+        list[Annotated[list[Number], Field(min_length=2, max_length=2)]],
         Field(min_length=3, description="corners (m), counter-clockwise, convex, centroid at the origin"),
     ]
 
@@ -72,169 +88,133 @@ class FrictionPairConfig(Strict):
     static: Annotated[NonNegative, Field(description="static Coulomb coefficient")]
     kinetic: Annotated[NonNegative, Field(description="kinetic Coulomb coefficient, <= static")]
 
+    @field_validator("kinetic")
+    @classmethod
+    def _at_most_static(cls, kinetic: float, info: ValidationInfo) -> float:
+        # A pair is a model.params.FrictionPair, which refuses kinetic > static: checked here, at its key.
+        static = info.data.get("static")
+        if static is not None and kinetic > static:
+            raise ValueError(f"kinetic {kinetic} > static {static}; need 0 <= kinetic <= static")
+        return kinetic
+
 
 class FrictionConfig(Strict):
     table: Annotated[FrictionPairConfig, Field(description="object-table friction")]
     finger: Annotated[FrictionPairConfig, Field(description="finger-object friction")]
 
 
-class ObjectConfig(Strict):
-    name: Annotated[str, Field(min_length=1)]
-    shape: ShapeConfig
-    height: Annotated[Positive, Field(description="m")]
-    mass: Annotated[Positive, Field(description="kg")]
-    com_offset: Annotated[
-        Vec2, Field(description="centre of pressure relative to the footprint centroid (m); sim truth only")
-    ] = [
-        0.0,
-        0.0,
+class Estimate(Strict):
+    value: Annotated[
+        FiniteFloat,
+        Field(description="the estimate (kg for mass, m for cof_x, cof_y and finger_radius; the rest unitless)"),
     ]
-    friction: FrictionConfig
+    std: Annotated[NonNegative, Field(description="its standard deviation")]
+    n: Annotated[int, Field(strict=True, ge=1, description="number of measurements (repetitions or pushes)")]
 
 
-# --- robots --------------------------------------------------------------------------------
+#: The model's types in the specs, and the configs that check them.
+OWN: dict[Any, Any] = {Shape: ShapeConfig, FrictionPair: FrictionPairConfig, EstimateValue: Estimate}
+_MODELS: dict[type, type[Strict]] = {}
+#: A key a spec's field becomes in the file: (its name, its type, its default or ``...`` if required).
+Key = tuple[str, Any, Any]
 
 
-class ArmConfig(Strict):
-    base: Annotated[Pose, Field(description="base pose in the table frame: x (m), y (m), theta (rad)")]
-    links: Annotated[list[Positive], Field(min_length=2, max_length=4, description="link lengths (m)")]
-    joint_limits: Annotated[list[Vec2], Field(description="[lower, upper] per joint (rad)")]
-    joint_speed_limits: Annotated[list[Positive], Field(description="per joint (rad/s)")]
-    home: Annotated[list[Number], Field(description="joint angles at the start of a trial (rad)")]
+def config_model(spec: type, name: str, replace: Mapping[str, Key | None] | None = None) -> type[Strict]:
+    """The model that checks a file against the dataclass ``spec``: a key per field (``replace``
+    gives another key for a field, or ``None``: not in the file), fields marked
+    :data:`~pushcli.config.types.DERIVED` left out. Nested spec dataclasses take the models made
+    for them before."""
+    hints = typing.get_type_hints(spec, include_extras=True)
+    keys: dict[str, Any] = {}
+    for f in dataclasses.fields(spec):
+        if not f.metadata.get("config", True):
+            continue
+        if replace is not None and f.name in replace:
+            key = replace[f.name]
+            if key is not None:
+                keys[key[0]] = (key[1], key[2])
+            continue
+        keys[f.name] = (_annotation(hints[f.name]), _default(f))
+    model = create_model(name, __base__=Strict, __module__=__name__, **keys)
+    _MODELS[spec] = model
+    return model
 
 
-class FingerConfig(Strict):
-    radius: Annotated[Positive, Field(description="fingertip disc radius (m)")]
-    stiffness: Annotated[Positive, Field(description="Cartesian impedance stiffness (N/m)")]
-    damping: Annotated[NonNegative, Field(description="Cartesian impedance damping (N s/m)")]
-    mass: Annotated[Positive, Field(description="effective moving mass of the fingertip (kg)")] = 0.05
-    force_limit: Annotated[Positive, Field(description="largest force the impedance applies (N)")] = 20.0
+def _annotation(hint: Any) -> Any:
+    """A field's type as the file gives it."""
+    if hint in OWN:
+        return OWN[hint]
+    origin, args = typing.get_origin(hint), typing.get_args(hint)
+    if origin is Annotated:
+        return Annotated[(_annotation(args[0]), *hint.__metadata__)]
+    if origin in (typing.Union, types.UnionType):
+        return functools.reduce(operator.or_, [_annotation(a) for a in args])
+    if origin is tuple:
+        if len(args) == 2 and args[1] is Ellipsis:
+            return list[_annotation(args[0])]  # type: ignore[misc]
+        assert len(set(args)) == 1, f"a fixed tuple's items have one type, got {hint}"
+        return Annotated[list[_annotation(args[0])], Len(len(args), len(args))]  # type: ignore[misc]
+    if origin is Literal or hint is str or hint is type(None):
+        return hint
+    if dataclasses.is_dataclass(hint):
+        return _MODELS[typing.cast(type, hint)]
+    if hint is float:
+        return Number
+    if hint is int:
+        return Integer
+    raise TypeError(f"no config type for {hint!r}")
 
 
-class FingertipSensorConfig(Strict):
-    rate: Annotated[Positive, Field(description="Hz")] = 120.0
-    force_noise: Annotated[NonNegative, Field(description="std (N)")] = 0.02
-    position_noise: Annotated[NonNegative, Field(description="std (m)")] = 0.0002
+def _default(f: dataclasses.Field[Any]) -> Any:
+    """A field's default as the file's (lists for tuples; a nested spec's own model), or required."""
+    if f.default is dataclasses.MISSING:
+        return ...
+    value = f.default
+    if dataclasses.is_dataclass(value):
+        model = _MODELS[type(value)]
+        assert value == typing.cast(Any, type(value))(), f"{f.name}: a nested default is its class's defaults"
+        return Field(default_factory=model)
+    return _listed(value)
 
 
-class CameraConfig(Strict):
-    rate: Annotated[Positive, Field(description="Hz")] = 15.0
-    position_noise: Annotated[NonNegative, Field(description="std (m)")] = 0.002
-    angle_noise: Annotated[NonNegative, Field(description="std (rad)")] = 0.01
-    latency: Annotated[NonNegative, Field(description="delivery delay after capture (s)")] = 0.03
-    dropout: Annotated[float, Field(strict=True, ge=0, lt=1, description="probability a frame is lost")] = 0.0
-    bias: Annotated[Pose, Field(description="constant pose error: x (m), y (m), theta (rad)")] = [0.0, 0.0, 0.0]
+def _listed(value: Any) -> Any:
+    return [_listed(v) for v in value] if isinstance(value, tuple) else value
 
 
-class SensorsConfig(Strict):
-    fingertip: FingertipSensorConfig = FingertipSensorConfig()
-    camera: CameraConfig = CameraConfig()
+# --- objects and robots ---------------------------------------------------------------------
 
+ObjectConfig = config_model(t.ObjectSpec, "ObjectConfig", {"table": ("friction", FrictionConfig, ...), "finger": None})
+ArmConfig = config_model(t.ArmSpec, "ArmConfig")
+FingerConfig = config_model(t.FingerSpec, "FingerConfig")
+FingertipSensorConfig = config_model(t.FingertipSensorSpec, "FingertipSensorConfig")
+CameraConfig = config_model(t.CameraSpec, "CameraConfig")
+SensorsConfig = config_model(t.SensorsSpec, "SensorsConfig")
+RobotConfig = config_model(t.RobotSpec, "RobotConfig")
 
-class RobotConfig(Strict):
-    name: Annotated[str, Field(min_length=1)]
-    arm: ArmConfig
-    finger: FingerConfig
-    sensors: SensorsConfig = SensorsConfig()
+# --- trials ---------------------------------------------------------------------------------
 
-
-# --- trials --------------------------------------------------------------------------------
-
-
-class BeliefConfig(Strict):
-    """Deliberately wrong beliefs: each value given replaces the object config's own."""
-
-    mass: Annotated[Positive | None, Field(description="kg")] = None
-    table_static: NonNegative | None = None
-    table_kinetic: NonNegative | None = None
-    finger_static: NonNegative | None = None
-    finger_kinetic: NonNegative | None = None
-    m_max_scale: Annotated[Positive, Field(description="factor on m_max")] = 1.0
-
-
-class TableConfig(Strict):
-    min: Annotated[Vec2, Field(description="lower corner of the table surface, table frame (m)")] = [0.0, -0.6]
-    max: Annotated[Vec2, Field(description="upper corner of the table surface, table frame (m)")] = [1.2, 0.6]
-
-
-class SimConfig(Strict):
-    rate: Annotated[Positive, Field(description="physics steps per second (Hz)")] = 600.0
-    support_grid: Annotated[
-        list[Annotated[int, Field(strict=True, ge=1)]],
-        Field(min_length=2, max_length=2, description="support points along x and y"),
-    ] = [8, 8]
-
-
-class Perturbation(Strict):
-    time: Annotated[NonNegative, Field(description="s after the trial start")]
-    impulse: Annotated[Vec2, Field(description="table frame (N s)")]
-    point: Annotated[Vec2, Field(description="object frame (m)")] = [0.0, 0.0]
-
-
-class ControllerConfig(Strict):
-    s1: Annotated[Positive, Field(description="gain of r_e, eq. (23c)")] = 830.0
-    s2: Annotated[Positive, Field(description="gain of r_phi, eq. (23d)")] = 45.0
-    b: Annotated[Positive, Field(description="phi_a = b eta (Fig. 8)")] = 1.5
-    speed: Annotated[Positive, Field(description="v_ref, forward pushing speed (m/s)")] = 0.015
-    d_extra: Annotated[Positive, Field(description="d saturated to this in r_e, eq. (23c) (m)")] = 0.4
-    stop_distance: Annotated[Positive, Field(description="a push ends this close to the goal (m)")] = 0.002
-    max_slip_speed: Annotated[
-        NonNegative, Field(description="finger slip along the face allowed beyond the friction cone (m/s)")
-    ] = 0.002
-    reapproaches: Annotated[
-        int, Field(ge=0, description="approaches after the first, when a push ends off the goal")
-    ] = 4
-    tolerance: Annotated[
-        tuple[Positive, Positive],
-        Field(description="at the goal, by the robot's estimate: position (m), angle (rad)"),
-    ] = (0.004, 0.0436)
-
-
-class Waypoint(Strict):
-    to: Annotated[Vec2, Field(description="fingertip target, table frame (m)")]
-    speed: Annotated[Positive, Field(description="m/s")]
-
-
-class PredictorConfig(Strict):
-    type: Literal["paper", "fused"] = "paper"
-    contact: Annotated[
-        Literal["force", "geometry"],
-        Field(
-            description="when the finger pushes: 'force' (touching a face with a force that moves the object, "
-            "eq. 8) or 'geometry' (touching a face and moving into it; for data whose force is not trusted)"
-        ),
-    ] = "force"
+BeliefConfig = config_model(t.BeliefSpec, "BeliefConfig")
+TableConfig = config_model(t.TableSpec, "TableConfig")
+SimConfig = config_model(t.SimSpec, "SimConfig")
+Perturbation = config_model(t.PerturbationSpec, "Perturbation")
+ControllerConfig = config_model(t.ControllerSpec, "ControllerConfig")
+Waypoint = config_model(t.WaypointSpec, "Waypoint")
+PredictorConfig = config_model(t.PredictorSpec, "PredictorConfig")
 
 
 def _belief_tag(value: Any) -> str | None:
-    return "path" if isinstance(value, str) else "values" if isinstance(value, dict | BeliefConfig) else None
+    return "path" if isinstance(value, str) else "values" if isinstance(value, (dict, BeliefConfig)) else None
 
 
-class TrialConfig(Strict):
-    name: Annotated[str, Field(min_length=1)]
-    task: Literal["explore", "predict", "push"]
-    object: ObjectConfig
-    robot: RobotConfig
-    belief: Annotated[
-        Annotated[str, Tag("path")] | Annotated[BeliefConfig, Tag("values")],
-        Discriminator(
-            _belief_tag,
-            custom_error_type="belief",
-            custom_error_message="expected 'nominal', a path to an estimates YAML, or a mapping of believed values",
-        ),
-        Field(description="'nominal', a path to an estimates YAML, or inline values"),
-    ] = "nominal"
-    table: TableConfig = TableConfig()
-    start: Pose
-    goal: Pose | None = None
-    seed: Annotated[int, Field(strict=True, ge=0)] = 0
-    time_limit: Annotated[Positive, Field(description="s of simulated time")] = 60.0
-    sim: SimConfig = SimConfig()
-    perturbations: list[Perturbation] = []
-    controller: ControllerConfig = ControllerConfig()
-    finger_path: list[Waypoint] = []
-    predictor: PredictorConfig = PredictorConfig()
-    repetitions: Annotated[int, Field(strict=True, ge=1)] = 10
+BeliefKey = Annotated[
+    Annotated[str, Tag("path")] | Annotated[BeliefConfig, Tag("values")],  # type: ignore[valid-type]
+    Discriminator(
+        _belief_tag,
+        custom_error_type="belief",
+        custom_error_message="expected 'nominal', a path to an estimates YAML, or a mapping of believed values",
+    ),
+]
+TrialConfig = config_model(t.TrialSpec, "TrialConfig", {"belief": ("belief", BeliefKey, "nominal")})
 
 
 # --- sweeps --------------------------------------------------------------------------------
@@ -374,33 +354,13 @@ class SweepConfig(Strict):
 
 # --- estimates (written by exploration; a trial's belief may point to one) --------------------
 
-
-class Estimate(Strict):
-    value: Annotated[
-        FiniteFloat,
-        Field(description="the estimate (kg for mass, m for cof_x, cof_y and finger_radius; the rest unitless)"),
-    ]
-    std: Annotated[NonNegative, Field(description="its standard deviation")]
-    n: Annotated[int, Field(strict=True, ge=1, description="number of measurements (repetitions or pushes)")]
-
-
-class EstimateValues(Strict):
-    """Exploration measures the first five; a fit of pushes (``pushcli fit``) the finger friction and
-    the last four. What a file leaves out, the trial's object config gives."""
-
-    mass: Estimate | None = None
-    table_static: Estimate | None = None
-    table_kinetic: Estimate | None = None
-    finger_static: Estimate | None = None
-    finger_kinetic: Estimate | None = None
-    m_max_scale: Annotated[Estimate | None, Field(description="factor on the uniform-pressure m_max")] = None
-    cof_x: Annotated[Estimate | None, Field(description="centre of friction, object frame (m)")] = None
-    cof_y: Annotated[Estimate | None, Field(description="centre of friction, object frame (m)")] = None
-    finger_radius: Annotated[Estimate | None, Field(description="fingertip (probe) radius (m)")] = None
+#: Exploration measures the first five; a fit of pushes (``pushcli fit``) the finger friction and
+#: the last four. What a file leaves out, the trial's object config gives.
+EstimateValues = config_model(t.EstimatesSpec, "EstimateValues", {"object": None, "shape": None})
 
 
 class EstimatesConfig(Strict):
     object: Annotated[str, Field(min_length=1, description="name of the explored object")]
     shape: ShapeConfig
-    estimates: EstimateValues
+    estimates: EstimateValues  # type: ignore[valid-type]
     source: dict[str, str | int | float] = {}

@@ -1,15 +1,22 @@
-"""Validated configs as plain frozen dataclasses: what the rest of pushcli consumes.
+"""The configs as plain frozen dataclasses: what the rest of pushcli consumes, and where each config
+is defined, once.
 
-Nothing here imports pydantic or yaml; :mod:`pushcli.config.loader` builds these from checked
-YAML. Units are SI; poses are ``(x, y, theta)`` in the table frame unless a name says otherwise.
+Each field's type, its constraint (``annotated_types``: ``Gt(0)``, ``Ge(0)``, lengths) and its
+default are the file's key, checked as written here: :mod:`pushcli.config.schema` makes the
+validation of a file from these classes, and :mod:`pushcli.config.loader` builds them from the
+checked YAML. Fields marked :data:`DERIVED` are the loader's, not keys of a file. Nothing here
+imports pydantic or yaml. Units are SI; poses are ``(x, y, theta)`` in the table frame unless a
+name says otherwise.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
+
+from annotated_types import Ge, Gt, Interval, Len, MinLen
 
 from pushcli.model.arm import ArmGeometry
 from pushcli.model.params import Estimate, FrictionPair, ObjectModel
@@ -18,17 +25,28 @@ from pushcli.model.shapes import Shape
 
 Vec2 = tuple[float, float]
 Pose = tuple[float, float, float]
+Positive = Annotated[float, Gt(0)]
+NonNegative = Annotated[float, Ge(0)]
+Name = Annotated[str, MinLen(1)]
+Count = Annotated[int, Ge(1)]
+
+#: The metadata of a field the loader fills in (from the file's place, another file, the task): not
+#: a key of the config.
+DERIVED = {"config": False}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class ObjectSpec:
-    """An object as configured: its true physical parameters (the simulator's ground truth)."""
+    """An object as configured: its true physical parameters (the simulator's ground truth).
 
-    name: str
-    shape: Shape
-    height: float  # m
-    mass: float  # kg
-    com_offset: Vec2  # m, centre of pressure relative to the centroid (sim truth only)
+    The file gives ``table`` and ``finger`` as ``friction: {table: {static, kinetic}, finger: ...}``.
+    """
+
+    name: Name
+    shape: Shape  # rectangle (size: l1 along x, l2 along y) or a convex polygon, centroid at the origin
+    height: Positive  # m
+    mass: Positive  # kg
+    com_offset: Vec2 = (0.0, 0.0)  # m, centre of pressure relative to the centroid (sim truth only)
     table: FrictionPair  # object-table coefficients
     finger: FrictionPair  # finger-object coefficients
 
@@ -37,13 +55,13 @@ class ObjectSpec:
         return ObjectModel(self.shape, self.mass, self.table, self.finger)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class ArmSpec:
-    base: Pose
-    links: tuple[float, ...]  # m
-    joint_limits: tuple[Vec2, ...]  # rad
-    joint_speed_limits: tuple[float, ...]  # rad/s
-    home: tuple[float, ...]  # rad
+    base: Pose  # the base's pose in the table frame
+    links: Annotated[tuple[Positive, ...], Len(2, 4)]  # m
+    joint_limits: tuple[Vec2, ...]  # rad, [lower, upper] per joint
+    joint_speed_limits: tuple[Positive, ...]  # rad/s, per joint
+    home: tuple[float, ...]  # rad, joint angles at the start of a trial
 
     @property
     def geometry(self) -> ArmGeometry:
@@ -51,44 +69,44 @@ class ArmSpec:
         return ArmGeometry(self.base, self.links, self.joint_limits)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class FingerSpec:
-    radius: float  # m
-    stiffness: float  # N/m
-    damping: float  # N s/m
-    mass: float  # kg, effective moving mass of the fingertip
-    force_limit: float  # N
+    radius: Positive  # m, the fingertip disc
+    stiffness: Positive  # N/m, Cartesian impedance
+    damping: NonNegative  # N s/m, Cartesian impedance
+    mass: Positive = 0.05  # kg, effective moving mass of the fingertip
+    force_limit: Positive = 20.0  # N, the largest force the impedance applies
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class FingertipSensorSpec:
-    rate: float  # Hz
-    force_noise: float  # N (std)
-    position_noise: float  # m (std)
+    rate: Positive = 120.0  # Hz
+    force_noise: NonNegative = 0.02  # N (std)
+    position_noise: NonNegative = 0.0002  # m (std)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class CameraSpec:
-    rate: float  # Hz
-    position_noise: float  # m (std)
-    angle_noise: float  # rad (std)
-    latency: float  # s
-    dropout: float  # probability
-    bias: Pose
+    rate: Positive = 15.0  # Hz
+    position_noise: NonNegative = 0.002  # m (std)
+    angle_noise: NonNegative = 0.01  # rad (std)
+    latency: NonNegative = 0.03  # s, delivery delay after capture
+    dropout: Annotated[float, Interval(ge=0, lt=1)] = 0.0  # probability a frame is lost
+    bias: Pose = (0.0, 0.0, 0.0)  # constant pose error: m, m, rad
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class SensorsSpec:
-    fingertip: FingertipSensorSpec
-    camera: CameraSpec
+    fingertip: FingertipSensorSpec = FingertipSensorSpec()
+    camera: CameraSpec = CameraSpec()
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class RobotSpec:
-    name: str
+    name: Name
     arm: ArmSpec
     finger: FingerSpec
-    sensors: SensorsSpec
+    sensors: SensorsSpec = SensorsSpec()
 
 
 #: What an estimates file may hold: exploration's five, and what a fit of pushes adds.
@@ -105,14 +123,16 @@ ESTIMATE_NAMES = (
 )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class EstimatesSpec:
     """What exploration (or a fit of pushes) measured of an object (an estimates YAML).
 
-    A value it does not hold (None) is the object config's.
+    The file gives the estimates under ``estimates:``, beside ``object``, ``shape`` and a ``source``
+    mapping (where they came from, for the reader). A value it does not hold (None) is the object
+    config's.
     """
 
-    object: str  # the explored object's name
+    object: Name  # the explored object's name
     shape: Shape  # the footprint it was explored with (from its object config)
     mass: Estimate | None = None  # kg
     table_static: Estimate | None = None
@@ -122,8 +142,8 @@ class EstimatesSpec:
     m_max_scale: Estimate | None = None  # factor on the uniform-pressure m_max
     cof_x: Estimate | None = None  # m, centre of friction in the object frame
     cof_y: Estimate | None = None
-    finger_radius: Estimate | None = None  # m
-    source: Path | None = None
+    finger_radius: Estimate | None = None  # m, the fingertip (probe) radius
+    source: Path | None = field(default=None, metadata=DERIVED)  # the file
 
     def model(self, obj: ObjectSpec) -> ObjectModel:
         """The model parameters these estimates give, with ``obj``'s where they hold none."""
@@ -142,23 +162,24 @@ class EstimatesSpec:
         )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class BeliefSpec:
     """What the robot believes about the object.
 
     ``kind`` is ``nominal`` (the object config's values), ``file`` (an estimates YAML written by
-    exploration, at ``path``) or ``inline`` (the given values replace the nominal ones).
+    exploration, at ``path``) or ``inline`` (the given values replace the nominal ones). A trial's
+    ``belief:`` is ``nominal``, the path, or the mapping of the values.
     """
 
-    kind: Literal["nominal", "file", "inline"]
-    path: Path | None = None
-    mass: float | None = None
-    table_static: float | None = None
-    table_kinetic: float | None = None
-    finger_static: float | None = None
-    finger_kinetic: float | None = None
-    m_max_scale: float = 1.0
-    estimates: EstimatesSpec | None = None  # kind "file": the file's contents
+    kind: Literal["nominal", "file", "inline"] = field(default="nominal", metadata=DERIVED)
+    path: Path | None = field(default=None, metadata=DERIVED)
+    mass: Positive | None = None  # kg
+    table_static: NonNegative | None = None
+    table_kinetic: NonNegative | None = None
+    finger_static: NonNegative | None = None
+    finger_kinetic: NonNegative | None = None
+    m_max_scale: Positive = 1.0  # factor on m_max
+    estimates: EstimatesSpec | None = field(default=None, metadata=DERIVED)  # kind "file": the file's contents
 
     def finger_radius(self, radius: float) -> float:
         """The fingertip radius (m) the robot believes: a fitted one, else the robot config's."""
@@ -190,72 +211,74 @@ class BeliefSpec:
         )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class TableSpec:
-    min: Vec2  # m
-    max: Vec2  # m
+    min: Vec2 = (0.0, -0.6)  # m, lower corner of the table surface, table frame
+    max: Vec2 = (1.2, 0.6)  # m, upper corner
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class SimSpec:
-    rate: float  # Hz
-    support_grid: tuple[int, int]
+    rate: Positive = 600.0  # Hz, physics steps per second
+    support_grid: tuple[Count, Count] = (8, 8)  # support points along x and y
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class PerturbationSpec:
-    time: float  # s
+    time: NonNegative  # s after the trial start
     impulse: Vec2  # N s, table frame
-    point: Vec2  # m, object frame
+    point: Vec2 = (0.0, 0.0)  # m, object frame
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class ControllerSpec:
-    s1: float
-    s2: float
-    b: float
-    speed: float  # m/s
-    d_extra: float  # m
-    stop_distance: float  # m
-    max_slip_speed: float  # m/s
-    reapproaches: int
-    tolerance: tuple[float, float]  # m, rad
+    s1: Positive = 830.0  # gain of r_e, eq. (23c)
+    s2: Positive = 45.0  # gain of r_phi, eq. (23d)
+    b: Positive = 1.5  # phi_a = b eta (Fig. 8)
+    speed: Positive = 0.015  # m/s, v_ref, the forward pushing speed
+    d_extra: Positive = 0.4  # m, d saturated to this in r_e, eq. (23c)
+    stop_distance: Positive = 0.002  # m, a push ends this close to the goal
+    max_slip_speed: NonNegative = 0.002  # m/s, finger slip along the face allowed beyond the friction cone
+    reapproaches: Annotated[int, Ge(0)] = 4  # approaches after the first, when a push ends off the goal
+    tolerance: tuple[Positive, Positive] = (0.004, 0.0436)  # at the goal by the robot's estimate: m, rad
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class WaypointSpec:
-    to: Vec2  # m, table frame
-    speed: float  # m/s
+    to: Vec2  # m, fingertip target, table frame
+    speed: Positive  # m/s
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class PredictorSpec:
-    type: Literal["paper", "fused"]
-    contact: Literal["force", "geometry"] = "force"  # what decides that the finger pushes
+    type: Literal["paper", "fused"] = "paper"
+    # When the finger pushes: "force" (touching a face with a force that moves the object, eq. 8) or
+    # "geometry" (touching a face and moving into it; for data whose force is not trusted).
+    contact: Literal["force", "geometry"] = "force"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class TrialSpec:
     """A trial: the world (object, robot, table), the task and its settings."""
 
-    name: str
+    name: Name
     task: Literal["explore", "predict", "push"]
-    object: ObjectSpec
-    robot: RobotSpec
-    belief: BeliefSpec
-    table: TableSpec
+    object: ObjectSpec  # a path to an object config, or the mapping inline
+    robot: RobotSpec  # a path to a robot config, or the mapping inline
+    belief: BeliefSpec = BeliefSpec()
+    table: TableSpec = TableSpec()
     start: Pose
-    goal: Pose | None
-    seed: int
-    time_limit: float  # s
-    sim: SimSpec
-    perturbations: tuple[PerturbationSpec, ...]
-    controller: ControllerSpec
-    finger_path: tuple[WaypointSpec, ...]
-    predictor: PredictorSpec
-    repetitions: int
-    source: Path | None  # the trial file, if it came from one
-    resolved_yaml: str  # the whole config with includes inlined and paths absolute
+    goal: Pose | None = None  # task: push
+    seed: Annotated[int, Ge(0)] = 0
+    time_limit: Positive = 60.0  # s of simulated time
+    sim: SimSpec = SimSpec()
+    perturbations: tuple[PerturbationSpec, ...] = ()
+    controller: ControllerSpec = ControllerSpec()  # task: push
+    finger_path: tuple[WaypointSpec, ...] = ()  # task: predict (waypoints from the arm's home)
+    predictor: PredictorSpec = PredictorSpec()  # a push's default is "fused"
+    repetitions: Count = 10  # task: explore
+    source: Path | None = field(default=None, metadata=DERIVED)  # the trial file, if it came from one
+    resolved_yaml: str = field(default="", metadata=DERIVED)  # the whole config, includes inlined, paths absolute
 
 
 Span = tuple[float, float]  # [low, high]; low == high: fixed, not drawn

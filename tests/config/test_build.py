@@ -1,6 +1,8 @@
 """The specs are built from the validated configs by one mechanism (config/build.py's ``built``):
 each field from the config's field of the same name, unless its builder says where it comes from.
-A field renamed on one side only would be left at its default silently; this catches it."""
+Most configs are made from their specs (config/schema.py's ``config_model``); the ones written by
+hand (a friction pair, an estimate) or with keys of their own (an object's ``friction``) could
+drift: a field renamed on one side only would be left at its default silently; this catches it."""
 
 from __future__ import annotations
 
@@ -49,3 +51,33 @@ def test_the_estimates_spec_takes_every_estimate_of_the_file() -> None:
         "shape",
         "source",
     }
+
+
+@pytest.mark.parametrize(
+    ("spec", "config"),
+    [
+        (t.SensorsSpec, s.SensorsConfig),
+        (t.FingertipSensorSpec, s.FingertipSensorConfig),
+        (t.CameraSpec, s.CameraConfig),
+        (t.TableSpec, s.TableConfig),
+        (t.SimSpec, s.SimConfig),
+        (t.ControllerSpec, s.ControllerConfig),
+        (t.PredictorSpec, s.PredictorConfig),
+    ],
+    ids=lambda x: getattr(x, "__name__", ""),
+)
+def test_an_empty_section_builds_the_specs_defaults(spec: type, config: type[BaseModel]) -> None:
+    # The schema takes its defaults from the spec (lists for tuples, nested sections as their models):
+    # a section the file leaves out is the spec's own default, to the last field.
+    from pushcli.config.build import built
+
+    assert built(spec, config.model_validate({})) == spec()
+
+
+def test_a_spec_field_of_a_type_the_files_cannot_give_is_refused() -> None:
+    @dataclasses.dataclass(frozen=True)
+    class Odd:
+        when: complex
+
+    with pytest.raises(TypeError, match="no config type"):
+        s.config_model(Odd, "OddConfig")

@@ -1,5 +1,6 @@
 """The logs of fixed trials (a push, predictions by both predictors, an exploration, a poked scripted
-push, replays of a prediction and of a push) are the stored ones message for message: a restructuring of the code must not change them.
+push, replays of a prediction and of a push) are the stored ones message for message: a
+restructuring of the code must not change them.
 The digests were made by the code before the change (see golden.py for when and how to remake them)."""
 
 from __future__ import annotations
