@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from pushcli.config import load_object, load_trial_text, make_override
+from pushcli.config import load_object
 from pushcli.config.loader import estimates_text
 from pushcli.config.types import ObjectSpec
 from pushcli.data import PROBE_RADIUS, OutlineFit, outline_fit
@@ -27,6 +27,7 @@ from pushcli.model.se2 import wrap_angle
 from pushcli.model.shapes import Shape
 from pushcli.robot.fit import Batch, Fit, Parameters, RecordedPush, fit, require_scipy
 from pushcli.robot.predict.paper import Contact
+from pushcli.runner.offline import trial_of
 from pushcli.streams import NS
 
 LOG_SUFFIXES = (".mcap", ".mcap.part")
@@ -47,8 +48,7 @@ def push_from_log(path: Path) -> RecordedPush:
     tip = np.array([[m["t"] / NS, m["x"], m["y"], m["fx"], m["fy"]] for m in tips])
     pose = np.array([[m["t"] / NS, m["x"], m["y"], m["theta"]] for m in poses])
     # The recorded finger's radius, from the run's config (its world, not its beliefs).
-    nominal = make_override("belief", "nominal", f"{path} (fit)", Path.cwd())
-    trial = load_trial_text(data.metadata.get("config", ""), f"{path} (its config)", [nominal])
+    trial = trial_of(path, data)
     return RecordedPush(str(path), tip, pose, trial.robot.finger.radius)
 
 

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -10,7 +11,9 @@ from typing import Any
 import numpy as np
 
 from pushcli.analysis.metrics import Recorded, run_metrics
-from pushcli.config import load_trial_text, make_override
+from pushcli.config.loader import load_trial_text
+from pushcli.config.overrides import Override, make_override
+from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.log.reader import LogData, read_log
 from pushcli.streams import NS
@@ -31,6 +34,21 @@ def _has_streams(log: Path, data: LogData, what: str) -> None:
         raise InputError(f"{log}: the log keeps only its /summary (a sweep's log: summary): nothing to {what}")
 
 
+def trial_of(log: Path, data: LogData, nominal: bool = True, overrides: Iterable[Override] = ()) -> TrialSpec:
+    """The trial a log ran, from the resolved config it carries (the record of its world: object,
+    robot, goal), loaded as any trial is, with ``overrides``. With ``nominal`` its belief is set
+    aside for the nominal one: drawing a run, scoring its outcome or fitting its push needs the
+    world, not a beliefs file that may not be on this machine.
+
+    Raises
+    ------
+    ConfigError
+        For a log whose config is not a valid trial (none, or a log of another version).
+    """
+    given = [make_override("belief", "nominal", f"{log} (its world)", Path.cwd())] if nominal else []
+    return load_trial_text(data.metadata.get("config", ""), f"{log} (its config)", [*given, *overrides])
+
+
 def analyze_log(log: Path) -> Analysis:
     """Recompute a run's metrics from its log, with the function that wrote its summary.
 
@@ -47,8 +65,7 @@ def analyze_log(log: Path) -> Analysis:
     elif command == "push":
         from pushcli.runner.push import gap_function
 
-        nominal = make_override("belief", "nominal", f"{log} (analyze)", Path.cwd())
-        trial = load_trial_text(data.metadata.get("config", ""), f"{log} (its config)", [nominal])
+        trial = trial_of(log, data)
         metrics = run_metrics(command, recorded(data), trial.goal, gap_function(trial))
     elif command == "explore":
         metrics = _explore_estimates(log, data)
@@ -66,7 +83,7 @@ def _explore_estimates(log: Path, data: LogData) -> dict[str, Any]:
     from pushcli.runner.explore import estimates_of, explorer_for
     from pushcli.runner.playback import Playback, arrivals
 
-    trial = load_trial_text(data.metadata.get("config", ""), f"{log} (its config)")
+    trial = trial_of(log, data, nominal=False)  # exploring again reads what the run believed
     streams = {
         "joints": data.messages.get("/arm/joints", []),
         "tip": data.messages.get("/sensors/fingertip", []),
@@ -120,9 +137,7 @@ def plot_log(log: Path, out: Path | None = None) -> tuple[Path, LogData]:
 
     data = read_log(log)
     _has_streams(log, data, "draw")
-    # The figure needs the world, not the beliefs (whose file may not be on this machine).
-    nominal = make_override("belief", "nominal", f"{log} (plot)", Path.cwd())
-    trial = load_trial_text(data.metadata.get("config", ""), f"{log} (its config)", [nominal])
+    trial = trial_of(log, data)
     arm = trial.robot.arm
     scene = Scene(
         title=f"{trial.name}: {data.metadata.get('command', '?')}, seed {data.metadata.get('seed', '?')}",

@@ -11,10 +11,11 @@ from pathlib import Path
 from typing import Any
 
 from pushcli.analysis.metrics import run_metrics
-from pushcli.config import load_trial_text, make_override
+from pushcli.config import make_override
 from pushcli.errors import InputError
 from pushcli.log.reader import read_log
 from pushcli.robot.tasks.predict import Predicting
+from pushcli.runner.offline import trial_of
 from pushcli.runner.playback import Playback, arrivals, thin
 from pushcli.runner.predict import predictor_for
 from pushcli.runner.task import Task, run_task
@@ -41,7 +42,6 @@ def replay(
         For a log without the streams a predictor needs, a config it cannot rebuild, or a bad rate.
     """
     data = read_log(log)
-    source = f"{log} (its config)"
     overrides = []
     if predictor is not None:
         overrides.append(make_override("predictor.type", predictor, f"--predictor {predictor}", Path.cwd()))
@@ -49,7 +49,7 @@ def replay(
         overrides.append(make_override("predictor.contact", contact, f"--contact {contact}", Path.cwd()))
     if belief is not None:
         overrides.append(make_override("belief", str(belief.resolve()), f"--belief {belief}", Path.cwd()))
-    trial = load_trial_text(data.metadata.get("config", ""), source, overrides)
+    trial = trial_of(log, data, nominal=False, overrides=overrides)
     tips, camera = data.messages.get("/sensors/fingertip", []), data.messages.get("/sensors/camera", [])
     if not tips or not camera:
         raise InputError(f"{log}: no fingertip or camera stream to predict from")
