@@ -26,7 +26,6 @@ from pushcli.config.schema import (
     RectangleShape,
     RelativeVary,
     ResampleConfig,
-    SweepConfig,
 )
 from pushcli.model.params import FrictionPair
 from pushcli.model.shapes import Polygon, Rectangle, Shape
@@ -147,7 +146,7 @@ def _span(value: float | list[float]) -> tuple[t.Span, bool]:
 
 
 def sweep_spec(
-    c: SweepConfig, source: Path | None, origins: dict[str, tuple[str, Path]], resample_where: str = ""
+    c: Any, source: Path | None, origins: dict[str, tuple[str, Path]], resample_where: str = ""
 ) -> t.SweepSpec:
     """Build a :class:`~pushcli.config.types.SweepSpec` (the base path is already absolute).
 
@@ -174,10 +173,10 @@ def sweep_spec(
             )
     resample = None
     if isinstance(c.resample, ResampleConfig):
-        resample = t.ResampleSpec(c.resample.attempts, tuple(c.resample.reachable), resample_where)
+        resample = built(t.ResampleSpec, c.resample, where=resample_where)
     elif c.resample:
-        resample = t.ResampleSpec(ResampleConfig().attempts, (), resample_where)
-    return t.SweepSpec(Path(c.base), c.trials, c.seed, tuple(vary), source, resample, c.log)
+        resample = t.ResampleSpec(where=resample_where)
+    return built(t.SweepSpec, c, base=Path(c.base), vary=tuple(vary), resample=resample, source=source)
 
 
 def shape_config(shape: Shape) -> dict[str, Any]:

@@ -312,44 +312,32 @@ VaryConfig = Annotated[
 ]
 
 
-class ResampleConfig(Strict):
-    """Redraw a sample whose trial the config checks refuse (bounded, deterministic)."""
-
-    attempts: Annotated[int, Field(strict=True, ge=1, description="draws per sample before the sweep is refused")] = (
-        1000
-    )
-    reachable: Annotated[
-        list[Literal["start", "goal"]],
-        Field(description="poses at which the arm must also reach every face of the object"),
-    ] = []
+ResampleConfig = config_model(t.ResampleSpec, "ResampleConfig")
 
 
 def _resample_tag(value: Any) -> str | None:
     if isinstance(value, bool):
         return "flag"
-    return "settings" if isinstance(value, dict | ResampleConfig) else None
+    return "settings" if isinstance(value, (dict, ResampleConfig)) else None
 
 
-class SweepConfig(Strict):
-    base: Annotated[str, Field(min_length=1, description="trial file the sweep varies (relative to this file)")]
-    trials: Annotated[int, Field(strict=True, ge=1, description="sampled trials (grids multiply)")] = 1
-    seed: Annotated[int, Field(strict=True, ge=0)] = 0
-    vary: dict[str, VaryConfig] = {}
-    resample: Annotated[
-        Annotated[bool, Tag("flag")] | Annotated[ResampleConfig, Tag("settings")],
-        Discriminator(
-            _resample_tag,
-            custom_error_type="resample",
-            custom_error_message="expected true, false or a mapping {attempts, reachable}",
-        ),
-    ] = False
-    log: Annotated[
-        Literal["full", "lean", "summary"],
-        Field(
-            description="what each trial's log keeps: full; lean (without the visualisation topics /scene and "
-            "/tf); summary (only /summary)"
-        ),
-    ] = "full"
+ResampleKey = Annotated[
+    Annotated[bool, Tag("flag")] | Annotated[ResampleConfig, Tag("settings")],  # type: ignore[valid-type]
+    Discriminator(
+        _resample_tag,
+        custom_error_type="resample",
+        custom_error_message="expected true, false or a mapping {attempts, reachable}",
+    ),
+]
+SweepConfig = config_model(
+    t.SweepSpec,
+    "SweepConfig",
+    {
+        "base": ("base", Annotated[str, Field(min_length=1)], ...),
+        "vary": ("vary", dict[str, VaryConfig], {}),
+        "resample": ("resample", ResampleKey, False),
+    },
+)
 
 
 # --- estimates (written by exploration; a trial's belief may point to one) --------------------

@@ -46,7 +46,7 @@ def sweep_of(doc: Document, source: Path | None) -> SweepSpec:
     return checked_sweep(config, doc, source)
 
 
-def checked_sweep(config: SweepConfig, doc: Document, source: Path | None) -> SweepSpec:
+def checked_sweep(config: Any, doc: Document, source: Path | None) -> SweepSpec:
     """Check that the base is a valid trial and that the varied values keep it valid.
 
     The trial with every key at its first value is checked, then each value of each key with

@@ -326,24 +326,32 @@ class VarySpec:
     base_dir: Path | None = None  # folder that relative paths in the values resolve against
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class ResampleSpec:
     """Redraw a sample until every trial it makes passes the config checks (``resample:``)."""
 
-    attempts: int  # draws per sample before the sweep is refused
-    reachable: tuple[str, ...]  # trial poses (start, goal) at which the arm must reach every face
-    where: str = ""  # file:line:col of ``resample`` in the sweep file
+    attempts: Count = 1000  # draws per sample before the sweep is refused
+    reachable: tuple[Literal["start", "goal"], ...] = ()  # poses at which the arm must also reach every face
+    where: str = field(default="", metadata=DERIVED)  # file:line:col of ``resample`` in the sweep file
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class SweepSpec:
-    base: Path  # the trial file
-    trials: int  # samples (each run at every grid point)
-    seed: int  # of the sampling and of the trials' seeds
-    vary: tuple[VarySpec, ...]
-    source: Path | None
+    """A sweep: its base trial varied, sample by sample.
+
+    The file gives ``vary`` as a mapping of trial keys (as for ``--set``) to one of grid, choice,
+    uniform, cycle or relative, and ``resample`` as true, false or ``{attempts, reachable}``.
+    """
+
+    base: Path  # the trial file (the file gives it relative to itself)
+    trials: Count = 1  # samples (grids multiply: each runs at every grid point)
+    seed: Annotated[int, Ge(0)] = 0  # of the sampling and of the trials' seeds
+    vary: tuple[VarySpec, ...] = ()
     resample: ResampleSpec | None = None
-    log: Literal["full", "lean", "summary"] = "full"  # what each trial's log keeps
+    # What each trial's log keeps: full; lean (without the visualisation topics /scene and /tf);
+    # summary (only /summary).
+    log: Literal["full", "lean", "summary"] = "full"
+    source: Path | None = field(default=None, metadata=DERIVED)  # the sweep file
 
 
 ConfigSpec = ObjectSpec | RobotSpec | TrialSpec | SweepSpec | EstimatesSpec

@@ -32,6 +32,8 @@ PAIRS: list[tuple[type, type[BaseModel], set[str]]] = [
     (t.PerturbationSpec, s.Perturbation, set()),
     (t.WaypointSpec, s.Waypoint, set()),
     (Estimate, s.Estimate, set()),
+    (t.SweepSpec, s.SweepConfig, {"base", "vary", "resample", "source"}),
+    (t.ResampleSpec, s.ResampleConfig, {"where"}),
 ]
 
 
