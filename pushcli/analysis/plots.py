@@ -71,7 +71,18 @@ def plot_run(scene: Scene, streams: Streams, out: Path, outlines_every: float = 
     """
     fig = plt.figure(figsize=(13, 7), layout="constrained")
     grid = fig.add_gridspec(3, 2, width_ratios=(1.35, 1))
-    top = fig.add_subplot(grid[:, 0])
+    _top_down(fig.add_subplot(grid[:, 0]), scene, streams, outlines_every)
+    force = fig.add_subplot(grid[0, 1])
+    _force(force, streams)
+    _pose(fig.add_subplot(grid[1, 1], sharex=force), fig.add_subplot(grid[2, 1], sharex=force), streams)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
+def _top_down(top: Axes, scene: Scene, streams: Streams, outlines_every: float) -> None:
+    """The table from above: reach, the object's outlines along its path, camera, prediction, finger, goal."""
     lo, hi = np.asarray(scene.table_min), np.asarray(scene.table_max)
     top.add_patch(Rectangle(tuple(lo), *(hi - lo), facecolor="0.96", edgecolor="0.6", label="table"))
     top.add_patch(
@@ -112,7 +123,9 @@ def plot_run(scene: Scene, streams: Streams, out: Path, outlines_every: float = 
     top.set_title(scene.title)
     top.legend(loc="upper left", fontsize=8, framealpha=0.9)
 
-    force = fig.add_subplot(grid[0, 1])
+
+def _force(force: Axes, streams: Streams) -> None:
+    """The fingertip force over time, with the spans where the finger slips."""
     if len(streams.force):
         t, fx, fy = streams.force.T
         force.plot(t, np.hypot(fx, fy), color="k", linewidth=1.0, label="|F|")
@@ -124,8 +137,11 @@ def plot_run(scene: Scene, streams: Streams, out: Path, outlines_every: float = 
     if streams.slips:
         force.legend(loc="upper left", fontsize=8)
     force.set_ylabel("fingertip force (N)")
-    position = fig.add_subplot(grid[1, 1], sharex=force)
-    angle = fig.add_subplot(grid[2, 1], sharex=force)
+
+
+def _pose(position: Axes, angle: Axes, streams: Streams) -> None:
+    """The object's position and angle over time: truth, camera, prediction."""
+    truth = streams.truth
     if len(truth):
         position.plot(truth[:, 0], truth[:, 1], color="tab:red", label="x")
         position.plot(truth[:, 0], truth[:, 2], color="tab:blue", label="y")
@@ -144,7 +160,3 @@ def plot_run(scene: Scene, streams: Streams, out: Path, outlines_every: float = 
     for ax in (position, angle):
         if ax.get_legend_handles_labels()[0]:
             ax.legend(loc="upper left", fontsize=8)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return out
