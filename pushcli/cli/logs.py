@@ -47,7 +47,7 @@ def replay(
     [b]--camera-rate[/b] keeps fewer camera poses (the paper's slowed-camera experiment, Fig. 6);
     [b]--open-loop[/b] only the first, so the whole motion is predicted from the fingertip stream.
     """
-    with errors():
+    with errors(run=True):
         from pushcli.runner.replay import replay as run_replay
 
         name = log.name[: -len(".mcap")] if log.name.endswith(".mcap") else log.name

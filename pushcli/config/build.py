@@ -27,7 +27,6 @@ from pushcli.config.schema import (
     RelativeVary,
     ResampleConfig,
 )
-from pushcli.model.params import FrictionPair
 from pushcli.model.shapes import Polygon, Rectangle, Shape
 
 D = TypeVar("D")
@@ -94,9 +93,7 @@ def shape_of(config: RectangleShape | PolygonShape) -> Shape:
 
 def object_spec(c: Any) -> t.ObjectSpec:
     """Build an :class:`~pushcli.config.types.ObjectSpec`."""
-    friction = c.friction
-    table, finger = built(FrictionPair, friction.table), built(FrictionPair, friction.finger)
-    return built(t.ObjectSpec, c, shape=shape_of(c.shape), table=table, finger=finger)
+    return built(t.ObjectSpec, c, shape=shape_of(c.shape))
 
 
 def robot_spec(c: Any) -> t.RobotSpec:

@@ -1,8 +1,9 @@
 """Physical checks that relate several config values, each reported at the exact key.
 
 They run on the built dataclasses of :mod:`pushcli.config.types`, after the schema has accepted
-every value's type and range (and what a model type refuses to be built from: a friction pair's
-kinetic coefficient above its static one, a polygon that is not convex). Each function returns
+every value's type and range (and that a polygon is convex: the model's shape is built from it).
+The one kind of check elsewhere: a sweep's values, which :mod:`pushcli.config.sweeps` loads as
+trials through these. Each function returns
 ``(key path, message)`` pairs, the key as the file writes it; messages give expected and received
 values. The loader puts them at their file, line and column.
 """
@@ -12,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from pushcli.config.document import Key
-from pushcli.config.types import BeliefSpec, EstimatesSpec, ObjectSpec, RobotSpec, TrialSpec
+from pushcli.config.types import BeliefSpec, EstimatesSpec, FrictionPairSpec, ObjectSpec, RobotSpec, TrialSpec
 from pushcli.model.arm import faces_reachable, fingertip, reachable
 from pushcli.model.se2 import to_frame, transform_points
 from pushcli.model.shapes import Polygon, Shape
@@ -23,9 +24,16 @@ Problems = list[tuple[Key, str]]
 CENTROID_TOLERANCE = 1e-4
 
 
+def _friction_pair(pair: FrictionPairSpec, key: Key) -> Problems:
+    if pair.kinetic > pair.static:
+        return [((*key, "kinetic"), f"kinetic {pair.kinetic} > static {pair.static}; need 0 <= kinetic <= static")]
+    return []
+
+
 def check_object(obj: ObjectSpec, key: Key = ()) -> Problems:
-    """A centred polygon, and a centre of pressure inside the footprint."""
-    problems: Problems = []
+    """Friction order, a centred polygon, and a centre of pressure inside the footprint."""
+    problems = _friction_pair(obj.friction.table, (*key, "friction", "table"))
+    problems += _friction_pair(obj.friction.finger, (*key, "friction", "finger"))
     shape = obj.shape
     centred = True
     if isinstance(shape, Polygon):
@@ -71,7 +79,7 @@ def _footprint_on_table(shape: Shape, pose: tuple[float, ...], lo: tuple[float, 
 def _belief(belief: BeliefSpec, obj: ObjectSpec) -> Problems:
     problems: Problems = []
     for surface in ("table", "finger"):
-        nominal = getattr(obj, surface)
+        nominal = getattr(obj.friction, surface)
         static = getattr(belief, f"{surface}_static")
         kinetic = getattr(belief, f"{surface}_kinetic")
         static = nominal.static if static is None else static

@@ -276,7 +276,10 @@ def validate_document(kind: Kind, doc: Document, source: Path | None = None) -> 
         problems = check_estimates(spec)
     else:
         assert kind == "trial", f"a {kind} is validated by its own module"
-        spec = build.trial_spec(config, source, dump_yaml(config.model_dump(mode="json")))
+        spec = build.trial_spec(config, source, "")
+        resolved = config.model_dump(mode="json")
+        resolved["predictor"]["type"] = spec.predictor.type  # the predictor that runs (a push's default)
+        spec = dataclasses.replace(spec, resolved_yaml=dump_yaml(resolved))
         problems = check_trial(spec)
     if problems:
         raise ConfigError([doc.issue(key, message) for key, message in problems])

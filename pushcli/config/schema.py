@@ -3,9 +3,9 @@
 Each config is defined once, as its dataclass in :mod:`pushcli.config.types`; :func:`config_model`
 makes the pydantic model that checks a file against it: every field a key, of the field's type with
 its constraints and default (numbers strict and finite, tuples as lists, nested dataclasses as their
-own models). Written by hand here are only what is not a spec: the footprints, friction pairs and
-estimates (types of :mod:`pushcli.model`), the few keys whose file form differs from the field (an
-object's ``friction:``, a trial's ``belief:``), and the sweep files.
+own models). Written by hand here are only what is not a spec: the footprints and estimates (types of
+:mod:`pushcli.model`), the keys whose file form differs from the field (a trial's ``belief:``, a
+sweep's ``vary:`` and ``resample:``) and the kinds of ``vary``.
 
 Checks that relate several values (a home posture inside the joint limits, a start pose on the
 table) run on the built dataclasses, in :mod:`pushcli.config.checks`, which reports each at the
@@ -23,12 +23,11 @@ from collections.abc import Mapping
 from typing import Annotated, Any, Literal
 
 from annotated_types import Len
-from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, ValidationInfo, create_model, field_validator
+from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, create_model, field_validator
 
 from pushcli.config import types as t
 from pushcli.errors import GeometryError
 from pushcli.model.params import Estimate as EstimateValue
-from pushcli.model.params import FrictionPair
 from pushcli.model.shapes import Shape, check_polygon
 
 Number = Annotated[float, Field(strict=True, allow_inf_nan=False)]
@@ -84,25 +83,6 @@ ShapeConfig = Annotated[
 ]
 
 
-class FrictionPairConfig(Strict):
-    static: Annotated[NonNegative, Field(description="static Coulomb coefficient")]
-    kinetic: Annotated[NonNegative, Field(description="kinetic Coulomb coefficient, <= static")]
-
-    @field_validator("kinetic")
-    @classmethod
-    def _at_most_static(cls, kinetic: float, info: ValidationInfo) -> float:
-        # A pair is a model.params.FrictionPair, which refuses kinetic > static: checked here, at its key.
-        static = info.data.get("static")
-        if static is not None and kinetic > static:
-            raise ValueError(f"kinetic {kinetic} > static {static}; need 0 <= kinetic <= static")
-        return kinetic
-
-
-class FrictionConfig(Strict):
-    table: Annotated[FrictionPairConfig, Field(description="object-table friction")]
-    finger: Annotated[FrictionPairConfig, Field(description="finger-object friction")]
-
-
 class Estimate(Strict):
     value: Annotated[
         FiniteFloat,
@@ -113,7 +93,7 @@ class Estimate(Strict):
 
 
 #: The model's types in the specs, and the configs that check them.
-OWN: dict[Any, Any] = {Shape: ShapeConfig, FrictionPair: FrictionPairConfig, EstimateValue: Estimate}
+OWN: dict[Any, Any] = {Shape: ShapeConfig, EstimateValue: Estimate}
 _MODELS: dict[type, type[Strict]] = {}
 #: A key a spec's field becomes in the file: (its name, its type, its default or ``...`` if required).
 Key = tuple[str, Any, Any]
@@ -125,6 +105,8 @@ def config_model(spec: type, name: str, replace: Mapping[str, Key | None] | None
     :data:`~pushcli.config.types.DERIVED` left out. Nested spec dataclasses take the models made
     for them before."""
     hints = typing.get_type_hints(spec, include_extras=True)
+    unknown = set(replace or ()) - {f.name for f in dataclasses.fields(spec)}
+    assert not unknown, f"{name}: no field {', '.join(sorted(unknown))} in {spec.__name__} to replace"
     keys: dict[str, Any] = {}
     for f in dataclasses.fields(spec):
         if not f.metadata.get("config", True):
@@ -157,6 +139,7 @@ def _annotation(hint: Any) -> Any:
     if origin is Literal or hint is str or hint is type(None):
         return hint
     if dataclasses.is_dataclass(hint):
+        assert hint in _MODELS, f"make the model of {hint} before the models that hold it"
         return _MODELS[typing.cast(type, hint)]
     if hint is float:
         return Number
@@ -183,7 +166,9 @@ def _listed(value: Any) -> Any:
 
 # --- objects and robots ---------------------------------------------------------------------
 
-ObjectConfig = config_model(t.ObjectSpec, "ObjectConfig", {"table": ("friction", FrictionConfig, ...), "finger": None})
+FrictionPairConfig = config_model(t.FrictionPairSpec, "FrictionPairConfig")
+FrictionConfig = config_model(t.FrictionSpec, "FrictionConfig")
+ObjectConfig = config_model(t.ObjectSpec, "ObjectConfig")
 ArmConfig = config_model(t.ArmSpec, "ArmConfig")
 FingerConfig = config_model(t.FingerSpec, "FingerConfig")
 FingertipSensorConfig = config_model(t.FingertipSensorSpec, "FingertipSensorConfig")

@@ -36,19 +36,37 @@ DERIVED = {"config": False}
 
 
 @dataclass(frozen=True, kw_only=True)
-class ObjectSpec:
-    """An object as configured: its true physical parameters (the simulator's ground truth).
+class FrictionPairSpec:
+    static: NonNegative  # static Coulomb coefficient
+    kinetic: NonNegative  # kinetic Coulomb coefficient, <= static (config/checks.py)
 
-    The file gives ``table`` and ``finger`` as ``friction: {table: {static, kinetic}, finger: ...}``.
-    """
+
+@dataclass(frozen=True, kw_only=True)
+class FrictionSpec:
+    table: FrictionPairSpec  # object-table
+    finger: FrictionPairSpec  # finger-object
+
+
+@dataclass(frozen=True, kw_only=True)
+class ObjectSpec:
+    """An object as configured: its true physical parameters (the simulator's ground truth)."""
 
     name: Name
     shape: Shape  # rectangle (size: l1 along x, l2 along y) or a convex polygon, centroid at the origin
     height: Positive  # m
     mass: Positive  # kg
     com_offset: Vec2 = (0.0, 0.0)  # m, centre of pressure relative to the centroid (sim truth only)
-    table: FrictionPair  # object-table coefficients
-    finger: FrictionPair  # finger-object coefficients
+    friction: FrictionSpec
+
+    @property
+    def table(self) -> FrictionPair:
+        """The object-table coefficients, as the model takes them."""
+        return FrictionPair(self.friction.table.static, self.friction.table.kinetic)
+
+    @property
+    def finger(self) -> FrictionPair:
+        """The finger-object coefficients, as the model takes them."""
+        return FrictionPair(self.friction.finger.static, self.friction.finger.kinetic)
 
     def nominal_model(self) -> ObjectModel:
         """Return the model parameters these values give (the ``nominal`` belief)."""

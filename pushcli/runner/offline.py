@@ -28,7 +28,7 @@ class Analysis:
     metrics: dict[str, Any]
 
 
-def _has_streams(log: Path, data: LogData, what: str) -> None:
+def has_streams(log: Path, data: LogData, what: str) -> None:
     """Refuse a log that kept only its summary (a sweep's ``log: summary``): nothing to ``what``."""
     if data.metadata.get("keep") == "summary":
         raise InputError(f"{log}: the log keeps only its /summary (a sweep's log: summary): nothing to {what}")
@@ -58,7 +58,7 @@ def analyze_log(log: Path) -> Analysis:
         For logs of other commands, or without the streams the analysis needs.
     """
     data = read_log(log)
-    _has_streams(log, data, "recompute")
+    has_streams(log, data, "recompute")
     command = data.metadata.get("command", "")
     if command in ("simulate", "predict", "replay"):
         metrics = run_metrics(command, recorded(data))
@@ -136,7 +136,7 @@ def plot_log(log: Path, out: Path | None = None) -> tuple[Path, LogData]:
     from pushcli.analysis.plots import Scene, Streams, plot_run  # matplotlib only when drawing
 
     data = read_log(log)
-    _has_streams(log, data, "draw")
+    has_streams(log, data, "draw")
     trial = trial_of(log, data)
     arm = trial.robot.arm
     scene = Scene(

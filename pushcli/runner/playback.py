@@ -12,6 +12,7 @@ import time
 from typing import Any
 
 from pushcli.config.types import TrialSpec
+from pushcli.log import scene
 from pushcli.log.writer import LogWriter
 from pushcli.robot.base import RobotStack
 from pushcli.runner.trial import RunStats
@@ -116,13 +117,14 @@ class Playback:
         return stats
 
     def run_recorded(self, summary: dict[str, Any]) -> RunStats:
-        """:meth:`run`, and if it ends early in any way, a ``/summary`` (``summary`` with the time
-        so far and the ``error``) first."""
+        """:meth:`run`, and if it ends early in any way (an error, Ctrl-C, SIGTERM), record why on
+        ``/events`` and a ``/summary`` (``summary`` with the time so far and the ``error``) first."""
         try:
             return self.run()
         except BaseException as exc:
             if self.log is not None:
-                summary.update(sim_time_s=self.stats.end / NS, wall_time_s=self.stats.wall_time, success=None)
-                summary.update(error=str(exc))
-                self.log.write("/summary", self.stats.end, summary)
+                t = self.stats.end
+                self.log.write("/events", t, scene.event(t, f"run stopped: {exc or type(exc).__name__}", scene.ERROR))
+                summary.update(sim_time_s=t / NS, wall_time_s=self.stats.wall_time, success=None, error=str(exc))
+                self.log.write("/summary", t, summary)
             raise

@@ -15,7 +15,7 @@ from pushcli.config import make_override
 from pushcli.errors import InputError
 from pushcli.log.reader import read_log
 from pushcli.robot.tasks.predict import Predicting
-from pushcli.runner.offline import trial_of
+from pushcli.runner.offline import has_streams, trial_of
 from pushcli.runner.playback import Playback, arrivals, thin
 from pushcli.runner.predict import predictor_for
 from pushcli.runner.task import Task, run_task
@@ -42,6 +42,7 @@ def replay(
         For a log without the streams a predictor needs, a config it cannot rebuild, or a bad rate.
     """
     data = read_log(log)
+    has_streams(log, data, "replay")
     overrides = []
     if predictor is not None:
         overrides.append(make_override("predictor.type", predictor, f"--predictor {predictor}", Path.cwd()))
@@ -74,4 +75,4 @@ def replay(
 
     task = Task("replay", Predicting(None, predictor_for(trial)), None, result, header)
     seed = int(data.metadata.get("seed", 0))
-    return run_task(trial, out, seed, task, world=lambda writer: Playback(task.robot, events, writer))
+    return run_task(trial, out, seed, task, world=lambda robot, writer: Playback(robot, events, writer))

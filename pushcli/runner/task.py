@@ -65,10 +65,10 @@ def run_task(
     seed: int,
     task: Task,
     keep: Keep = "full",
-    world: Callable[[LogWriter], World] | None = None,
+    world: Callable[[RobotStack, LogWriter], World] | None = None,
 ) -> dict[str, Any]:
     """Run ``task`` on ``trial``: the log at ``out`` (keeping what ``keep`` says), in the simulator
-    with the sensors' noise from ``seed`` unless ``world(log)`` makes another world; return the
+    with the sensors' noise from ``seed`` unless ``world(robot, log)`` makes another world; return the
     summary (also the log's ``/summary``).
 
     Raises
@@ -80,7 +80,7 @@ def run_task(
     summary: dict[str, Any] = {"command": task.command, "trial": trial.name, "seed": seed, "log": str(out)}
     summary.update(task.header)
     with LogWriter(out, task.command, seed, trial.resolved_yaml, keep=keep) as log:
-        loop = TrialLoop(trial, task.robot, log, seed) if world is None else world(log)
+        loop = TrialLoop(trial, task.robot, log, seed) if world is None else world(task.robot, log)
         if task.opening is not None:
             loop.event(0, task.opening)
         stats = loop.run_recorded(summary)

@@ -13,12 +13,13 @@ from pydantic import BaseModel
 
 from pushcli.config import schema as s
 from pushcli.config import types as t
-from pushcli.model.params import Estimate, FrictionPair
+from pushcli.model.params import Estimate
 
 #: (spec, config, the fields its builder gives itself: built otherwise, or not in the config)
 PAIRS: list[tuple[type, type[BaseModel], set[str]]] = [
-    (t.ObjectSpec, s.ObjectConfig, {"shape", "table", "finger"}),
-    (FrictionPair, s.FrictionPairConfig, set()),
+    (t.ObjectSpec, s.ObjectConfig, {"shape"}),
+    (t.FrictionPairSpec, s.FrictionPairConfig, set()),
+    (t.FrictionSpec, s.FrictionConfig, set()),
     (t.RobotSpec, s.RobotConfig, set()),
     (t.ArmSpec, s.ArmConfig, set()),
     (t.FingerSpec, s.FingerConfig, set()),

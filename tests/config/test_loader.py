@@ -283,3 +283,23 @@ def test_relative_pose_math_wraps_the_angle() -> None:
     x, y, theta = RelativeSpec.pose((0.5, 0.1, 3.0), 0.2, math.pi / 2, 0.5)
     assert (x, y) == pytest.approx((0.5, 0.3))
     assert theta == pytest.approx(3.5 - 2 * math.pi)
+
+
+def test_a_friction_order_problem_and_the_other_checks_are_reported_together() -> None:
+    # Every check runs on the built objects: one problem does not hide another.
+    sets = ["object.friction.table.kinetic=0.9", "start=[5.0, 0.0, 0.0]"]
+    with pytest.raises(ConfigError) as exc:
+        load_trial(TRIAL, [parse_override(s) for s in sets])
+    found = issues(exc)
+    assert any("object.friction.table.kinetic: kinetic 0.9 > static 0.298" in line for line in found), found
+    assert any("start: the object at [5.0, 0.0, 0.0] does not lie on the table" in line for line in found), found
+
+
+def test_the_resolved_config_records_the_predictor_that_runs() -> None:
+    # A push trial without a predictor runs the fused filter (Control issue): its log's config must
+    # say so, or a replay of the log (which reads that config) would run the paper predictor.
+    from pushcli.config import load_trial_text
+
+    trial = load_trial_text(trial_text(**{"predictor: {type: fused}": ""}), "push without a predictor")
+    assert trial.predictor.type == "fused"
+    assert load_trial_text(trial.resolved_yaml, "its resolved config").predictor.type == "fused"
