@@ -23,6 +23,7 @@ OWNERS = {
     "matplotlib": "analysis",
     "h5py": "data",
     "scipy": "robot",
+    "rich": "cli",  # presentation: tables, progress
 }
 # pushcli subpackage -> pushcli subpackages it must not import (dependency direction)
 FORBIDDEN = {

@@ -301,7 +301,8 @@ def report(
     with errors():
         from rich.console import Console
 
-        from pushcli.sweep.report import make_report, plot_report_file, report_json, report_table
+        from pushcli.cli.render import report_table
+        from pushcli.sweep.report import make_report, plot_report_file, report_json
 
         found = make_report(folder, metric or (), by, bins)
         table = report_table(found)

@@ -13,10 +13,14 @@ from typing import TYPE_CHECKING, Any
 from pushcli.cli.common import say
 
 if TYPE_CHECKING:
+    from rich.table import Table
+
+    from pushcli.analysis.sweeps import Group
     from pushcli.config.types import ObjectSpec
     from pushcli.log.reader import LogInfo
     from pushcli.model.query import PushAnswer
     from pushcli.runner.offline import Analysis
+    from pushcli.sweep.report import Report
 
 #: An exploration's parameters: summary key -> (label, unit).
 PARAMETER_LABELS = {
@@ -318,3 +322,48 @@ def show_analysis(log: Path, found: Analysis) -> None:
         else:
             text = "none" if value is None else f"{value:.6g}"
         say(f"  {name:22s} {text}")
+
+
+def _number(name: str, value: float) -> str:
+    from pushcli.analysis.sweeps import metric_scale
+
+    return f"{metric_scale(name)[0] * value:.3g}" if math.isfinite(value) else "?"
+
+
+def _cells(report: Report, key: str, series: str | None, group: Group) -> list[str]:
+    cells = [key, *([series or ""] if report.by else []), group.label, str(group.trials), str(group.failed)]
+    if report.overall.rated:
+        rate = group.success_rate
+        lo, hi = group.success_interval
+        cells += ["-", ""] if rate is None else [f"{group.successes}/{group.rated}", f"{100 * lo:.0f}-{100 * hi:.0f} %"]
+    for name in report.metrics:
+        q = group.metrics.get(name)
+        if q is None:
+            cells += ["-", "-"]
+            continue
+        lo, hi = q.median_interval
+        cells += [f"{_number(name, q.median)} ({_number(name, lo)} to {_number(name, hi)})", _number(name, q.p90)]
+    return cells
+
+
+def report_table(report: Report) -> Table:
+    """``pushcli report``: the whole sweep, then each varied key's groups (m as mm, rad as deg)."""
+    from rich.table import Table
+
+    from pushcli.analysis.sweeps import metric_label
+
+    table = Table(title=f"{report.info.get('name', '?')} sweep ({report.folder})", title_justify="left")
+    columns = ["key", *([report.by.rsplit(".", 1)[-1]] if report.by else []), "value", "trials", "failed"]
+    columns += ["success", "95 %"] if report.overall.rated else []
+    for column in columns:
+        table.add_column(column, justify="left" if column in ("key", "value") else "right")
+    for name in report.metrics:
+        table.add_column(f"{metric_label(name)}: median (95 %)", justify="right")
+        table.add_column("90th", justify="right")
+    table.add_row(*_cells(report, "all", None, report.overall))
+    for parameter in report.parameters:
+        table.add_section()
+        for i, group in enumerate(parameter.groups):
+            first = i == 0
+            table.add_row(*_cells(report, parameter.label if first else "", parameter.series if first else None, group))
+    return table

@@ -122,8 +122,8 @@ def sweep(
     and [b]--resume[/b] runs the rest. [b]--set[/b] applies to the sweep file (--set trials=12).
     """
     with errors(run=True):
+        from pushcli.cli.progress import ProgressBar
         from pushcli.errors import InputError
-        from pushcli.sweep.progress import ProgressBar
         from pushcli.sweep.run import sweep as run_sweep
 
         if workers is not None and scheduler is not None:
