@@ -73,7 +73,7 @@ explore: $(RUNTIME)  ## Explore the three paper objects; logs and estimate files
 	@echo "estimates: logs/explore/{icetea,coffee,cereal}.estimates.yaml (a trial's belief: may point"
 	@echo "at one); logs: logs/explore/*.mcap (pushcli plot logs/explore/icetea.mcap draws one)."
 
-bench-explore: $(RUNTIME)  ## Exploration accuracy on 13 objects x 5 seeds, and error vs force noise
+bench-explore: $(RUNTIME)  ## Exploration accuracy and std coverage on 14 objects x 5 seeds, and error vs force noise
 	$(BIN)/python bench/explore.py --seeds 5 --noise
 
 bench-predict: $(RUNTIME)  ## Fused and paper predictors against the raw camera; error vs camera rate

@@ -1,10 +1,11 @@
 """Exploration accuracy and speed: the Exploration issue's figures.
 
-    .venv/bin/python bench/explore.py [--seeds N] [--workers N] [--noise] [--objects PATH...]
+    .venv/bin/python bench/explore.py [--seeds N] [--first-seed K] [--workers N] [--noise] [--objects PATH...]
 
 For each object (the paper's three, the MIT hexagon and the evaluation objects in bench/objects/)
 and each seed, run ``explore`` (10 repetitions, default sensor noise) and print the relative error
-of every estimate against the simulator's truth, with the simulated and wall time. ``--noise``
+of every estimate against the simulator's truth, with the simulated and wall time, how often each
+error lies within 2 of its reported standard errors, and how many repetitions were tried again. ``--noise``
 adds the table of error against fingertip force noise (0.01-0.1 N). Bars: mass and table friction
 <= 2 %, finger friction <= 3 %, <= 60 s simulated, <= 5 s wall per object.
 """
@@ -50,15 +51,17 @@ def run_one(job: tuple[Path, int, float | None]) -> dict[str, Any]:
         started = time.perf_counter()
         summary = explore(trial, Path(folder) / "run.mcap", seed)
         wall = time.perf_counter() - started
-    errors = {
-        k: summary["estimates"][k]["value"] / summary["truth"][k] - 1.0 for k in KEYS if k in summary["estimates"]
-    }
+    estimates, truth = summary["estimates"], summary["truth"]
+    errors = {k: estimates[k]["value"] / truth[k] - 1.0 for k in KEYS if k in estimates}
+    stds = {k: estimates[k]["std"] / truth[k] for k in KEYS if k in estimates}  # relative standard errors
     failure = summary.get("failure")
     return {
         "object": trial.object.name,
         "seed": seed,
         "noise": noise,
         "errors": errors,
+        "stds": stds,
+        "retried": len(summary.get("retried", [])),
         "sim": summary["sim_time_s"],
         "wall": wall,
         "failure": None if failure is None else f"{failure['action']}: {failure['reason']}",
@@ -96,6 +99,15 @@ def accuracy(results: list[dict[str, Any]]) -> None:
             share = float(np.mean(np.abs(e) <= BARS[k]))
             mean, std, bar = 100 * e.mean(), 100 * e.std(), 100 * BARS[k]
             print(f"  {SHORT[k]:>6}: {mean:+.2f} +- {std:.2f}, {100 * share:.0f} % within {bar:.0f} %")
+        print("how often the error lies within 2 reported standard errors (honest: about 90 % for 10 repetitions,")
+        print("the t-distribution's 92 % less the trimmed mean's loss), and the median standard error, %:")
+        for k in KEYS:
+            inside = [abs(r["errors"][k]) <= 2.0 * r["stds"][k] for r in done]
+            median = 100 * float(np.median([r["stds"][k] for r in done]))
+            share = 100 * np.mean(inside)
+            print(f"  {SHORT[k]:>6}: {sum(inside)}/{len(inside)} ({share:.0f} %), median std {median:.2f}")
+        retried = [r["retried"] for r in results]
+        print(f"repetitions tried again: {sum(retried)} in {sum(1 for n in retried if n)} of {len(retried)} runs")
         sims, walls = [r["sim"] for r in done], [r["wall"] for r in done]
         print(f"simulated time per object: median {np.median(sims):.1f} s, max {max(sims):.1f} s (bar 60 s)")
         print(
@@ -119,15 +131,17 @@ def noise_table(results: list[dict[str, Any]]) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seeds", type=int, default=3)
+    parser.add_argument("--first-seed", type=int, default=0, help="seeds from this one (5: apart from the calibration)")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--noise", action="store_true", help="also the error-vs-force-noise table")
     parser.add_argument("--objects", type=Path, nargs="*", default=None)
     args = parser.parse_args()
     objects = args.objects or [*PAPER, *sorted((ROOT / "bench" / "objects").glob("*.yaml"))]
-    jobs: list[tuple[Path, int, float | None]] = [(o, s, None) for o in objects for s in range(args.seeds)]
+    seeds = range(args.first_seed, args.first_seed + args.seeds)
+    jobs: list[tuple[Path, int, float | None]] = [(o, s, None) for o in objects for s in seeds]
     noise_jobs: list[tuple[Path, int, float | None]] = []
     if args.noise:
-        noise_jobs = [(o, s, n) for n in (0.01, 0.02, 0.05, 0.1) for o in PAPER for s in range(args.seeds)]
+        noise_jobs = [(o, s, n) for n in (0.01, 0.02, 0.05, 0.1) for o in PAPER for s in seeds]
     started = time.perf_counter()
     with ProcessPoolExecutor(args.workers) as pool:
         results = list(pool.map(run_one, jobs + noise_jobs))

@@ -243,19 +243,22 @@ def show_explore(summary: dict[str, Any], object_name: str) -> None:
     sim, wall = summary["sim_time_s"], summary["wall_time_s"]
     say(f"log      {summary['log']}")
     say(f"ran      {sim:.2f} s simulated in {wall:.2f} s; {summary['repetitions']} repetitions")
-    table = Table(title=f"{object_name}: estimates (mean +- std over repetitions) and the simulator's truth")
-    for column in ("parameter", "estimate", "n", "truth", "error"):
+    table = Table(
+        title=f"{object_name}: estimates (value +- standard error), the repetitions' spread, and the simulator's truth"
+    )
+    for column in ("parameter", "estimate", "spread", "n", "truth", "error"):
         table.add_column(column, justify="left" if column == "parameter" else "right")
     for name, (label, unit) in PARAMETER_LABELS.items():
         truth = summary["truth"][name]
         found = summary["estimates"].get(name)
         if found is None:
-            table.add_row(label, "[red]not measured[/red]", "0", f"{truth:.4g} {unit}".strip(), "")
+            table.add_row(label, "[red]not measured[/red]", "", "0", f"{truth:.4g} {unit}".strip(), "")
             continue
         error = 100.0 * (found["value"] / truth - 1.0) if truth else math.nan
         table.add_row(
             label,
             f"{found['value']:.4g} +- {found['std']:.2g} {unit}".strip(),
+            "" if found.get("spread") is None else f"{found['spread']:.2g}",
             str(found["n"]),
             f"{truth:.4g} {unit}".strip(),
             f"{error:+.1f} %",
@@ -264,6 +267,10 @@ def show_explore(summary: dict[str, Any], object_name: str) -> None:
     moved = summary.get("object_moved_max_m")
     if moved is not None:
         say(f"object   moved at most {1000 * moved:.1f} mm during the finger slides (camera; its noise included)")
+    for again in summary.get("retried", []):
+        say(f"again    repetition {again['repetition']}, {again['action']}: {again['reason']}")
+    for warning in summary.get("warnings", []):
+        say(f"warning  {warning}")
     if "estimates_file" in summary:
         say(f"wrote    {summary['estimates_file']} (a trial's belief: may point here)")
 

@@ -139,7 +139,9 @@ def sweep(
 
 @app.command(rich_help_panel=PANEL_RUN)
 def explore(
-    trial_file: Annotated[Path, typer.Argument(metavar="TRIAL.yaml", help="Trial config (task: explore).")],
+    trial_file: Annotated[
+        Path, typer.Argument(metavar="TRIAL.yaml", help="Trial config (task: explore; or another task's: its object).")
+    ],
     estimates_out: Annotated[
         Path | None,
         typer.Option(
@@ -157,7 +159,11 @@ def explore(
 
     Each repetition touches a face, pushes through the centre (break-away and sliding force),
     speeds the push up and down (mass), and slides the finger along the pressed face (finger
-    friction). Exit 1, with the action and the reason, when an action cannot give its value.
+    friction). A measurement that fails for want of signal is repeated (up to three attempts);
+    exit 1, with the action and the reason, when an action cannot give its value. A trial of
+    another task explores its object and robot from its start pose (the summary warns that the
+    task's own settings go unused). Estimates print as value +- standard error, with the
+    repetitions' spread.
     """
     with errors(run=True):
         from pushcli.config.types import TrialSpec

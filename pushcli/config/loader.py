@@ -375,7 +375,8 @@ def check_trial_keys(path: Path | str, overrides: Iterable[Override] = ()) -> No
 ESTIMATED = ("mass", "table_static", "table_kinetic", "finger_static", "finger_kinetic")
 #: The header of an estimates file, by what wrote it.
 ESTIMATES_HEADER = {
-    "explore": "# What exploration measured (pushcli explore); a trial's `belief:` may point here.\n",
+    "explore": "# What exploration measured (pushcli explore); a trial's `belief:` may point here.\n"
+    "# Each value's std is its standard error; spread is the repetitions' standard deviation.\n",
     "fit": "# What a fit of recorded pushes found (pushcli fit); a trial's `belief:` and `replay --belief`\n"
     "# may point here. The values it does not hold are the object config's.\n",
 }
@@ -411,14 +412,19 @@ def estimates_text(
     data = {
         "object": obj.name,
         "shape": build.shape_config(obj.shape),
-        "estimates": {
-            name: {"value": values[name].value, "std": values[name].std, "n": values[name].n}
-            for name in ESTIMATE_NAMES
-            if name in values
-        },
+        "estimates": {name: _estimate_entry(values[name]) for name in ESTIMATE_NAMES if name in values},
         "source": dict(source),
     }
     return ESTIMATES_HEADER[by] + dump_yaml(data)
+
+
+def _estimate_entry(estimate: Estimate) -> dict[str, Any]:
+    """An estimate as the file holds it: value, std (its standard error), n, and the repetitions'
+    spread where there were several."""
+    entry: dict[str, Any] = {"value": estimate.value, "std": estimate.std, "n": estimate.n}
+    if estimate.spread is not None:
+        entry["spread"] = estimate.spread
+    return entry
 
 
 def load_estimates(path: Path | str, overrides: Iterable[Override] = ()) -> EstimatesSpec:

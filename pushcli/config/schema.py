@@ -88,8 +88,9 @@ class Estimate(Strict):
         FiniteFloat,
         Field(description="the estimate (kg for mass, m for cof_x, cof_y and finger_radius; the rest unitless)"),
     ]
-    std: Annotated[NonNegative, Field(description="its standard deviation")]
+    std: Annotated[NonNegative, Field(description="its standard error")]
     n: Annotated[int, Field(strict=True, ge=1, description="number of measurements (repetitions or pushes)")]
+    spread: Annotated[NonNegative | None, Field(description="the repetitions' standard deviation")] = None
 
 
 #: The model's types in the specs, and the configs that check them.

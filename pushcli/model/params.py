@@ -18,12 +18,14 @@ from pushcli.model.shapes import Shape
 
 @dataclass(frozen=True)
 class Estimate:
-    """A measured parameter: its value (the mean of its measurements), their standard deviation and
-    how many there were (exploration's estimators, a fit of pushes, an estimates file alike)."""
+    """A measured parameter: its value, its standard error (the uncertainty of that value), how many
+    measurements made it and, when it combines repeated measurements, their spread (their sample
+    standard deviation); exploration's estimators, a fit of pushes, an estimates file alike."""
 
     value: float
     std: float
     n: int
+    spread: float | None = None
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,7 @@ from pushcli.config.types import TrialSpec
 from pushcli.errors import LogWriteError
 from pushcli.log.writer import Keep
 from pushcli.model.params import Estimate
-from pushcli.robot.estimators import combine
+from pushcli.robot.estimators import SYSTEMATIC, combine
 from pushcli.robot.tasks.explore import Explorer
 from pushcli.robot.tasks.explore_record import PARAMETERS, ExploreRecord
 from pushcli.runner.task import Task, run_task
@@ -32,12 +32,19 @@ def explorer_for(trial: TrialSpec) -> Explorer:
 
 
 def estimates_of(record: ExploreRecord) -> dict[str, Estimate]:
-    """Each parameter over the repetitions that measured it: mean, sample std, count."""
-    values: dict[str, list[float]] = {name: [] for name in PARAMETERS}
+    """Each parameter over the repetitions that measured it: robust mean, its standard error, count,
+    spread (:func:`~pushcli.robot.estimators.combine`)."""
+    found: dict[str, list[Estimate]] = {name: [] for name in PARAMETERS}
     for repetition in record.repetitions:
-        for name, value in repetition.values().items():
-            values[name].append(value)
-    return {name: combine(values[name]) for name in PARAMETERS if values[name]}
+        for name, estimate in repetition.estimates().items():
+            found[name].append(estimate)
+    return {name: combine(found[name], systematic=SYSTEMATIC[name]) for name in PARAMETERS if found[name]}
+
+
+def estimate_fields(estimate: Estimate) -> dict[str, Any]:
+    """An estimate as the summary and the estimates file write it: value, std (its standard error),
+    spread (of the repetitions; null for one) and n."""
+    return {"value": estimate.value, "std": estimate.std, "spread": estimate.spread, "n": estimate.n}
 
 
 def truth_of(trial: TrialSpec) -> dict[str, float]:
@@ -89,11 +96,20 @@ def explore(
         elif failure is not None:
             keys["failure"] = {"action": failure.action, "repetition": failure.repetition, "reason": failure.reason}
         moved = [r.moved for r in record.repetitions if not math.isnan(r.moved)]
+        warnings = list(record.warnings)
+        if trial.task != "explore":
+            warnings.insert(
+                0,
+                f"the trial's task is {trial.task}: explored its object and robot from its start pose "
+                f"({trial.repetitions} repetitions); its {trial.task} settings are unused",
+            )
         keys.update(
             success="failure" not in keys and len(found) == len(PARAMETERS),
-            estimates={name: {"value": e.value, "std": e.std, "n": e.n} for name, e in found.items()},
+            estimates={name: estimate_fields(e) for name, e in found.items()},
             truth=truth_of(trial),
             repetitions=len(record.repetitions),
+            retried=[{"action": f.action, "repetition": f.repetition, "reason": f.reason} for f in record.retried],
+            warnings=warnings,
             force_noise_n=record.noise,
             object_moved_max_m=max(moved) if moved else None,
             stop_reason=stats.stop_reason,

@@ -80,7 +80,7 @@ def _explore_estimates(log: Path, data: LogData) -> dict[str, Any]:
     """An exploration's estimates again: the recorded streams fed to a new exploration program as the
     run fed them (it is deterministic, so it takes the same decisions and measures the same samples);
     ``{name: {value, std, n}}`` for the parameters measured, as in the run's summary."""
-    from pushcli.runner.explore import estimates_of, explorer_for
+    from pushcli.runner.explore import estimate_fields, estimates_of, explorer_for
     from pushcli.runner.playback import Playback, arrivals
 
     trial = trial_of(log, data, nominal=False)  # exploring again reads what the run believed
@@ -93,7 +93,7 @@ def _explore_estimates(log: Path, data: LogData) -> dict[str, Any]:
         raise InputError(f"{log}: no fingertip or joint stream to explore from")
     robot = explorer_for(trial)
     Playback(robot, arrivals(trial, streams)).run()
-    return {name: {"value": e.value, "std": e.std, "n": e.n} for name, e in estimates_of(robot.record).items()}
+    return {name: estimate_fields(e) for name, e in estimates_of(robot.record).items()}
 
 
 def recorded(data: LogData) -> Recorded:

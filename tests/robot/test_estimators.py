@@ -7,6 +7,7 @@ import pytest
 
 from pushcli.errors import EstimationError
 from pushcli.model.limit_surface import GRAVITY
+from pushcli.model.params import Estimate
 from pushcli.robot.estimators import (
     breakaway_and_sliding,
     coefficient,
@@ -108,13 +109,35 @@ def test_finger_friction_is_unbiased() -> None:
 def test_coefficient_and_combination() -> None:
     mu = coefficient(MU_K * MASS * GRAVITY, MASS)
     assert mu.value == pytest.approx(MU_K, rel=1e-12)
-    together = combine([1.0, 2.0, 3.0])
-    assert (together.value, together.std, together.n) == (2.0, 1.0, 3)
-    # Ten repetitions: the highest and the lowest are left out of the mean, not of the spread.
+    together = combine([Estimate(v, 0.1, 50) for v in (1.0, 2.0, 3.0)])
+    # The mean's standard error, s / sqrt(n); the repetitions' own spread beside it.
+    assert (together.value, together.n, together.spread) == (2.0, 3, 1.0)
+    assert together.std == pytest.approx(1.0 / np.sqrt(3.0))
+    # Ten repetitions: the highest and the lowest are left out of the mean, not of the spread;
+    # the trimmed mean's error (winsorised: nil here) is never below what the fits say of it.
     ten = [1.0] * 8 + [0.0, 11.0]
-    robust = combine(ten)
+    robust = combine([Estimate(v, 0.1, 50) for v in ten])
     assert robust.value == 1.0 and robust.n == 10
-    assert robust.std == pytest.approx(np.std(ten, ddof=1))
+    assert robust.spread == pytest.approx(np.std(ten, ddof=1))
+    assert robust.std == pytest.approx(0.1 / np.sqrt(10.0))
+    # One repetition: its fit's own standard error, no spread.
+    one = combine([Estimate(2.0, 0.3, 50)])
+    assert (one.value, one.std, one.n, one.spread) == (2.0, 0.3, 1, None)
+
+
+@pytest.mark.parametrize("n", [3, 10])
+def test_the_combined_standard_error_covers_the_truth_as_often_as_it_says(n: int) -> None:
+    # Repetitions scattered about the truth: the truth lies within 2 standard errors of the robust
+    # mean as often as Student's t with n - 1 degrees of freedom says (P(|t| < 2): 81.6 % for 3,
+    # 92.3 % for 10; the trimmed mean of 10 a little less, 90.7 % in these draws).
+    rng = np.random.default_rng(7)
+    hits = []
+    for _ in range(4000):
+        values = 0.5 + 0.02 * rng.standard_normal(n)
+        found = combine([Estimate(float(v), 0.005, 50) for v in values])
+        hits.append(abs(found.value - 0.5) <= 2.0 * found.std)
+    low, high = {3: (0.79, 0.85), 10: (0.88, 0.94)}[n]
+    assert low <= np.mean(hits) <= high
 
 
 @pytest.mark.parametrize(

@@ -14,8 +14,17 @@ towards where it was first seen (re-centring):
 4. **finger friction** (Fig. 5): press the face with a force that eq. 8, with the break-away force
    just measured and the finger friction seen so far, keeps well inside the static limit surface,
    and move the finger along the face: ``mu_s`` where it slips, ``mu_k`` while it slides. The
-   camera checks that the object stayed put;
+   camera checks that the object stayed put (:mod:`pushcli.robot.tasks.explore_finger`);
 5. back off.
+
+The actions adapt to what they measure. A measurement that fails for want of signal (the force
+stayed in the noise, a slide too brief to read, a slip misplaced below the sliding friction, a
+finger that did not slip where the press was made safe, an object that moved) repeats the
+repetition, up to three attempts, its slides longer each time and, after a finger that did not
+slip, its press made safe for more friction. What the physics rules out (too heavy for the arm, too
+light and grippy for any press above the noise, a finger too soft to hold a press) ends exploration
+with which action failed and why. Each attempt tried again is in the record (``retried``); what
+makes the estimates less reliable than their standard errors say is a warning (``warnings``).
 
 It is a :class:`~pushcli.robot.base.RobotStack`: it sees the fingertip sensor, the arm's joints and
 camera poses, and knows the object's footprint (from vision, as the paper assumes) and its own arm,
@@ -26,24 +35,21 @@ sample; each action is a generator of its own, so the code reads as the robot's 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Generator
+from collections.abc import Generator
 
 import numpy as np
 from numpy.typing import NDArray
 
 from pushcli.errors import EstimationError
 from pushcli.model.arm import ArmGeometry, reachable
-from pushcli.model.se2 import rotate
 from pushcli.model.shapes import Shape
 from pushcli.robot.estimators import (
     breakaway_and_sliding,
-    finger_friction,
-    force_ratio,
     mass_from_acceleration,
     mass_window,
-    resting_motion,
     travel,
 )
+from pushcli.robot.tasks.explore_finger import FingerFriction, scaled
 from pushcli.robot.tasks.explore_record import ExploreRecord, Face, Failure, PushTrace, Repetition, faces_to_push
 from pushcli.robot.tasks.program import (
     CLEARANCE,
@@ -51,7 +57,6 @@ from pushcli.robot.tasks.program import (
     TOUCH_SPEED,
     Action,
     ActionError,
-    ArmProgram,
     Velocity,
 )
 
@@ -78,21 +83,11 @@ SPEED_UP_LIMITS = (1.5, 4.0)  # m/s^2
 SLOW_DOWN_SHARE = 0.5  # of the friction's own deceleration (mu_k g), so the finger stays on it
 FORCE_SAFETY = 0.95  # of the finger's force limit: a push that needs more is refused, when it lasts
 REFUSE_SAMPLES = 12  # ... this many samples in a row (0.1 s) with the object not moving
-PRESS_RATIO = 0.6  # eq. 8 value the finger press may reach with the worst finger friction
-FINGER_MU_LIMIT = 1.2  # the largest finger friction the press is made safe for, before any is measured
-FINGER_MU_MARGIN = 2.0  # once measured: the press is made safe for this many times the largest seen
-PRESS_SIGMAS = 4.0  # the safe press must be at least this many force noise deviations
-PRESS_TIME = 0.08  # s: time constant of the pressing-force control
-SLIP_RATE = 1.5  # 1/s: while the finger sticks, the force along the face rises by this x the press ...
-SLIP_RAMP_TIME = 1.1  # s: ... or, once a finger friction is known, it takes this long to reach it
-SLIDE_ALONG_SPEED = 0.008  # along the face once the finger slips
-SLIP_TIME = 0.4  # s of sliding at least, once the slip is seen
-SLIP_TRAVEL = 0.0025  # m the finger slides along the face
-MOVED_SIGMAS = 4.5  # the object moved during the finger slide if the camera saw this much more than its noise
-MOVED_FLOOR = 0.002  # m: ... and at least this
+QUIET = 0.002  # N: a force noise below this is no real sensor's (the change-point costs need some)
+ATTEMPTS = 3  # tries of a repetition whose measurement failed (the force in the noise, too brief)
 
 
-class Explorer(ArmProgram):
+class Explorer(FingerFriction):
     """Explore an object with a planar arm and one fingertip (see the module docstring).
 
     Parameters
@@ -126,6 +121,14 @@ class Explorer(ArmProgram):
         self.record = ExploreRecord()
         self._last_push: Array | None = None
         self._home: Array | None = None
+        self._bound_raise = 1.0  # on the finger friction the press is made safe for
+        self._attempt = 1  # of the repetition under way: slides last this many times longer
+        self._face: Face | None = None  # the face being explored
+
+    def _warn(self, text: str) -> None:
+        """Something that makes the estimates less reliable than their standard errors say."""
+        self.record.warnings.append(text)
+        self._say(f"warning: {text}")
 
     def _failed(self, error: ActionError) -> None:
         self.record.failure = Failure(error.action, len(self.record.repetitions), str(error))
@@ -138,16 +141,42 @@ class Explorer(ArmProgram):
         start = self.now
         yield from self._measure_noise()
         self.record.noise = self.noise
+        if self.noise < QUIET:
+            self._warn(
+                f"the force noise measured at rest is {self.noise:.2g} N, below {QUIET:g} N: a noiseless sensor. "
+                "The break-away and slip change points are scored in units of the noise, and with none the "
+                "repetitions agree to the last digit while the estimators keep their own small bias (about 2 % "
+                "on the finger's static friction in the simulator): the standard errors understate the errors"
+            )
         pose = yield from self._look(start)
         self._home = pose.copy()
         for index in range(1, self._repetitions + 1):
-            repetition = Repetition(index)
-            self.record.repetitions.append(repetition)
-            pose = yield from self._repetition(repetition, pose)
+            for attempt in range(1, ATTEMPTS + 1):
+                self._attempt = attempt
+                repetition = Repetition(index)
+                self.record.repetitions.append(repetition)
+                try:
+                    pose = yield from self._repetition(repetition, pose)
+                    break
+                except ActionError as error:
+                    if not error.retry or attempt == ATTEMPTS:
+                        raise
+                    self.record.repetitions.pop()  # what it measured is not used
+                    self.record.retried.append(Failure(error.action, index, str(error)))
+                    self._say(f"{error.action}: {error}; repetition {index} again (attempt {attempt + 1}/{ATTEMPTS})")
+                    pose = yield from self._recover()
+
+    def _recover(self) -> Generator[Velocity, None, Array]:
+        """After a failed measurement: leave the face, let the object rest, and look at it again."""
+        if self._face is not None:
+            yield from self._back_off(self._face.inward)
+        yield from self._hold(0.3)
+        return (yield from self._look(self.now))
 
     def _repetition(self, rep: Repetition, pose: Array) -> Generator[Velocity, None, Array]:
         n = self._repetitions
         face = self._choose_face(pose)
+        self._face = face
         rep.face = face.index
         self._say(f"repetition {rep.index}/{n}: face {face.index} (push along {_direction(face.inward)})")
         yield from self._go_around(pose, self._front(face))
@@ -216,21 +245,21 @@ class Explorer(ArmProgram):
             if over >= REFUSE_SAMPLES:
                 raise self._too_heavy(along)
             speed += rise * self._period
-            yield _scaled(d, speed)
+            yield scaled(d, speed)
         # Let go (back off until the finger feels nothing), let the object settle, and touch it
         # again: the load must start from rest.
         threshold = CONTACT_SIGMAS * self.noise
         deadline = self._deadline("table friction", 5.0)
         while float(np.hypot(*self._force)) > threshold:
             self._late(deadline, "table friction", "letting go after the first push")
-            yield _scaled(d, -0.03)
+            yield scaled(d, -0.03)
         assert self._tip is not None
         yield from self._move(self._tip - d * 0.002, 0.02)
         yield from self._hold(0.3)
         deadline = self._deadline("touch", 3.0)
         while float(np.hypot(*self._force)) <= threshold:
             self._late(deadline, "touch", "contact with the face after the first push")
-            yield _scaled(d, TOUCH_SPEED)
+            yield scaled(d, TOUCH_SPEED)
         self._say(f"probe: the object gave at about {peak:.2f} N")
         return peak
 
@@ -273,23 +302,23 @@ class Explorer(ArmProgram):
                 raise self._too_heavy(along)
             if along > slow_from:
                 load_speed = slow
-            yield _scaled(d, load_speed)
+            yield scaled(d, load_speed)
         speed = load_speed
         gave = self.now
         deadline = self._deadline("table friction", 5.0)
         while True:  # slide steadily
             self._late(deadline, "table friction", "the steady slide")
             _, advance = trace.sample(self.now, self._force, self._finger)
-            if advance > 0.001 + SLIDE_DISTANCE and self.now - gave > SLIDE_TIME:
+            if advance > 0.001 + SLIDE_DISTANCE * self._attempt and self.now - gave > SLIDE_TIME * self._attempt:
                 break
             speed = min(SLIDE_SPEED, speed + 0.1 * self._period)  # 0.1 m/s^2: no jolt
-            yield _scaled(d, speed)
+            yield scaled(d, speed)
         trace.steady = len(trace.rows)
         t, force, advance_ = trace.arrays()
         try:
             breakaway, rep.sliding = breakaway_and_sliding(t, force, advance_, self.noise)
         except EstimationError as exc:
-            raise ActionError("table friction", str(exc)) from None
+            raise ActionError("table friction", str(exc), retry=True) from None
         rep.holds = breakaway.value
         if load_speed == fast and slow < fast:
             rep.holds = min(breakaway.value, expected)  # the overshooting reading is not the limit
@@ -309,6 +338,7 @@ class Explorer(ArmProgram):
         assert rep.sliding is not None
         up, down, duration = self._speed_up_profile()
         steps = round(duration / self._period)
+        limited = False  # the speed-up stopped at the force limit
         for step in range(steps):  # speed up ...
             along, _ = trace.sample(self.now, self._force, self._finger)
             if along > ACCELERATION_FORCE * self._force_limit:  # stay clear of the force limit
@@ -318,16 +348,17 @@ class Explorer(ArmProgram):
                         f"sliding it takes {rep.sliding.value:.1f} N, too close to the finger's "
                         f"{self._force_limit:g} N force limit to also accelerate it",
                     )
+                limited = True
                 break
             speed += up * self._period
-            yield _scaled(d, speed)
+            yield scaled(d, speed)
         sliding = 0  # rows while the object surely still slides (F = mu_k m g + m a holds)
         while speed > 0.0:  # ... and slow down to a stop
             trace.sample(self.now, self._force, self._finger)
             if speed >= SLIDE_SPEED:
                 sliding = len(trace.rows)
             speed = max(0.0, speed - down * self._period)
-            yield _scaled(d, speed)
+            yield scaled(d, speed)
         t, force, advance_ = trace.arrays()
         settle = 0.5 * SLIDE_DISTANCE / SLIDE_SPEED
         first, last = mass_window(
@@ -338,12 +369,15 @@ class Explorer(ArmProgram):
         try:
             rep.mass, _ = mass_from_acceleration(t[first:last], force[first:last], advance_[first:last])
         except EstimationError as exc:
-            raise ActionError("mass", str(exc)) from None
+            raise ActionError("mass", str(exc), retry=True) from None
         if rep.mass.std > MASS_PRECISION * rep.mass.value:
             found, rep.mass = rep.mass, None
+            why = f" (the finger's {self._force_limit:g} N force limit cut it short)" if limited else ""
             raise ActionError(
                 "mass",
-                f"the speed-up was too small to tell the mass ({found.value:.3g} +- {found.std:.2g} kg from the fit)",
+                f"the speed-up was too small to tell the mass ({found.value:.3g} +- {found.std:.2g} kg "
+                f"from the fit){why}",
+                retry=not limited,
             )
         self._say(f"mass: {rep.mass.value:.4f} kg")
 
@@ -363,124 +397,6 @@ class Explorer(ArmProgram):
         up = float(np.clip(SPEED_UP_FORCE / mass, *SPEED_UP_LIMITS))
         down = float(np.clip(SLOW_DOWN_SHARE * friction_deceleration, DECELERATION, SPEED_UP_LIMITS[1]))
         return up, down, duration
-
-    def _finger_mu_bound(self) -> float:
-        """The finger friction the press is made safe for: the estimates so far, with a margin."""
-        seen = [r.finger_static.value for r in self.record.repetitions if r.finger_static is not None]
-        return min(FINGER_MU_LIMIT, FINGER_MU_MARGIN * max(seen)) if seen else FINGER_MU_LIMIT
-
-    def _press_and_slide(self, face: Face, rep: Repetition) -> Generator[Velocity, None, Array]:
-        """Press the face and move the finger along it until it slips and slides (Fig. 5); return the
-        object's pose the camera saw meanwhile."""
-        mu_bound = self._finger_mu_bound()
-        reach = 0.002 + SLIP_TRAVEL + SLIP_TIME * SLIDE_ALONG_SPEED  # as far as the slide may go
-        press = face.safe_press(self._shape, rep.holds, mu_bound, reach, PRESS_RATIO)
-        rep.press = press
-        if press < PRESS_SIGMAS * self.noise:
-            raise ActionError(
-                "finger friction",
-                f"the safe press ({press:.3f} N) is too weak against the force noise ({self.noise:.3g} N)",
-            )
-        d = face.inward
-        s = face.along if rep.index % 2 else -face.along  # alternate, so the finger stays central
-        gain = 1.0 / (self._stiffness * PRESS_TIME)
-
-        def pressing() -> float:
-            normal = float(self._force @ d)
-            return float(np.clip(gain * (press - normal), -0.01, 0.01))
-
-        begin = self.now
-        normals: list[float] = []
-        # Settled: the last ten readings average within 10 % of the press (or their noise).
-        band = max(0.1 * press, 3.0 * self.noise / math.sqrt(10.0))
-        while len(normals) < 10 or abs(sum(normals[-10:]) / 10.0 - press) > band:  # press
-            normals.append(float(self._force @ d))
-            if self.now - begin > 2.0:
-                raise ActionError("finger friction", f"the press did not settle at {press:.3f} N")
-            yield _scaled(d, pressing())
-        raw = yield from self._slide_along(d, s, press, mu_bound, pressing, begin)
-        return self._finger_friction(face, rep, raw, begin)
-
-    def _slide_along(
-        self, d: Array, s: Array, press: float, mu_bound: float, pressing: Callable[[], float], begin: float
-    ) -> Generator[Velocity, None, list[tuple[float, float, float, float, float]]]:
-        """Move the finger along the face (``s``) while pressing it: it sticks, then slips and slides.
-        Return the samples (t, force x y, finger x y)."""
-        threshold = CONTACT_SIGMAS * self.noise
-        origin = float(self._finger @ s)
-        raw: list[tuple[float, float, float, float, float]] = []
-        advances: list[float] = []
-        statics = [r.finger_static.value for r in self.record.repetitions if r.finger_static is not None]
-        rate = min(SLIP_RATE, max(statics) / SLIP_RAMP_TIME) if statics else SLIP_RATE
-        along_speed = rate * press / self._stiffness
-        slipped: float | None = None  # when the slip was seen
-        while True:
-            tangential = float(self._force @ s)
-            advances.append(float(self._finger @ s) - origin)
-            (fx, fy), (px, py) = self._force.tolist(), self._finger.tolist()
-            raw.append((self.now, fx, fy, px, py))
-            if advances[-1] > 0.002 + SLIP_TRAVEL and slipped is not None and self.now - slipped > SLIP_TIME:
-                return raw
-            if travel(advances) > 0.0005:  # it slips
-                along_speed = SLIDE_ALONG_SPEED
-                slipped = self.now if slipped is None else slipped
-            elif len(raw) >= 5 and force_ratio(raw[-5:], d, s) > mu_bound and tangential > threshold:
-                raise ActionError(
-                    "finger friction",
-                    f"the finger did not slip at a friction ratio of {mu_bound:.3g}, the most the "
-                    "press was made safe for",
-                )
-            if self.now - begin > 8.0:
-                raise ActionError("finger friction", "the finger did not slide along the face in time")
-            v = d * pressing() + s * along_speed
-            yield (float(v[0]), float(v[1]))
-
-    def _finger_friction(
-        self, face: Face, rep: Repetition, raw: list[tuple[float, float, float, float, float]], begin: float
-    ) -> Array:
-        """The finger friction from a press and slide begun at ``begin``, and the check that the
-        object stayed put; return the object's pose the camera saw meanwhile."""
-        end = self.now
-        # The face's direction as the camera saw it while the finger pressed (the push before may
-        # have turned the object a little): a degree off reads a friction ratio near 1 two percent off.
-        seen = [p for p in self._poses if begin <= p[0] <= end]
-        theta = float(self._mean_pose(begin, end)[2]) if len(seen) >= 4 else None
-        d = face.inward
-        s = face.along if rep.index % 2 else -face.along
-        if theta is not None:
-            d = rotate(theta, face.inward_O)
-            s = rotate(theta, face.along_O if rep.index % 2 else -face.along_O)
-        rows = np.asarray(raw)
-        t, force, finger = rows[:, 0], rows[:, 1:3], rows[:, 3:5]
-        normal_, tangential_, advance_ = force @ d, force @ s, (finger - finger[0]) @ s
-        rep.samples["finger"] = np.stack([t, normal_, tangential_, advance_])
-        try:
-            rep.finger_static, rep.finger_kinetic = finger_friction(t, normal_, tangential_, advance_, self.noise)
-        except EstimationError as exc:
-            raise ActionError("finger friction", f"the finger's force along the face: {exc}") from None
-        # The object must not have moved: compare the camera's first and last poses of the action.
-        if len(seen) >= 6:
-            rep.moved, limit = resting_motion(np.array([p[1:3] for p in seen]), MOVED_SIGMAS, MOVED_FLOOR)
-            if rep.moved > limit:
-                raise ActionError(
-                    "finger friction",
-                    f"the object moved {1000 * rep.moved:.1f} mm while the finger slid along it "
-                    f"(more than the camera's noise explains: {1000 * limit:.1f} mm)",
-                )
-        self._say(
-            f"finger friction: press {rep.press:.3f} N, static {rep.finger_static.value:.3f}, "
-            f"kinetic {rep.finger_kinetic.value:.3f}, "
-            + (
-                f"object moved {1000 * rep.moved:.1f} mm (camera)"
-                if not math.isnan(rep.moved)
-                else "too few camera poses to check that the object stayed put"
-            )
-        )
-        return self._mean_pose(begin, end) if seen else self._mean_pose(begin - 1.0, math.inf)
-
-
-def _scaled(direction: Array, speed: float) -> Velocity:
-    return float(direction[0] * speed), float(direction[1] * speed)
 
 
 def _direction(v: Array) -> str:

@@ -44,6 +44,24 @@ class Face:
         force, ``m_max = f_max rho`` (eq. 2a). Worst case: the finger friction at ``mu`` either way
         along the face, the contact slid up to ``reach`` (m) either way along it.
         """
+        return math.sqrt(ratio / self._worst(shape, breakaway, mu, reach))
+
+    def safe_friction(self, shape: Shape, breakaway: float, press: float, reach: float, ratio: float) -> float:
+        """The largest finger friction for which a press of ``press`` N keeps eq. 8 at ``ratio`` in
+        the worst case (see :meth:`safe_press`; 0 if none does)."""
+        if self._worst(shape, breakaway, 0.0, reach) * press**2 > ratio:
+            return 0.0
+        low, high = 0.0, 1.0
+        while self._worst(shape, breakaway, high, reach) * press**2 <= ratio and high < 100.0:
+            low, high = high, 2.0 * high
+        for _ in range(40):  # eq. 8 grows with the friction: bisect
+            mid = 0.5 * (low + high)
+            low, high = (mid, high) if self._worst(shape, breakaway, mid, reach) * press**2 <= ratio else (low, mid)
+        return low
+
+    def _worst(self, shape: Shape, breakaway: float, mu: float, reach: float) -> float:
+        """Eq. 8's largest value per newton squared of press, over the friction either way and the
+        contact shifted either way."""
         f_max = breakaway
         m_max = f_max * mean_distance(shape)
         worst = 0.0
@@ -52,7 +70,7 @@ class Face:
                 force = self.inward_O + sign * mu * self.along_O  # per newton of press
                 point = self.point_O + shift * self.along_O
                 worst = max(worst, float(start_stop_ratio(force, point, f_max, m_max)))
-        return math.sqrt(ratio / worst)
+        return worst
 
 
 def faces_to_push(shape: Shape, pose: Array, margin: float) -> list[Face]:
@@ -98,18 +116,19 @@ class Repetition:
     moved: float = math.nan  # m the camera saw the object move during the finger slide
     samples: dict[str, Array] = field(default_factory=dict)  # what the estimators were given
 
-    def values(self) -> dict[str, float]:
-        """The five parameters, where this repetition measured all it needs for them."""
-        out: dict[str, float] = {}
+    def estimates(self) -> dict[str, Estimate]:
+        """The five parameters, where this repetition measured all it needs for them, each with the
+        standard error its fits give (propagated into the coefficients)."""
+        out: dict[str, Estimate] = {}
         if self.mass is not None:
-            out["mass"] = self.mass.value
+            out["mass"] = self.mass
             if self.breakaway is not None:
-                out["table_static"] = coefficient(self.breakaway, self.mass).value
+                out["table_static"] = coefficient(self.breakaway, self.mass)
             if self.sliding is not None:
-                out["table_kinetic"] = coefficient(self.sliding, self.mass).value
+                out["table_kinetic"] = coefficient(self.sliding, self.mass)
         if self.finger_static is not None and self.finger_kinetic is not None:
-            out["finger_static"] = self.finger_static.value
-            out["finger_kinetic"] = self.finger_kinetic.value
+            out["finger_static"] = self.finger_static
+            out["finger_kinetic"] = self.finger_kinetic
         return out
 
 
@@ -128,11 +147,13 @@ class Failure:
 
 @dataclass
 class ExploreRecord:
-    """Everything the program measured, repetition by repetition."""
+    """Everything the program measured, repetition by repetition, and the attempts it tried again."""
 
     noise: float = math.nan  # N, the force sensor's noise as measured at rest
     repetitions: list[Repetition] = field(default_factory=list)
     failure: Failure | None = None
+    retried: list[Failure] = field(default_factory=list)  # attempts whose measurement failed
+    warnings: list[str] = field(default_factory=list)  # what makes the estimates less reliable than they say
 
 
 class PushTrace:

@@ -38,11 +38,13 @@ CONTACT_SIGMAS = 5.0  # contact: a force above this many noise deviations
 
 
 class ActionError(Exception):
-    """An action could not do its job: ``action`` names it, the message says why."""
+    """An action could not do its job: ``action`` names it, the message says why. ``retry``: the
+    measurement failed, not the physics (the force stayed in the noise, a slide was too brief), so
+    the task may try the action again."""
 
-    def __init__(self, action: str, reason: str) -> None:
+    def __init__(self, action: str, reason: str, retry: bool = False) -> None:
         super().__init__(reason)
-        self.action = action
+        self.action, self.retry = action, retry
 
 
 class ArmProgram:
@@ -253,6 +255,7 @@ class ArmProgram:
                     "touch",
                     f"no contact: the force never rose above the noise ({threshold:.2g} N) within "
                     f"{1000 * beyond:.0f} mm past where the camera sees the face",
+                    retry=True,
                 )
             speed = APPROACH_SPEED if gap > TOUCH_GAP else TOUCH_SPEED
             v = inward * speed
