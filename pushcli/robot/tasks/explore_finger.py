@@ -182,7 +182,7 @@ class FingerFriction(ArmProgram):
                 raise ActionError(
                     "finger friction",
                     f"the finger did not slip at a friction ratio of {mu_bound:.3g}, the most the press "
-                    f"was made safe for; the next press is made safe for {BOUND_RAISE:g} times more",
+                    f"was made safe for (from now on it is made safe for {BOUND_RAISE:g} times more)",
                     retry=True,
                 )
             if self.now - begin > 8.0:
