@@ -227,11 +227,18 @@ class LogWriter:
 
     def _send(self, item: object) -> None:
         assert self._conn is not None
+        # Ctrl-C or SIGTERM halfway through a message would leave half of it in the pipe, and the
+        # writer would read the rest of the run as garbage: the signals wait until it is sent.
+        held = signal.pthread_sigmask(signal.SIG_BLOCK, (signal.SIGINT, signal.SIGTERM))
         try:
             self._conn.send(item)
+            return
         except OSError:
-            self._expect("done")  # reports the writer's own error
-            raise LogWriteError(f"the log writer of {self.part} stopped") from None
+            pass
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, held)
+        self._expect("done")  # reports the writer's own error
+        raise LogWriteError(f"the log writer of {self.part} stopped")
 
     def write(self, topic: str, t: int, message: dict[str, Any]) -> None:
         """Add a message; ``t`` (ns) is its log and publish time (and its own ``t``/``timestamp``)."""
