@@ -2,12 +2,16 @@
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
-# Stamps: reinstall when pyproject.toml changes.
+# Stamps: reinstall when pyproject.toml or the lock changes.
 RUNTIME := $(VENV)/.installed
 DEV     := $(VENV)/.installed-dev
+# Every install of make's (pip, the build backend, pushcli's dependencies and dev tools) takes the
+# versions pinned in constraints.txt, so a fresh clone gets what the tests last passed with.
+LOCK    := constraints.txt
+PINNED  := PIP_CONSTRAINT=$(abspath $(LOCK))
 
 .DEFAULT_GOAL := help
-.PHONY: help demo test test-all lint format bench bench-explore bench-predict bench-push bench-real explore clean \
+.PHONY: help demo test test-all test-latest lock lint format bench bench-explore bench-predict bench-push bench-real explore clean \
 	sweep-push sweep-camera sweep-beliefs figures
 
 help:  ## List the targets
@@ -15,14 +19,14 @@ help:  ## List the targets
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(PINNED) $(BIN)/python -m pip install --quiet --upgrade pip
 
-$(RUNTIME): pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install --quiet -e .
+$(RUNTIME): pyproject.toml $(LOCK) | $(BIN)/python
+	$(PINNED) $(BIN)/python -m pip install --quiet -e .
 	@touch $@
 
-$(DEV): pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install --quiet -e '.[dev,cluster,data]'
+$(DEV): pyproject.toml $(LOCK) | $(BIN)/python
+	$(PINNED) $(BIN)/python -m pip install --quiet -e '.[dev,cluster,data]'
 	@touch $@ $(RUNTIME)
 
 demo: $(RUNTIME)  ## Set up, check the configs, ask the model about a push, push the ice tea box to a goal
@@ -41,6 +45,31 @@ test: $(DEV)  ## Set up with dev extras and run the test suite (slow tests exclu
 
 test-all: $(DEV)  ## Run every test, slow ones included
 	$(BIN)/python -m pytest -m ""
+
+# The newest releases pyproject.toml admits, in a virtualenv of their own, without the lock: what a
+# user's `pip install pushcli` gets today. Prints which pins are behind, then tests and type-checks.
+LATEST := .venv-latest
+
+test-latest:  ## Run the tests and mypy against the newest releases (not the lock), to see drift early
+	rm -rf $(LATEST)
+	$(PYTHON) -m venv $(LATEST)
+	$(LATEST)/bin/python -m pip install --quiet --upgrade pip
+	$(LATEST)/bin/python -m pip install --quiet --upgrade -e '.[dev,cluster,data]'
+	@$(LATEST)/bin/python -m pip freeze --exclude pushcli --exclude-editable | sort > $(LATEST)/versions.txt
+	@grep -v '^#' $(LOCK) | sort | comm -13 - $(LATEST)/versions.txt | sed 's/^/newer than the lock: /' || true
+	$(LATEST)/bin/python -m pytest -p no:cacheprovider
+	$(LATEST)/bin/mypy --cache-dir $(LATEST)/.mypy_cache pushcli
+
+# constraints.txt anew from the newest releases (a throw-away virtualenv); then run make test and lint.
+lock:  ## Refresh constraints.txt, the dev/test lock, from the newest releases pyproject.toml admits
+	rm -rf .venv-lock
+	$(PYTHON) -m venv .venv-lock
+	.venv-lock/bin/python -m pip install --quiet --upgrade pip setuptools
+	.venv-lock/bin/python -m pip install --quiet '.[dev,cluster,data]'
+	{ sed -n '/^#/p' $(LOCK); .venv-lock/bin/python -m pip freeze --all --exclude pushcli | sort; } > $(LOCK).new
+	mv $(LOCK).new $(LOCK)
+	rm -rf .venv-lock build
+	@echo "$(LOCK) refreshed; run make test lint, and commit it with what they needed"
 
 lint: $(DEV)  ## ruff check, ruff format --check, mypy
 	$(BIN)/ruff check .
@@ -132,6 +161,6 @@ figures: $(RUNTIME)  ## Fig. 4, 6 and 11 analogues into figures/: single runs an
 	@echo "and error per box, with and without a poke)."
 
 clean:  ## Remove the virtualenv, caches and run outputs
-	rm -rf $(VENV) .venv-pusht .pytest_cache .mypy_cache .ruff_cache .hypothesis build dist *.egg-info
+	rm -rf $(VENV) .venv-pusht .venv-latest .venv-lock .pytest_cache .mypy_cache .ruff_cache .hypothesis build dist *.egg-info
 	find . -name __pycache__ -type d -prune -exec rm -rf {} +
 	find logs -mindepth 1 ! -name .gitkeep -delete 2>/dev/null || true

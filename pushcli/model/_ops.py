@@ -6,9 +6,13 @@ on numpy arrays alike. A fingertip sample moves one pose, and numpy's per-call c
 the arithmetic of one pose; a fit moves hundreds at once, where numpy pays. The kernels take one
 of these two namespaces for what arithmetic alone cannot say: a choice, a clamp, a root, an angle.
 
-Both give the same bits for the same inputs: the kernels use ``sqrt`` (correctly rounded in both)
-rather than ``hypot`` (Python's and the C library's differ in the last bit), and ``x * x`` rather
-than ``x ** 2``; ``cos``, ``sin`` and ``atan2`` are the C library's in both (a test holds it).
+Both give the same bits for the same inputs, by construction rather than by luck: + - * / and
+``sqrt`` are correctly rounded by IEEE 754 in Python and numpy alike (the kernels use ``sqrt`` rather
+than ``hypot``, whose Python and C library versions differ in the last bit, and ``x * x`` rather than
+``x ** 2``). ``cos``, ``sin`` and ``atan2`` are not: numpy's SIMD loops (AVX-512 ones among them)
+round differently from the C library in the last bit on some inputs and some CPUs. So on arrays they
+are the C library's functions too (``math``'s, applied element by element), which costs a fit's batch
+little: a step calls each once on a few hundred numbers.
 """
 
 from __future__ import annotations
@@ -56,13 +60,28 @@ class ScalarOps:
         return not a
 
 
-class ArrayOps:
-    """For numpy arrays (any broadcastable shapes): choices are ``np.where``."""
+_cos = np.frompyfunc(math.cos, 1, 1)
+_sin = np.frompyfunc(math.sin, 1, 1)
+_atan2 = np.frompyfunc(math.atan2, 2, 1)
 
-    cos = staticmethod(np.cos)
-    sin = staticmethod(np.sin)
-    atan2 = staticmethod(np.arctan2)
+
+class ArrayOps:
+    """For numpy arrays (any broadcastable shapes): choices are ``np.where``; the transcendental
+    functions are ``math``'s element by element (the same bits as :class:`ScalarOps` on every CPU)."""
+
     sqrt = staticmethod(np.sqrt)
+
+    @staticmethod
+    def cos(a: Any) -> Any:
+        return np.asarray(_cos(a), dtype=float)
+
+    @staticmethod
+    def sin(a: Any) -> Any:
+        return np.asarray(_sin(a), dtype=float)
+
+    @staticmethod
+    def atan2(y: Any, x: Any) -> Any:
+        return np.asarray(_atan2(y, x), dtype=float)
 
     @staticmethod
     def where(condition: Any, a: Any, b: Any) -> Any:

@@ -28,7 +28,8 @@ GRAVITY = 9.80665
 
 def normal_force(mass: ArrayLike) -> Array:
     """Return the table's normal force on a resting object, ``f_n = m g`` (N) (Sec. IV, eq. 2)."""
-    return np.asarray(mass, dtype=float) * GRAVITY
+    f_n: Array = np.asarray(mass, dtype=float) * GRAVITY
+    return f_n
 
 
 def f_max(mu: ArrayLike, f_n: ArrayLike) -> Array:

@@ -132,7 +132,8 @@ def _write(push: Push, out: Path, config_text: str, summary: dict[str, Any], cam
     """Write the log: the streams in time order (times from the push's first sample), then ``/summary``."""
 
     def ns(t: np.ndarray) -> np.ndarray:
-        return np.round((t - push.start) * NS).astype(np.int64)
+        t_ns: np.ndarray = np.round((t - push.start) * NS).astype(np.int64)
+        return t_ns
 
     tips, obj = fingertip_samples(push), push.obj
     tip_t, obj_t = ns(tips[:, 0]), ns(obj[:, 0])

@@ -61,7 +61,8 @@ class RunStats:
     def keep(self, output: Output) -> None:
         """Keep what the metrics use of a message the robot stack published."""
         if output.topic == "/predict/object":
-            self.predictions.append((output.t / NS, *output.fields))
+            x, y, theta = output.fields
+            self.predictions.append((output.t / NS, float(x), float(y), float(theta)))
         elif output.topic == "/control/command":
             self.phases.append((output.t / NS, output.fields[4]))
 

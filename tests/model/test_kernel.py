@@ -23,13 +23,18 @@ HEXAGON = Polygon(tuple((0.05 * math.cos(a), 0.05 * math.sin(a)) for a in np.lin
 SHAPES = {"box": Rectangle((0.09, 0.06)), "hexagon": HEXAGON}
 
 
-def test_cos_sin_atan2_of_numpy_and_math_agree() -> None:
-    # The kernels use numpy's on arrays and math's on floats: they must be the same functions.
+def test_cos_sin_atan2_on_arrays_are_the_scalar_ones() -> None:
+    # The kernels' transcendental functions on arrays are math's, element by element: numpy's own
+    # (SIMD) loops differ from the C library in the last bit on some CPUs (AVX-512: 1511 of these
+    # 20000 atan2s), so no equality between the two kinds of kernel may rest on them.
     rng = np.random.default_rng(0)
     x, y = rng.uniform(-10.0, 10.0, 20000), rng.uniform(-10.0, 10.0, 20000)
-    assert np.array_equal(np.cos(x), [math.cos(v) for v in x])
-    assert np.array_equal(np.sin(x), [math.sin(v) for v in x])
-    assert np.array_equal(np.arctan2(y, x), [math.atan2(a, b) for a, b in zip(y, x, strict=True)])
+    assert np.array_equal(ArrayOps.cos(x), [ScalarOps.cos(v) for v in x.tolist()])
+    assert np.array_equal(ArrayOps.sin(x), [ScalarOps.sin(v) for v in x.tolist()])
+    pairs = zip(y.tolist(), x.tolist(), strict=True)
+    assert np.array_equal(ArrayOps.atan2(y, x), [ScalarOps.atan2(a, b) for a, b in pairs])
+    assert ArrayOps.cos(x).dtype == np.float64 and ArrayOps.atan2(y[:3], 1.0).shape == (3,)
+    assert ArrayOps.sin(np.float64(0.5)) == math.sin(0.5)  # a 0-d input too
 
 
 @pytest.mark.parametrize("name", SHAPES)
