@@ -11,7 +11,7 @@ LOCK    := constraints.txt
 PINNED  := PIP_CONSTRAINT=$(abspath $(LOCK))
 
 .DEFAULT_GOAL := help
-.PHONY: help demo test test-all test-latest lock lint format bench bench-explore bench-predict bench-push bench-real explore clean \
+.PHONY: help demo test test-all test-latest lock lint format bench bench-explore bench-predict bench-push bench-real bench-real-console readme explore clean \
 	sweep-push sweep-camera sweep-beliefs figures
 
 help:  ## List the targets
@@ -111,8 +111,11 @@ bench-predict: $(RUNTIME)  ## Fused and paper predictors against the raw camera;
 # The MIT push dataset (README, Real pushes): a folder with plywood-rect1/{train,val}/ and abs/train/.
 DATA ?= ../shared/data/mit-push
 
-bench-real: $(DEV)  ## Real pushes: fit, then predict held-out pushes of the MIT push dataset (DATA=folder; ~15 min)
+bench-real: $(DEV)  ## Real pushes: fit, then predict held-out pushes of the MIT push dataset (DATA=folder; ~25 min)
 	$(BIN)/python bench/real.py --data $(DATA) --figures figures
+
+bench-real-console: $(DEV)  ## README's real-push console example (import, fit, replay), run as a user would (DATA=folder)
+	$(BIN)/python bench/real.py --data $(DATA) --console
 
 bench-push: $(RUNTIME)  ## 200 random pushes of the paper's boxes (Control issue bars), ~10 min
 	$(BIN)/python bench/push.py --trials 200

@@ -20,7 +20,9 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -28,6 +30,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from tables import Tables
 
 ROOT = Path(__file__).resolve().parents[1]
 OBJECTS = ROOT / "configs" / "objects"
@@ -124,17 +127,25 @@ def quantiles(values: list[float]) -> tuple[float, float]:
     return float(np.median(values)), float(np.percentile(values, 90))
 
 
-def row(label: str, pos: list[float], ang: list[float], motion: tuple[list[float], list[float]]) -> str:
+def mm_deg(pos: list[float], ang: list[float]) -> str:
+    """Median / p90 of position (mm) and angle (deg) errors."""
     (pm, p9), (am, a9) = quantiles(pos), quantiles(ang)
+    return f"{pm * 1e3:.2f} / {p9 * 1e3:.2f} mm, {math.degrees(am):.2f} / {math.degrees(a9):.2f} deg"
+
+
+def share(pos: list[float], ang: list[float], motion: tuple[list[float], list[float]]) -> str:
+    """The median of each push's error over its own motion (position, angle)."""
     share_p = np.median(np.array(pos) / np.maximum(motion[0], 1e-3))
     share_a = np.median(np.array(ang) / np.maximum(motion[1], math.radians(1.0)))
-    return (
-        f"  {label:<24} {pm * 1e3:6.2f} {p9 * 1e3:6.2f} mm  {math.degrees(am):6.2f} {math.degrees(a9):6.2f} deg"
-        f"  share of motion {share_p:5.2f} / {share_a:5.2f}"
-    )
+    return f"{share_p:.2f} / {share_a:.2f}"
 
 
-def run_set(spec: dict[str, Any], folder: Path, fitted: tuple[str, ...], figures: Path | None) -> None:
+def medians(pos: list[float], ang: list[float]) -> str:
+    return f"{np.median(pos) * 1e3:.2f} mm, {math.degrees(float(np.median(ang))):.2f} deg"
+
+
+def run_set(spec: dict[str, Any], folder: Path, fitted: tuple[str, ...], figures: Path | None) -> list[str]:
+    """Score one set; returns its row of the results table."""
     obj = OBJECTS / spec["object"]
     results: dict[str, list[dict[str, float]]] = {"fit": [], "nominal": [], "fit5": [], "nominal5": []}
     logs: list[Path] = []
@@ -152,22 +163,38 @@ def run_set(spec: dict[str, Any], folder: Path, fitted: tuple[str, ...], figures
             results["nominal5"].append(score(log, None, folder, False))
     fit = results["fit"]
     motion = ([r["motion_pos"] for r in fit], [r["motion_ang"] for r in fit])
-    print(
-        f"\n{spec['name']}: {len(fit)} pushes scored, object motion median "
-        f"{np.median(motion[0]) * 1e3:.1f} mm, {math.degrees(float(np.median(motion[1]))):.1f} deg "
-        f"({time.perf_counter() - started:.0f} s)"
-    )
-    print(f"  {'open loop: final error':<24} {'median':>6} {'p90':>6}     {'median':>6} {'p90':>6}")
-    for label, key in (("fit", "fit"), ("nominal", "nominal")):
-        print(row(label, [r["pos"] for r in results[key]], [r["ang"] for r in results[key]], motion))
-    print(row("no motion", [r["still_pos"] for r in fit], [r["still_ang"] for r in fit], motion))
-    print(f"  {'camera 5 Hz: RMSE':<24} {'median':>6} {'p90':>6}     {'median':>6} {'p90':>6}")
-    for label, key in (("fit", "fit5"), ("nominal", "nominal5")):
-        print(row(label, [r["pos"] for r in results[key]], [r["ang"] for r in results[key]], motion))
-    cam = results["fit5"]
-    print(row("camera alone (held)", [r["still_pos"] for r in cam], [r["still_ang"] for r in cam], motion))
+
+    def errors(key: str, what: str = "") -> tuple[list[float], list[float]]:
+        rows = results[key]
+        return [r[f"{what}pos"] for r in rows], [r[f"{what}ang"] for r in rows]
+
+    print(f"{spec['name']}: {len(fit)} pushes scored in {time.perf_counter() - started:.0f} s", file=sys.stderr)
     if figures is not None:
         figure(spec["name"], logs, beliefs, obj, figures, folder)
+    return [
+        f"{spec['name']}: {len(fit)} pushes; motion {medians(*motion)}",
+        f"**{mm_deg(*errors('fit'))}** (share {share(*errors('fit'), motion)})",
+        f"{mm_deg(*errors('nominal'))} (share {share(*errors('nominal'), motion)})",
+        medians(*errors("fit", "still_")),
+        f"{medians(*errors('fit5'))} ({medians(*errors('nominal5'))}; "
+        f"camera alone {medians(*errors('fit5', 'still_'))})",
+    ]
+
+
+SETS_HEADER = (
+    "set (pushes scored; median motion)",
+    "open loop, fit: median / p90",
+    "open loop, nominal: median / p90",
+    "no motion: median",
+    "5 Hz camera RMSE median, fit (nominal; camera alone)",
+)
+SETS_NOTE = (
+    "Open loop: the final pose error of `replay --open-loop --predictor paper`, fitted belief or the "
+    "nominal parameters (uniform pressure, the object config's finger friction). No motion: the object "
+    "believed where it was first seen. 5 Hz camera: the RMSE over the push with the object poses thinned "
+    "to 5 Hz; camera alone holds the last camera pose. Share: the median of each push's error over its "
+    "own motion (position / angle)."
+)
 
 
 def figure(name: str, logs: list[Path], beliefs: list[Path], obj: Path, out: Path, folder: Path) -> None:
@@ -218,21 +245,20 @@ def figure(name: str, logs: list[Path], beliefs: list[Path], obj: Path, out: Pat
     print(f"  figure {path}")
 
 
-def convergence(data: Path, fitted: tuple[str, ...], draws: int) -> None:
+def convergence(data: Path, fitted: tuple[str, ...], draws: int) -> list[list[str]] | None:
     """The fit against the number of plywood train pushes it sees, scored open loop on val."""
     from pushcli.config import load_object
     from pushcli.runner.fit import final_errors, read_pushes, run_fit
 
     ply = data / "plywood-rect1"
     if not ply.is_dir():
-        return
+        return None
     train = sorted((ply / "train").glob("*.json"))
     obj_file = OBJECTS / SHAPES["rect1"]
     obj = load_object(obj_file)
     val = read_pushes([ply / "val"])
     rng = np.random.default_rng(0)
-    print("\nconvergence (plywood rect1: fit on n train pushes, several draws; open loop on val, batched model)")
-    print(f"  {'n':>3} {'draws':>5}  {'m_max_scale':>18}  {'finger mu':>18}  val median mm / deg")
+    rows = []
     for n in (1, 2, 5, 10, 20):
         picks = [train] if n >= len(train) else [list(rng.choice(train, n, replace=False)) for _ in range(draws)]
         scale, mu, pos, ang = [], [], [], []
@@ -248,14 +274,51 @@ def convergence(data: Path, fitted: tuple[str, ...], draws: int) -> None:
         def cell(v: list[tuple[float, float]]) -> str:
             values = [a for a, _ in v]
             stds = [b for _, b in v]
-            spread = statistics.stdev(values) if len(values) > 1 else float("nan")
-            return f"{statistics.mean(values):.3f} +- {statistics.mean(stds):.3f} ({spread:.3f})"
+            spread = f" ({statistics.stdev(values):.3f})" if len(values) > 1 else ""
+            return f"{statistics.mean(values):.3f} +- {statistics.mean(stds):.3f}{spread}"
 
-        print(
-            f"  {n:>3} {len(picks):>5}  {cell(scale):>18}  {cell(mu):>18}  "
-            f"{np.mean(pos) * 1e3:.2f} / {math.degrees(float(np.mean(ang))):.2f}"
+        rows.append(
+            [
+                f"{n} ({len(picks)} draw{'s' if len(picks) > 1 else ''})",
+                cell(scale),
+                cell(mu),
+                f"{np.mean(pos) * 1e3:.2f} mm, {math.degrees(float(np.mean(ang))):.2f} deg",
+            ]
         )
-    print("  (value: mean over draws +- the mean reported std (the spread of the values over draws))")
+        print(f"convergence: {n} pushes done", file=sys.stderr)
+    return rows
+
+
+def transcript(data: Path, folder: Path) -> str:
+    """README's console example, run as a user runs it: import the val pushes, fit train, replay one."""
+    exe = Path(sys.executable).parent / "pushcli"
+    val = sorted((data / "plywood-rect1" / "val").glob("*.json"))
+    if not exe.exists() or not val:
+        return ""
+    obj = "configs/objects/mcube-rect1.yaml"
+    one = f"logs/mcube-val/{val[0].stem}.mcap"
+    commands = [
+        f"pushcli import mcube $DATA/plywood-rect1/val --object {obj} -o logs/mcube-val",
+        f"pushcli fit $DATA/plywood-rect1/train --object {obj} -o logs/rect1-plywood.fit.yaml",
+        f"pushcli replay {one} --belief logs/rect1-plywood.fit.yaml --predictor paper --open-loop "
+        "-o logs/val-0.replay.mcap",
+    ]
+    work = folder / "console"
+    (work / "configs" / "objects").mkdir(parents=True)
+    (work / obj).write_text((ROOT / obj).read_text())
+    env = {**os.environ, "DATA": str(data.resolve()), "COLUMNS": "100"}
+    lines = []
+    for command in commands:
+        run = subprocess.run(
+            command.replace("pushcli ", f"{exe} ", 1), shell=True, cwd=work, env=env, capture_output=True, text=True
+        )
+        out = (run.stdout + run.stderr).rstrip().splitlines()
+        if command.startswith("pushcli import") and len(out) > 3:
+            out = [out[0], "...", out[-1]]
+        lines += [f"$ {command}", *(line.replace(str(work) + "/", "") for line in out)]
+        if run.returncode != 0:
+            lines.append(f"(exit {run.returncode})")
+    return "```console\n" + "\n".join(lines) + "\n```"
 
 
 def main() -> None:
@@ -266,18 +329,43 @@ def main() -> None:
     parser.add_argument("--only", default=None, help="run only the sets whose name contains this")
     parser.add_argument("--draws", type=int, default=5, help="random subsets per size in the convergence table")
     parser.add_argument("--no-convergence", action="store_true")
+    parser.add_argument("--console", action="store_true", help="only README's console example (real-console.md)")
+    parser.add_argument("--results", type=Path, default=None, help="results file (default bench/results/real.md)")
     args = parser.parse_args()
     if not args.data.is_dir():
         sys.exit(f"no data at {args.data}: get the MIT push dataset (README, Real pushes) and pass --data DIR")
     fitted = tuple(args.fit.split(","))
-    print(f"data {args.data}; fitted: {', '.join(fitted)}; replay --predictor paper, contact from geometry")
+    if args.console:
+        console = Tables("real-console", "make bench-real-console")
+        with tempfile.TemporaryDirectory() as tmp:
+            console.text(transcript(args.data, Path(tmp)))
+        console.write()
+        return
+    tables = Tables("real", "make bench-real")
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        for spec in sets(args.data):
-            if args.only is None or args.only in spec["name"]:
-                run_set(spec, folder, fitted, args.figures)
+        rows = [
+            run_set(spec, folder, fitted, args.figures)
+            for spec in sets(args.data)
+            if args.only is None or args.only in spec["name"]
+        ]
+    tables.table(SETS_HEADER, rows, f"Fitted: {', '.join(fitted)}; replay --predictor paper, contact from geometry.")
+    tables.text(SETS_NOTE)
     if not args.no_convergence:
-        convergence(args.data, fitted, args.draws)
+        converged = convergence(args.data, fitted, args.draws)
+        if converged is not None:
+            tables.table(
+                ("fit pushes", "m_max_scale", "finger mu", "val median (open loop)"),
+                converged,
+                "How the fit converges: plywood rect1, fits on n random train pushes, scored open loop on val "
+                "(batched model).",
+            )
+            tables.text(
+                "Value: the mean over draws +- the mean reported std; in brackets the spread (std) of the "
+                "values over the draws."
+            )
+    if (args.only is None and not args.no_convergence) or args.results is not None:
+        tables.write(args.results)
 
 
 if __name__ == "__main__":
