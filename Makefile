@@ -117,6 +117,9 @@ bench-real: $(DEV)  ## Real pushes: fit, then predict held-out pushes of the MIT
 bench-real-console: $(DEV)  ## README's real-push console example (import, fit, replay), run as a user would (DATA=folder)
 	$(BIN)/python bench/real.py --data $(DATA) --console
 
+readme: $(RUNTIME)  ## Copy the benchmarks' result files (bench/results/) into README.md and docs/
+	$(BIN)/python bench/readme.py
+
 bench-push: $(RUNTIME)  ## 200 random pushes of the paper's boxes (Control issue bars), ~10 min
 	$(BIN)/python bench/push.py --trials 200
 
