@@ -117,7 +117,8 @@ bench-real: $(DEV)  ## Real pushes: fit, then predict held-out pushes of the MIT
 bench-real-console: $(DEV)  ## README's real-push console example (import, fit, replay), run as a user would (DATA=folder)
 	$(BIN)/python bench/real.py --data $(DATA) --console
 
-readme: $(RUNTIME)  ## Copy the benchmarks' result files (bench/results/) into README.md and docs/
+readme: $(RUNTIME)  ## Run README's console examples, then copy bench/results/ files into README.md and docs/
+	$(BIN)/python bench/console.py
 	$(BIN)/python bench/readme.py
 
 bench-push: $(RUNTIME)  ## 200 random pushes of the paper's boxes (Control issue bars), ~10 min
