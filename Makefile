@@ -11,7 +11,7 @@ LOCK    := constraints.txt
 PINNED  := PIP_CONSTRAINT=$(abspath $(LOCK))
 
 .DEFAULT_GOAL := help
-.PHONY: help demo test test-all test-latest lock lint format bench bench-explore bench-predict bench-push bench-real bench-real-console readme explore clean \
+.PHONY: help demo test test-all test-latest lock lint format bench bench-explore bench-predict bench-push bench-real bench-real-quick readme explore clean \
 	sweep-push sweep-camera sweep-beliefs figures
 
 help:  ## List the targets
@@ -114,8 +114,8 @@ DATA ?= ../shared/data/mit-push
 bench-real: $(DEV)  ## Real pushes: fit, then predict held-out pushes of the MIT push dataset (DATA=folder; ~25 min)
 	$(BIN)/python bench/real.py --data $(DATA) --figures figures
 
-bench-real-console: $(DEV)  ## README's real-push console example (import, fit, replay), run as a user would (DATA=folder)
-	$(BIN)/python bench/real.py --data $(DATA) --console
+bench-real-quick: $(DEV)  ## What import finds in the dataset, and README's real-push example (import, fit, replay) as a user runs it
+	$(BIN)/python bench/real.py --data $(DATA) --quick
 
 readme: $(RUNTIME)  ## Run README's console examples, then copy bench/results/ files into README.md and docs/
 	$(BIN)/python bench/console.py

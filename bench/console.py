@@ -35,6 +35,14 @@ EXAMPLES: dict[str, list[str]] = {
     "explore": ["pushcli explore configs/trials/explore-icetea.yaml -o logs/explore-icetea.mcap"],
     "validate": ["pushcli validate configs/objects/bad.yaml"],
     "sweep": ["pushcli sweep configs/sweeps/push-random.yaml --set trials=12 -o logs/sweeps/push-random-12"],
+    "sweep-camera": [
+        "pushcli sweep configs/sweeps/predict-camera.yaml -o logs/sweeps/predict-camera",
+        "pushcli report logs/sweeps/predict-camera --by predictor.type",
+    ],
+    "sweep-beliefs": [
+        "pushcli sweep configs/sweeps/push-beliefs.yaml -o logs/sweeps/push-beliefs",
+        "pushcli report logs/sweeps/push-beliefs --metric time_to_goal_s",
+    ],
 }
 
 

@@ -289,6 +289,65 @@ def convergence(data: Path, fitted: tuple[str, ...], draws: int) -> list[list[st
     return rows
 
 
+def audit(data: Path) -> list[list[str]]:
+    """What the reader finds in each set of the data: repairs, the force's sign, the probe's distance."""
+    from pushcli.config import load_object
+    from pushcli.data import check_outline, find_pushes, read_push
+    from pushcli.runner.import_mcube import PROBE_RADIUS, TOLERANCE
+
+    groups: dict[tuple[str, str], list[Any]] = {}
+    for source in find_pushes([data]):
+        push = read_push(source)
+        groups.setdefault((str(push.meta["surface"]), str(push.meta["shape"])), []).append(push)
+    rows = []
+    for (surface, shape), pushes in sorted(groups.items()):
+        outline = load_object(OBJECTS / SHAPES[shape]).shape
+        fits = [check_outline(push, outline, PROBE_RADIUS, TOLERANCE) for push in pushes]
+        repaired = [
+            n for n in (sum(v for k, v in push.repairs.items() if k.startswith("object_pose")) for push in pushes) if n
+        ]
+        others = sum(v for push in pushes for k, v in push.repairs.items() if not k.startswith("object_pose"))
+        verdicts = {v: sum(push.force == v for push in pushes) for v in ("reaction", "applied", "contradicts")}
+        shares = [push.force_check["agree_share"] for push in pushes if push.force == "reaction"]
+        distance = [f.median_distance for f in fits if not math.isnan(f.median_distance)]
+        gaps = [f.closest_gap for f in fits if not math.isnan(f.closest_gap)]
+        rows.append(
+            [
+                f"{surface} {shape}",
+                str(len(pushes)),
+                f"{len(repaired)}"
+                + (f" ({min(repaired)}-{max(repaired)} each)" if repaired else "")
+                + f"; other streams {others} samples",
+                ", ".join(f"{k} {n}" for k, n in verdicts.items() if n)
+                + (f" (share along the motion {min(shares):.2f}-{max(shares):.2f})" if shares else ""),
+                f"{np.median(distance) * 1e3:.1f} mm" if distance else "-",
+                f"{max(f.deepest_depth for f in fits) * 1e3:+.1f} mm",
+                f"{max(gaps) * 1e3:.1f} mm" if gaps else "-",
+            ]
+        )
+    return rows
+
+
+AUDIT_HEADER = (
+    "set",
+    "pushes",
+    "with object poses dropped",
+    "force as recorded",
+    "probe centre to outline, median",
+    "deepest inside",
+    "closest approach, farthest push",
+)
+AUDIT_NOTE = (
+    "The probe radius is import's default; the depth smoothed as import smooths it. Object poses "
+    "dropped: out of order or repeated timestamps (the fewest that leave the rest in order). Force: "
+    "`reaction` (recorded on the probe, negated on import), `contradicts` (written as recorded, not "
+    "trusted); the share is that of pushing samples whose force points along the probe's motion. "
+    "Closest approach: how near the probe centre comes to the outline grown by the radius while the "
+    "object moves (negative: inside), for the push where it stays farthest; import refuses a push "
+    "whose probe never comes within 3 mm (an outline too small, or in another frame)."
+)
+
+
 def transcript(data: Path, folder: Path) -> str:
     """README's console example, run as a user runs it: import the val pushes, fit train, replay one."""
     exe = Path(sys.executable).parent / "pushcli"
@@ -329,14 +388,24 @@ def main() -> None:
     parser.add_argument("--only", default=None, help="run only the sets whose name contains this")
     parser.add_argument("--draws", type=int, default=5, help="random subsets per size in the convergence table")
     parser.add_argument("--no-convergence", action="store_true")
-    parser.add_argument("--console", action="store_true", help="only README's console example (real-console.md)")
+    parser.add_argument(
+        "--quick",
+        action="store_true",
+        help="only the data audit and README's console example (real-data.md, real-console.md)",
+    )
     parser.add_argument("--results", type=Path, default=None, help="results file (default bench/results/real.md)")
     args = parser.parse_args()
     if not args.data.is_dir():
         sys.exit(f"no data at {args.data}: get the MIT push dataset (README, Real pushes) and pass --data DIR")
     fitted = tuple(args.fit.split(","))
-    if args.console:
-        console = Tables("real-console", "make bench-real-console")
+    if args.quick:
+        found = Tables("real-data", "make bench-real-quick")
+        found.table(
+            AUDIT_HEADER, audit(args.data), "What the reader found in the data (`pushcli import mcube`'s checks)."
+        )
+        found.text(AUDIT_NOTE)
+        found.write()
+        console = Tables("real-console", "make bench-real-quick")
         with tempfile.TemporaryDirectory() as tmp:
             console.text(transcript(args.data, Path(tmp)))
         console.write()
