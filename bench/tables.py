@@ -76,6 +76,7 @@ class Tables:
         self.name = name
         self.command = command
         self.started = time.perf_counter()
+        self.commit = commit()  # the code as the run starts: a commit made while it runs is not what it measured
         self._parts: list[str] = []
 
     def table(self, header: Sequence[str], rows: Sequence[Sequence[object]], title: str = "") -> None:
@@ -98,7 +99,7 @@ class Tables:
         """Write the file: a provenance line, then the tables. Returns its path."""
         minutes = (time.perf_counter() - self.started) / 60.0
         provenance = (
-            f"Measured by `{self.command}` at commit {commit()} on {time.strftime('%Y-%m-%d')} "
+            f"Measured by `{self.command}` at commit {self.commit} on {time.strftime('%Y-%m-%d')} "
             f"({_cpu()}, {os.cpu_count()} cores; Python {platform.python_version()}, "
             f"{_versions(('numpy', 'scipy', 'pymunk'))}; {minutes:.0f} min)."
         )
