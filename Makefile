@@ -11,7 +11,7 @@ LOCK    := constraints.txt
 PINNED  := PIP_CONSTRAINT=$(abspath $(LOCK))
 
 .DEFAULT_GOAL := help
-.PHONY: help demo test test-all test-latest lock lint format bench bench-explore bench-predict bench-push bench-real explore clean \
+.PHONY: help demo test test-all test-latest lock lint format docs bench bench-explore bench-predict bench-push bench-real explore clean \
 	sweep-push sweep-camera sweep-beliefs figures
 
 help:  ## List the targets
@@ -79,6 +79,11 @@ lint: $(DEV)  ## ruff check, ruff format --check, mypy
 format: $(DEV)  ## Apply ruff's fixes and formatting
 	$(BIN)/ruff check --fix .
 	$(BIN)/ruff format .
+
+# docs/config.md's tables (type, default, constraint of every key) from the validation code; the
+# units and meanings written there are kept. tests/test_docs.py fails when they are out of date.
+docs: $(RUNTIME)  ## Regenerate the config reference's tables in docs/config.md from the code
+	$(BIN)/python -m pushcli.config.reference docs/config.md
 
 # The Push-T peer (gym-pusht) in a virtualenv of its own: it pins pymunk 6, pushcli needs 7.
 PEER := .venv-pusht/bin/python
