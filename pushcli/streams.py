@@ -3,7 +3,7 @@
 They are what a real robot sees: fingertip position and force, camera poses, joint state; and
 what it sends: a fingertip velocity, and what it publishes about itself (its prediction, its
 controller's view of a command) for the log. Times are integer nanoseconds since the trial start
-(DESIGN §5). Plain frozen dataclasses, so the simulator, the robot stack, the log writer and
+(docs/log.md#time-frames-and-encoding). Plain frozen dataclasses, so the simulator, the robot stack, the log writer and
 readers share them without depending on each other.
 """
 
@@ -18,7 +18,7 @@ NS = 1_000_000_000
 
 class Output(NamedTuple):
     """A message a robot stack publishes for the log: its topic (``/predict/object``,
-    ``/predict/covariance``, ``/control/command``; DESIGN §5), time (ns) and its fields in the
+    ``/predict/covariance``, ``/control/command``; docs/log.md#topics), time (ns) and its fields in the
     topic's order."""
 
     topic: str

@@ -1,4 +1,4 @@
-"""Import boundaries of DESIGN.md §2, checked by parsing every module (ast)."""
+"""Import boundaries of docs/architecture.md#packages-and-their-boundaries, checked by parsing every module (ast)."""
 
 from __future__ import annotations
 

@@ -77,7 +77,7 @@ def test_model_matches_the_paper_for_the_ice_tea_box() -> None:
     c, v = np.array([-0.045, 0.012]), np.array([0.02, 0.004])
     out = model_json(ICETEA, "--contact", *map(str, c), "--push", *map(str, v), "--pose", "0.5", "0.1", "0.4")
     f_n = mass * G
-    # eq. (2a) with the corrected denominator 12 l1 l2 (paper/NOTES.md §1)
+    # eq. (2a) with the corrected denominator 12 l1 l2 (docs/model.md#eq-2a)
     bracket = l2**3 * math.asinh(l1 / l2) + l1**3 * math.asinh(l2 / l1) + 2 * l1 * l2 * math.hypot(l1, l2)
     for name, mu in (("static", mu_s), ("kinetic", mu_k)):
         assert out["f_max_n"][name] == pytest.approx(mu * f_n, rel=1e-6)  # eq. (2b)

@@ -1,4 +1,4 @@
-# Cereal box (more than half empty), one of the paper's three objects. paper/NOTES.md §3, Table I.
+# Cereal box (more than half empty), one of the paper's three objects. docs/model.md#reference-objects, Table I.
 # Long and thin: the paper reports it got "stuck" and oscillated more than the others.
 name: cereal
 shape: {type: rectangle, size: [0.052, 0.192]}   # m

@@ -1,4 +1,4 @@
-# Coffee package (full), one of the paper's three objects. paper/NOTES.md §3, Table I.
+# Coffee package (full), one of the paper's three objects. docs/model.md#reference-objects, Table I.
 name: coffee
 shape: {type: rectangle, size: [0.062, 0.093]}   # m
 height: 0.18                                     # m

@@ -1,6 +1,6 @@
 # Ice tea box (liquid inside), one of the paper's three objects.
 # Footprint, height and scale weight from the authors' public code; friction from the paper's
-# Table I (explored values; the only measurement published). paper/NOTES.md §3.
+# Table I (explored values; the only measurement published). docs/model.md#reference-objects.
 name: icetea
 shape: {type: rectangle, size: [0.090, 0.090]}   # m: l1 along x, l2 along y
 height: 0.23                                     # m

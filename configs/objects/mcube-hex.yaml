@@ -1,5 +1,5 @@
 # "hex" of the MIT push dataset (Yu et al. 2016): a 13 mm stainless-steel regular hexagon,
-# circumradius 0.0605 m, corners at k x 60 degrees, 0.9827 kg (paper/NOTES.md §5).
+# circumradius 0.0605 m, corners at k x 60 degrees, 0.9827 kg (docs/model.md#the-mit-push-dataset).
 # Friction values are representative (steel on plywood, steel probe), not the dataset's own.
 name: mcube-hex
 shape:

@@ -1,5 +1,5 @@
 # "rect1" of the MIT push dataset (Yu et al. 2016, "More than a Million Ways to Be Pushed"):
-# a 13 mm stainless-steel plate. Size and mass from the dataset (paper/NOTES.md §5).
+# a 13 mm stainless-steel plate. Size and mass from the dataset (docs/model.md#the-mit-push-dataset).
 # The friction values are representative of a steel plate on plywood pushed by a steel probe,
 # not the dataset's own measurements: set them to the surface you compare against.
 name: mcube-rect1

@@ -1,5 +1,5 @@
 # "rect2" of the MIT push dataset (Yu et al. 2016): a 13 mm stainless-steel plate. Size and mass
-# from the dataset (paper/NOTES.md §5). The dataset's shapes/rect2_ext.npy outline is this turned
+# from the dataset (docs/model.md#the-mit-push-dataset). The dataset's shapes/rect2_ext.npy outline is this turned
 # by 90 deg (0.1125 m along x). NOT checked against data (the shared copies hold no rect2 push):
 # run `pushcli import mcube` on rect2 pushes before you trust the orientation.
 # Friction values are representative (steel plate on plywood, steel probe), not the dataset's own.

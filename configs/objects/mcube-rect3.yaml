@@ -1,5 +1,5 @@
 # "rect3" of the MIT push dataset (Yu et al. 2016): a 13 mm stainless-steel plate. Size and mass
-# from the dataset (paper/NOTES.md §5). The dataset's shapes/rect3_ext.npy outline is this turned
+# from the dataset (docs/model.md#the-mit-push-dataset). The dataset's shapes/rect3_ext.npy outline is this turned
 # by 90 deg (0.135 m along y). NOT checked against data (the shared copies hold no rect3 push):
 # run `pushcli import mcube` on rect3 pushes before you trust the orientation.
 # Friction values are representative (steel plate on plywood, steel probe), not the dataset's own.

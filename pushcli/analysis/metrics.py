@@ -1,4 +1,4 @@
-"""Run metrics computed from recorded streams (DESIGN §6).
+"""Run metrics computed from recorded streams (docs/summaries.md#keys-of-every-run).
 
 :class:`Recorded` is what the metrics read: the run's streams as rows, filled online by the trial
 loop (``RunStats.recorded``) and offline from the log (``pushcli analyze``); :func:`run_metrics`
@@ -116,7 +116,7 @@ def _errors(truth: np.ndarray, poses: np.ndarray) -> tuple[np.ndarray, np.ndarra
 
 
 def predict_metrics(truth_object: ArrayLike, prediction: ArrayLike, camera: ArrayLike) -> dict[str, Any]:
-    """The metrics of ``pushcli predict`` and ``replay`` (DESIGN §6).
+    """The metrics of ``pushcli predict`` and ``replay`` (docs/summaries.md#predict).
 
     Parameters
     ----------
@@ -175,7 +175,7 @@ def push_metrics(
     goal: ArrayLike,
     boundary_gap: Callable[[np.ndarray], ArrayLike],
 ) -> dict[str, Any]:
-    """The metrics of ``pushcli push`` (DESIGN §6).
+    """The metrics of ``pushcli push`` (docs/summaries.md#push).
 
     Parameters
     ----------

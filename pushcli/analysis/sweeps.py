@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-#: The error metrics a report shows by default, per command (DESIGN §6 names).
+#: The error metrics a report shows by default, per command (named as in docs/summaries.md#json-summaries).
 ERROR_METRICS: dict[str, tuple[str, ...]] = {
     "push": ("final_position_error_m", "final_angle_error_rad"),
     "predict": ("position_rmse_m", "angle_rmse_rad", "camera_position_rmse_m"),

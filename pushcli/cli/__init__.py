@@ -1,6 +1,6 @@
 """The ``pushcli`` command line: thin wrappers over the package, and the only typer importer.
 
-- :mod:`~pushcli.cli.common`: the typer app, shared options, messages and DESIGN §3's exit codes;
+- :mod:`~pushcli.cli.common`: the typer app, shared options, messages and the exit codes (docs/commands.md#exit-codes);
 - :mod:`~pushcli.cli.configs`: ``validate``, ``model``;
 - :mod:`~pushcli.cli.runs`: ``simulate``, ``predict``, ``push``, ``sweep``, ``explore``;
 - :mod:`~pushcli.cli.logs`: ``replay``, ``import mcube``, ``fit``, ``info``, ``analyze``, ``recover``,

@@ -1,6 +1,6 @@
 """What every command shares: the typer app, its option types, messages, errors and exit codes.
 
-Exit codes (DESIGN §3): 0 done; 1 runtime failure; 2 bad input (one line per problem, no
+Exit codes (docs/commands.md#exit-codes): 0 done; 1 runtime failure; 2 bad input (one line per problem, no
 traceback); 130 interrupted; 143 terminated.
 """
 
@@ -88,7 +88,7 @@ def _on_sigterm(signum: int, frame: object) -> None:
 
 @contextmanager
 def errors(run: bool = False) -> Iterator[None]:
-    """Turn pushcli's exceptions into one-line messages and DESIGN §3 exit codes.
+    """Turn pushcli's exceptions into one-line messages and exit codes (docs/commands.md#exit-codes).
 
     ``run``: the command runs a trial or a sweep, whose log must be finished however it ends: a
     SIGTERM then raises where the run is (exit 143), as Ctrl-C does (exit 130).

@@ -1,6 +1,6 @@
 """How the commands show their results to a person: lines and rich tables on stderr.
 
-Each ``show_*`` takes what a command's run returned (its DESIGN §6 summary, or the object a log
+Each ``show_*`` takes what a command's run returned (its summary: docs/summaries.md#json-summaries; or the object a log
 command read) and prints it; nothing here runs anything. ``--json`` output is the summary itself.
 """
 
@@ -75,7 +75,7 @@ def show_prediction(metrics: dict[str, Any]) -> None:
 
 
 def answer_json(answer: PushAnswer) -> dict[str, Any]:
-    """``pushcli model --json``: the model's answer as plain data (DESIGN §6)."""
+    """``pushcli model --json``: the model's answer as plain data (docs/summaries.md#model)."""
     out: dict[str, Any] = {
         "contact": {
             "given": list(answer.given_contact),
@@ -142,7 +142,7 @@ def show_model(name: str, limits: dict[str, Any], answer: PushAnswer, to_stderr:
         else:
             table.add_row("", "a point finger cannot apply this force here (it would pull or slip)", "")
     console.print(table)
-    console.print("[dim]* eq. 2a with the corrected denominator 12 l1 l2 (paper/NOTES.md §1)[/dim]")
+    console.print("[dim]* eq. 2a with the corrected denominator 12 l1 l2 (docs/model.md#eq-2a)[/dim]")
 
 
 def show_simulate(summary: dict[str, Any]) -> None:

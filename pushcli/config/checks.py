@@ -127,7 +127,7 @@ def check_trial(trial: TrialSpec) -> Problems:
     return problems + _reach(trial) + _rates(trial)
 
 
-#: Streams recorded at a fixed rate (Hz): /truth/* (DESIGN §5).
+#: Streams recorded at a fixed rate (Hz): /truth/* (docs/log.md#topics).
 TRUTH_RATE = 120.0
 
 

@@ -1,4 +1,4 @@
-"""Check a sweep config (DESIGN §4 ``configs/sweeps/``): its base trial, and the values it varies.
+"""Check a sweep config (docs/config.md#sweeps): its base trial, and the values it varies.
 
 Validation loads the base trial and applies every grid, choice and cycle value and both bounds of
 each uniform to it, so a misspelt key or a value that breaks the trial is reported at its vary

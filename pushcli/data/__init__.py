@@ -2,7 +2,7 @@
 
 Readers here check the conventions they rely on against the data (time order, force sign, the
 object's outline), repair what is safely repairable, say so, and refuse the rest with the file
-and the reason (STYLE.md, "Real data at the boundary"). numpy and the standard library only;
+and the reason (docs/architecture.md#real-data-at-the-boundary). numpy and the standard library only;
 h5py is imported when an HDF5 file is read (``pip install 'pushcli[data]'``).
 """
 

@@ -1,4 +1,4 @@
-"""Pushes of the MIT push dataset ("MCube"; Yu et al., IROS 2016; paper/NOTES.md §5), read and checked.
+"""Pushes of the MIT push dataset ("MCube"; Yu et al., IROS 2016; docs/model.md#the-mit-push-dataset), read and checked.
 
 A push file holds ``tip_pose`` (probe centre), ``ft_wrench`` (force) and ``object_pose`` (motion
 capture), each rows ``[t, a, b, c]`` in Unix seconds, m, rad, N; JSON (a mapping of the three)
@@ -61,7 +61,7 @@ __all__ = [
 Force = checks.Force
 #: Name parts of the dataset's file names, and the key each goes to in :attr:`Push.meta`.
 NAME_KEYS = ("surface", "shape", "a", "v", "i", "s", "t")
-#: The dataset's probe radius (m; paper/NOTES.md §5, and what its pushes show: README, Real pushes).
+#: The dataset's probe radius (m; docs/model.md#the-mit-push-dataset, and what its pushes show: README, Real pushes).
 PROBE_RADIUS = 0.00475
 #: The largest share of a stream that may be out of time order before the file is refused.
 OUT_OF_ORDER_LIMIT = 0.25

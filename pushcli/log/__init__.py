@@ -1,1 +1,1 @@
-"""Run logs: MCAP files of JSON messages (DESIGN §5); the only place that imports mcap."""
+"""Run logs: MCAP files of JSON messages (docs/log.md#log-files); the only place that imports mcap."""

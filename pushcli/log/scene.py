@@ -1,4 +1,4 @@
-"""Foxglove messages of a run: frame transforms, the 3D scene and event logs (DESIGN §5).
+"""Foxglove messages of a run: frame transforms, the 3D scene and event logs (docs/log.md#foxglove-messages).
 
 They follow the official schemas vendored in ``foxglove/``: times as ``{sec, nsec}`` equal to
 the log time, planar yaw as the quaternion ``(0, 0, sin(theta/2), cos(theta/2))``, and entity ids

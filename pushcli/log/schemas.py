@@ -1,4 +1,4 @@
-"""Topics of a pushcli log and the JSON schemas of their messages (DESIGN §5)."""
+"""Topics of a pushcli log and the JSON schemas of their messages (docs/log.md#topics)."""
 
 from __future__ import annotations
 
@@ -77,7 +77,7 @@ PUSHCLI_SCHEMAS: dict[str, dict[str, Any]] = {
     },
     "pushcli.Summary": {
         "title": "pushcli.Summary",
-        "description": "The run's summary: the object `--json` prints (DESIGN §6)",
+        "description": "The run's summary: the object `--json` prints (docs/summaries.md#keys-of-every-run)",
         "type": "object",
         "properties": {"command": {"type": "string"}, "trial": {"type": "string"}, "seed": {"type": "integer"}},
         "required": ["command", "trial", "seed"],

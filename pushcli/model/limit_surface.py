@@ -49,7 +49,7 @@ def rectangle_mean_distance(size: ArrayLike) -> Array:
     """Return the mean distance of a rectangle's points from its centre (m).
 
     This is the bracket of eq. (2a) divided by ``12 l1 l2``, the paper's printed ``l1 l2^2``
-    corrected (paper/NOTES.md §1): for a unit square ``(sqrt(2) + asinh(1)) / 6 = 0.38260``.
+    corrected (docs/model.md#eq-2a): for a unit square ``(sqrt(2) + asinh(1)) / 6 = 0.38260``.
 
     Parameters
     ----------

@@ -1,4 +1,4 @@
-"""Estimators of the model's parameters from recorded fingertip streams (paper Sec. V, NOTES §4).
+"""Estimators of the model's parameters from fingertip streams (Sec. V, docs/model.md#friction-and-weight-cancel).
 
 Pure functions over arrays, each returning a :class:`Estimate` (value, standard deviation,
 sample count) or raising :class:`~pushcli.errors.EstimationError` when the data cannot give a
@@ -130,7 +130,7 @@ def breakaway_and_sliding(
     """The force at which a pushed object breaks away, and the force that keeps it sliding.
 
     A slow push through the centre loads the object until static friction gives (``mu_s m g``,
-    the spike the paper looks for, Sec. V); then it slides at ``mu_k m g`` (NOTES §4).
+    the spike the paper looks for, Sec. V); then it slides at ``mu_k m g`` (docs/model.md#friction-and-weight-cancel).
 
     Parameters
     ----------

@@ -73,7 +73,7 @@ def explore(
     Returns
     -------
     dict
-        The summary of DESIGN §6 (also written to ``/summary``): ``estimates`` (only the
+        The summary (docs/summaries.md#explore; also written to ``/summary``): ``estimates`` (only the
         parameters that were measured), ``truth``, ``success`` (every action gave its
         measurement), and on failure ``failure`` (which action, which repetition, why).
 

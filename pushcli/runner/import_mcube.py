@@ -1,4 +1,4 @@
-"""``pushcli import mcube``: pushes of the MIT push dataset (NOTES §5) as pushcli logs.
+"""``pushcli import mcube``: pushes of the MIT push dataset (docs/model.md#the-mit-push-dataset) as pushcli logs.
 
 Each push is read and checked by :func:`pushcli.data.read_push` (repairs, force convention) and
 :func:`pushcli.data.check_outline` (the object config's outline against the probe), then written
@@ -165,7 +165,7 @@ def _write(push: Push, out: Path, config_text: str, summary: dict[str, Any], cam
 def import_push(
     source: Source, object_file: Path, out: Path, probe_radius: float = PROBE_RADIUS, camera_rate: float = 15.0
 ) -> dict[str, Any]:
-    """Convert one push to a pushcli log; return its summary (DESIGN §6, plus the checks' results).
+    """Convert one push to a pushcli log; return its summary with the checks' (docs/summaries.md#import-mcube-one-file).
 
     Raises
     ------

@@ -33,7 +33,7 @@ def predict(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict
     Returns
     -------
     dict
-        The summary of DESIGN §6 (also written to ``/summary``), with ``metrics`` of the prediction
+        The summary (docs/summaries.md#predict; also written to ``/summary``), with ``metrics`` of the prediction
         and of the raw camera against the truth.
 
     Raises

@@ -55,7 +55,7 @@ def push(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict[st
     Returns
     -------
     dict
-        The summary of DESIGN §6 (also written to ``/summary``): push ``metrics``, ``success``
+        The summary (docs/summaries.md#push; also written to ``/summary``): push ``metrics``, ``success``
         (the object ends within 1 cm and 5 deg of the goal, by the truth), ``stop_reason`` (how the
         program ended), ``approaches`` and ``pushes`` (how each push ended).
 

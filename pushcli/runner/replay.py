@@ -31,7 +31,7 @@ def replay(
     open_loop: bool = False,
     contact: str | None = None,
 ) -> dict[str, Any]:
-    """Rerun a predictor on ``log``'s sensor streams; write ``out``; return the summary (DESIGN §6).
+    """Rerun a predictor on ``log``'s sensor streams; write ``out``; return the summary (docs/summaries.md#replay).
 
     With ``open_loop`` only the first camera pose is given: the whole motion is predicted from the
     fingertip stream. ``contact`` (force | geometry) replaces the predictor's contact test.

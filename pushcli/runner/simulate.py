@@ -16,7 +16,7 @@ from pushcli.runner.trial import RunStats
 
 
 def default_log_path(trial: TrialSpec, folder: Path = Path("logs")) -> Path:
-    """``logs/<trial>-<timestamp>.mcap`` (DESIGN §3)."""
+    """``logs/<trial>-<timestamp>.mcap`` (docs/commands.md#runs-in-the-simulator)."""
     stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S-%f")
     return folder / f"{trial.name}-{stamp}.mcap"
 
@@ -27,7 +27,7 @@ def simulate(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
     Returns
     -------
     dict
-        The summary of DESIGN §6 (also written to ``/summary``).
+        The summary (docs/summaries.md#simulate; also written to ``/summary``).
 
     Raises
     ------

@@ -3,7 +3,7 @@ simulator, or a recorded run played back) run with the task's robot stack, the s
 written.
 
 Each command says what differs in a :class:`Task`: its robot stack, its first event, the keys of
-its summary (DESIGN §6). The commands' own modules (``simulate``, ``predict``, ``push``,
+its summary (docs/summaries.md#keys-of-every-run). The commands' own modules (``simulate``, ``predict``, ``push``,
 ``explore``, ``replay``) build their task and call :func:`run_task`.
 """
 

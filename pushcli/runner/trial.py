@@ -29,7 +29,7 @@ from pushcli.sim.sensors import Camera, FingertipSensor
 from pushcli.sim.world import World
 from pushcli.streams import NS, Clock, JointState, Output, Schedule
 
-TRUTH_RATE = 120.0  # Hz, /truth/* (DESIGN §5)
+TRUTH_RATE = 120.0  # Hz, /truth/* (docs/log.md#topics)
 SCENE_RATE = 30.0  # Hz, /tf and /scene
 PENETRATION_EVERY = 12  # truth samples between checks of the finger's depth in the object (10 Hz)
 

@@ -3,7 +3,7 @@
 Each support point ``i`` carries the normal force ``N_i = w_i m g`` and, while the object
 slides, a friction force ``-mu N_i v_i / |v_i|`` opposite to its own sliding velocity ``v_i``.
 The sum over the points is the exact friction wrench of the discretised support, not the
-paper's ellipsoid (paper/NOTES.md §4): the model is judged against this.
+paper's ellipsoid (docs/model.md#the-simulators-table-friction): the model is judged against this.
 
 Static and kinetic friction are applied at two moments of a step:
 

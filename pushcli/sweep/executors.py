@@ -54,7 +54,7 @@ class Job:
 
 @dataclass(frozen=True)
 class Outcome:
-    """What a trial gave: its summary (DESIGN §6), or the error that ended it."""
+    """What a trial gave: its summary (docs/summaries.md#keys-of-every-run), or the error that ended it."""
 
     id: int
     summary: dict[str, Any] | None

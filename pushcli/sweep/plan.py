@@ -1,4 +1,4 @@
-"""Plan a sweep: expand its ``vary`` keys into the list of trials it runs (DESIGN §4 sweeps).
+"""Plan a sweep: expand its ``vary`` keys into the list of trials it runs (docs/config.md#sweeps).
 
 The plan depends on the sweep config and its seed only, never on how or where the trials run:
 

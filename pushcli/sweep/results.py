@@ -43,7 +43,7 @@ def cell(value: Any) -> str:
 
 
 def flatten(summary: dict[str, Any]) -> dict[str, Any]:
-    """A trial's summary (DESIGN §6) as flat columns: ``metrics`` by their own names, other
+    """A trial's summary (docs/summaries.md#keys-of-every-run) as flat columns: ``metrics`` by their own names, other
     mappings as ``key.sub``; the keys with their own column left out."""
     flat: dict[str, Any] = {}
 

@@ -1,4 +1,4 @@
-"""``pushcli sweep``: the trials of a sweep config, in parallel, into a results table (DESIGN §3, §4, §6).
+"""``pushcli sweep``: a sweep config's trials in parallel, into a results table (docs/commands.md#pushcli-sweep).
 
 A sweep's folder ``DIR`` holds ``sweep.json`` (the sweep, its plan's fingerprint and what it
 varies), ``results.csv`` (one row per finished trial, see :mod:`pushcli.sweep.results`) and
@@ -148,7 +148,7 @@ def _backend(workers: int | None, scheduler: str | None) -> Backend:
 
 
 def summary_of(plan: Plan, folder: Path, table: ResultsTable, wall: float) -> dict[str, Any]:
-    """The sweep's JSON summary (DESIGN §6): the common keys, then trials, completed, failed,
+    """The sweep's JSON summary (docs/summaries.md#sweep): the common keys, then trials, completed, failed,
     results and aggregates (success rate and error quantiles over the recorded trials)."""
     rows = list(table.rows.values())
     sim = sum(float(r.get("sim_time_s") or 0.0) for r in rows if r.get("status") == "ok")
@@ -223,7 +223,7 @@ def sweep(
     Returns
     -------
     dict
-        The summary of DESIGN §6 for a sweep.
+        The sweep's summary (docs/summaries.md#sweep).
 
     Raises
     ------

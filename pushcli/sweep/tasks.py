@@ -20,7 +20,7 @@ def run_trial(trial: TrialSpec, seed: int, out_dir: Path, keep: Keep = "full") -
     Returns
     -------
     dict
-        The command's summary (DESIGN §6).
+        The command's summary (docs/summaries.md#keys-of-every-run).
     """
     log = out_dir / f"{trial.name}.mcap"
     if trial.task == "push":

@@ -36,11 +36,11 @@ def test_trials_cover_every_task() -> None:
 @pytest.mark.parametrize(
     ("name", "size", "mass", "table", "finger"),
     [
-        # paper/NOTES.md §3: footprint, scale weight, Table I coefficients
+        # docs/model.md#reference-objects: footprint, scale weight, Table I coefficients
         ("icetea", (0.090, 0.090), 0.400, (0.298, 0.269), (0.693, 0.567)),
         ("coffee", (0.062, 0.093), 0.520, (0.313, 0.240), (0.885, 0.733)),
         ("cereal", (0.052, 0.192), 0.268, (0.343, 0.292), (0.938, 0.660)),
-        # paper/NOTES.md §5: MIT push dataset rect1
+        # docs/model.md#the-mit-push-dataset: MIT push dataset rect1
         ("mcube-rect1", (0.090, 0.090), 0.8374, None, None),
     ],
 )
@@ -63,7 +63,7 @@ def test_reference_objects(
 def test_mcube_hex_is_the_dataset_hexagon() -> None:
     obj = load_object(CONFIGS / "objects" / "mcube-hex.yaml")
     assert isinstance(obj.shape, Polygon)
-    angles = np.arange(6) * np.pi / 3  # paper/NOTES.md §5: corners at k x 60 degrees
+    angles = np.arange(6) * np.pi / 3  # docs/model.md#the-mit-push-dataset: corners at k x 60 degrees
     expected = 0.0605 * np.stack([np.cos(angles), np.sin(angles)], axis=-1)  # circumradius 0.0605 m
     np.testing.assert_allclose(obj.shape.vertices, expected, atol=1e-6)
     assert obj.mass == 0.9827

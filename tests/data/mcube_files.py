@@ -4,7 +4,7 @@ The push: the dataset's rect1 plate (90 x 90 mm) at rest at ``START``; a probe o
 ``RADIUS`` touching the centre of its -x face pushes it straight along its x axis at ``SPEED`` for
 ``TRAVEL``, from ``MOVES`` s; before and after, probe and plate rest. The probe applies ``FORCE`` N
 along the motion while pushing and nothing at rest; the sensor adds ``OFFSET``. Every stream runs
-at 250 Hz on its own clock (the dataset's layout, NOTES §5); times are Unix seconds.
+at 250 Hz on its own clock (the dataset's layout, docs/model.md#the-mit-push-dataset); times are Unix seconds.
 """
 
 from __future__ import annotations
@@ -18,8 +18,8 @@ import numpy as np
 
 UNIX = 1_460_000_000.0  # the dataset's times are Unix seconds
 START = (0.40, -0.05, 0.5)  # the plate's first pose X_TO (m, m, rad)
-HALF = 0.045  # m: rect1's half side (paper/NOTES.md §5)
-RADIUS = 0.00475  # m: the probe (NOTES §5)
+HALF = 0.045  # m: rect1's half side (docs/model.md#the-mit-push-dataset)
+RADIUS = 0.00475  # m: the probe (docs/model.md#the-mit-push-dataset)
 SPEED, TRAVEL, MOVES, DURATION = 0.05, 0.05, 0.3, 1.6  # m/s, m, s, s
 FORCE, OFFSET = 2.0, (0.3, -0.2)  # N along the motion; N the sensor adds
 RATE = 250.0  # Hz

@@ -1,7 +1,8 @@
-"""``pushcli import mcube``: a push in the MIT push dataset format (NOTES §5), made by the test from a
-simulated push, converts to a log whose streams are the file's; repairs are counted; malformed or
-foreign files and outlines the probe enters exit 2, among several after the others are converted;
-the importer reads no file of the source tree."""
+"""``pushcli import mcube``: a push in the MIT push dataset format
+(docs/model.md#the-mit-push-dataset), made by the test from a simulated push, converts to a log
+whose streams are the file's; repairs are counted; malformed or foreign files and outlines the probe
+enters exit 2, among several after the others are converted; the importer reads no file of the
+source tree."""
 
 from __future__ import annotations
 

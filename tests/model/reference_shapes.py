@@ -7,12 +7,11 @@ import numpy as np
 from pushcli.model.shapes import Polygon, Rectangle
 
 PAPER_BOXES = [
-    Rectangle((0.09, 0.09)),  # ice tea, paper/NOTES.md §3
-    Rectangle((0.062, 0.093)),  # coffee, paper/NOTES.md §3
-    Rectangle((0.052, 0.192)),  # cereal, paper/NOTES.md §3
+    Rectangle((0.09, 0.09)),  # ice tea, docs/model.md#reference-objects
+    Rectangle((0.062, 0.093)),  # coffee, docs/model.md#reference-objects
+    Rectangle((0.052, 0.192)),  # cereal, docs/model.md#reference-objects
 ]
-MCUBE_HEX = Polygon(  # MIT push dataset hexagon, circumradius 0.0605 m, corners at k x 60 degrees (NOTES.md §5)
-    tuple((0.0605 * np.cos(k * np.pi / 3.0), 0.0605 * np.sin(k * np.pi / 3.0)) for k in range(6))
-)
+# MIT push dataset hexagon, circumradius 0.0605 m, corners at k x 60 degrees (docs/model.md#the-mit-push-dataset)
+MCUBE_HEX = Polygon(tuple((0.0605 * np.cos(k * np.pi / 3.0), 0.0605 * np.sin(k * np.pi / 3.0)) for k in range(6)))
 IRREGULAR_PENTAGON = Polygon(((-0.03, -0.02), (0.05, -0.035), (0.07, 0.01), (0.02, 0.06), (-0.04, 0.03)))
 TRIANGLE = Polygon(((-0.04, -0.03), (0.06, -0.01), (-0.01, 0.05)))

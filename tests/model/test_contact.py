@@ -119,7 +119,7 @@ def test_inside_friction_cone() -> None:
 
 def test_velocity_cone_edges_are_eq_19() -> None:
     # paper eq. (19) for the -x face (inward normal +x), F_perp = 1, rho = m_max / f_max.
-    rho, mu = 0.034434, 0.693  # ice tea: NOTES.md §1 and paper Table I
+    rho, mu = 0.034434, 0.693  # ice tea: docs/model.md#eq-2a and paper Table I
     cx, cy = -0.045, 0.021
     n_max = [2 * (rho**2 + cy**2) - 2 * cx * cy * mu, -2 * cx * cy + 2 * (rho**2 + cx**2) * mu]
     n_min = [2 * (rho**2 + cy**2) + 2 * cx * cy * mu, -2 * cx * cy - 2 * (rho**2 + cx**2) * mu]
@@ -282,7 +282,7 @@ def test_kinetic_coefficient_sets_the_sliding_edge(
 
 
 def test_mu_slide_defaults_to_mu_stick() -> None:
-    c, n, rho, mu = np.array([-0.045, 0.03]), np.array([-1.0, 0.0]), 0.034434, 0.693  # NOTES.md §1, Table I
+    c, n, rho, mu = np.array([-0.045, 0.03]), np.array([-1.0, 0.0]), 0.034434, 0.693  # docs/model.md#eq-2a, Table I
     v_F = np.array([0.01, 0.02])  # steep: beyond the left cone edge
     a, b = finger_contact(c, n, v_F, rho, mu), finger_contact(c, n, v_F, rho, mu, mu)
     assert a.state == ContactState.SLIDE_LEFT
@@ -315,7 +315,7 @@ def test_finger_contact_turns_with_the_world(
 
 
 def test_finger_contact_broadcasts_over_velocities() -> None:
-    c, n, rho, mu = np.array([-0.045, 0.03]), np.array([-1.0, 0.0]), 0.034434, 0.693  # NOTES.md §1, Table I
+    c, n, rho, mu = np.array([-0.045, 0.03]), np.array([-1.0, 0.0]), 0.034434, 0.693  # docs/model.md#eq-2a, Table I
     v_F = np.array([[0.01, 0.0], [0.01, 0.02], [0.01, -0.02], [-0.01, 0.0]])
     got = finger_contact(c, n, v_F, rho, mu)
     assert got.state.shape == (4,)
@@ -340,7 +340,7 @@ def test_high_friction_near_a_corner_slides_on_the_side_the_force_says() -> None
     would need, B^-1 v, lies beyond the right edge of the friction cone) and drive c along the right
     edge; it must never be given a pulling force.
     """
-    rho, mu = 0.034434, 2.0  # rho: ice tea, NOTES.md §1; mu beyond Table I but not rejected anywhere
+    rho, mu = 0.034434, 2.0  # rho: ice tea, docs/model.md#eq-2a; mu beyond Table I but not rejected anywhere
     c, n = np.array([0.045, 0.04]), np.array([1.0, 0.0])  # +x face, 5 mm from the corner
     v_F = 0.01 * np.array([np.cos(np.radians(95.0)), np.sin(np.radians(95.0))])  # in (-x) and along +y
     x_in = -n

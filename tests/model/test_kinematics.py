@@ -67,7 +67,7 @@ angles = st.floats(-np.pi, np.pi)
 
 @st.composite
 def face_points(draw: st.DrawFn) -> tuple[np.ndarray, float]:
-    """A point on some face of some shape, and that shape's rho = mean distance (eq. 2, NOTES.md §1)."""
+    """A point on some face of some shape, and that shape's rho = mean distance (eq. 2, docs/model.md#eq-2a)."""
     shape = draw(st.sampled_from(SHAPES))
     f = shape.faces
     i = draw(st.integers(0, len(f.start) - 1))
@@ -135,7 +135,7 @@ def test_only_the_ratio_of_f_max_and_m_max_matters(c: np.ndarray, rho: float, fm
 def test_changing_the_ratio_changes_the_motion() -> None:
     # Counterpart of the test above: rho = m_max / f_max does shape the motion (omega halves or so here).
     c, v_C = np.array([-0.045, 0.02]), np.array([0.01, 0.0])
-    omega = object_twist(c, v_C, 0.034434)[2]  # ice tea rho, NOTES.md §1
+    omega = object_twist(c, v_C, 0.034434)[2]  # ice tea rho, docs/model.md#eq-2a
     omega_stiffer = object_twist(c, v_C, 2 * 0.034434)[2]
     assert omega < omega_stiffer < 0.0
     assert omega_stiffer / omega < 0.6
@@ -144,7 +144,7 @@ def test_changing_the_ratio_changes_the_motion() -> None:
 @given(face_points(), st.floats(0.25, 4.0))
 @settings(max_examples=200)
 def test_D_M_is_identity_on_every_face(contact: tuple[np.ndarray, float], rho_factor: float) -> None:
-    # NOTES.md §1 on eq. (14d): D M = I, the object's contact point moves as the finger does.
+    # docs/model.md#eq-14d: D M = I, the object's contact point moves as the finger does.
     c, rho = contact
     rho *= rho_factor  # a range of rho around the shape's own value
     np.testing.assert_allclose(paper_D(c) @ M_matrix(c, rho), np.eye(2), atol=1e-12)
@@ -189,7 +189,7 @@ def test_rotating_the_contact_rotates_the_twist(c: np.ndarray, rho: float, v_C: 
 
 
 def test_special_pushes() -> None:
-    rho = 0.034434  # ice tea, NOTES.md §1
+    rho = 0.034434  # ice tea, docs/model.md#eq-2a
     # Push at the centre: pure translation at the finger's velocity.
     np.testing.assert_allclose(M_matrix([0.0, 0.0], rho), [[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]])
     # Push along the line through the centre: no rotation, the object follows the finger.

@@ -27,7 +27,7 @@ from pushcli.model.limit_surface import (
 )
 from pushcli.model.shapes import Polygon, Rectangle
 
-#: MIT push dataset hexagon: circumradius 0.0605 m, corners at k x 60 degrees (paper/NOTES.md §5).
+#: MIT push dataset hexagon: circumradius 0.0605 m, corners at k x 60 degrees (docs/model.md#the-mit-push-dataset).
 HEXAGON = tuple((0.0605 * np.cos(k * np.pi / 3.0), 0.0605 * np.sin(k * np.pi / 3.0)) for k in range(6))
 PENTAGON = ((-0.03, -0.02), (0.05, -0.035), (0.07, 0.01), (0.02, 0.06), (-0.04, 0.03))
 TRIANGLE = ((-0.04, -0.03), (0.06, -0.01), (-0.01, 0.05))
@@ -102,7 +102,7 @@ def grid_mean_distance(l1: float, l2: float, n: int = 200) -> float:
 def test_the_integrators_reproduce_known_mean_distances() -> None:
     # Check the checkers on values known without this package.
     square = ((-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5))
-    expected = (np.sqrt(2.0) + np.arcsinh(1.0)) / 6.0  # NOTES.md §1, unit square
+    expected = (np.sqrt(2.0) + np.arcsinh(1.0)) / 6.0  # docs/model.md#eq-2a, unit square
     assert fan_mean_distance(square) == pytest.approx(expected, rel=REL_TOL)
     assert grid_mean_distance(1.0, 1.0) == pytest.approx(expected, rel=REL_TOL)
     # A 256-gon inscribed in the unit circle is nearly the unit disc, whose mean distance is 2/3.
@@ -116,20 +116,20 @@ def test_the_integrators_reproduce_known_mean_distances() -> None:
 @pytest.mark.parametrize(
     ("size", "expected", "half_digit"),
     [
-        ((1.0, 1.0), 0.38260, 5e-6),  # NOTES.md §1: (sqrt(2) + asinh(1)) / 6
-        ((0.09, 0.09), 0.034434, 5e-7),  # NOTES.md §1
-        ((0.2, 0.1), 0.059323, 5e-7),  # NOTES.md §1
+        ((1.0, 1.0), 0.38260, 5e-6),  # docs/model.md#eq-2a: (sqrt(2) + asinh(1)) / 6
+        ((0.09, 0.09), 0.034434, 5e-7),  # docs/model.md#eq-2a
+        ((0.2, 0.1), 0.059323, 5e-7),  # docs/model.md#eq-2a
     ],
 )
 def test_rectangle_mean_distance_reference_values(
     size: tuple[float, float], expected: float, half_digit: float
 ) -> None:
-    # Agree to the digits NOTES.md prints (half a unit of the last one).
+    # Agree to the digits docs/model.md#eq-2a prints (half a unit of the last one).
     assert float(rectangle_mean_distance(size)) == pytest.approx(expected, abs=half_digit)
 
 
 def test_unit_square_mean_distance_closed_form() -> None:
-    exact = (np.sqrt(2.0) + np.arcsinh(1.0)) / 6.0  # NOTES.md §1
+    exact = (np.sqrt(2.0) + np.arcsinh(1.0)) / 6.0  # docs/model.md#eq-2a
     assert float(rectangle_mean_distance((1.0, 1.0))) == pytest.approx(exact, rel=1e-14)
 
 
@@ -137,11 +137,11 @@ def test_unit_square_mean_distance_closed_form() -> None:
     "size",
     [
         (1.0, 1.0),
-        (0.09, 0.09),  # ice tea, NOTES.md §3
-        (0.062, 0.093),  # coffee, NOTES.md §3
-        (0.052, 0.192),  # cereal, NOTES.md §3
+        (0.09, 0.09),  # ice tea, docs/model.md#reference-objects
+        (0.062, 0.093),  # coffee, docs/model.md#reference-objects
+        (0.052, 0.192),  # cereal, docs/model.md#reference-objects
         (0.2, 0.1),
-        (0.13501, 0.08994),  # MIT rect3, NOTES.md §5
+        (0.13501, 0.08994),  # MIT rect3, docs/model.md#the-mit-push-dataset
         (1.0, 0.02),  # very slender
     ],
 )
@@ -174,7 +174,7 @@ def test_polygon_formula_agrees_with_rectangle_closed_form() -> None:
     for l1, l2 in [(1.0, 1.0), (0.2, 0.1), (0.052, 0.192)]:
         poly = Polygon(((-l1 / 2, -l2 / 2), (l1 / 2, -l2 / 2), (l1 / 2, l2 / 2), (-l1 / 2, l2 / 2)))
         assert mean_distance(poly) == pytest.approx(float(rectangle_mean_distance((l1, l2))), rel=1e-12)
-    # NOTES.md §1: 0.2 x 0.1 m -> 0.059323 m, through the polygon path too.
+    # docs/model.md#eq-2a: 0.2 x 0.1 m -> 0.059323 m, through the polygon path too.
     assert mean_distance(Polygon(((-0.1, -0.05), (0.1, -0.05), (0.1, 0.05), (-0.1, 0.05)))) == pytest.approx(
         0.059323, abs=5e-7
     )
@@ -203,7 +203,7 @@ def test_rectangle_mean_distance_broadcasts() -> None:
 
 
 def test_printed_eq_2a_is_not_what_is_implemented() -> None:
-    """The printed eq. (2a) divides by l1 l2^2 and so is a force, not a moment (NOTES.md §1)."""
+    """The printed eq. (2a) divides by l1 l2^2 and so is a force, not a moment (docs/model.md#eq-2a)."""
 
     def printed_2a(mu: float, f_n: float, l1: float, l2: float) -> float:  # paper eq. (2a) as printed
         bracket = l2**3 * np.arcsinh(l1 / l2) + l1**3 * np.arcsinh(l2 / l1) + 2 * l1 * l2 * np.sqrt(l2**2 + l1**2)
@@ -215,13 +215,13 @@ def test_printed_eq_2a_is_not_what_is_implemented() -> None:
     k = 3.0
     assert float(m_max(mu, f_n, Rectangle((k * l1, k * l2)))) == pytest.approx(k * implemented, rel=1e-12)
     assert printed_2a(mu, f_n, k * l1, k * l2) == pytest.approx(printed_2a(mu, f_n, l1, l2), rel=1e-12)
-    # The correction replaces 1 / (l1 l2^2) by 1 / (12 l1 l2): a factor l2 / 12 (NOTES.md §1).
+    # The correction replaces 1 / (l1 l2^2) by 1 / (12 l1 l2): a factor l2 / 12 (docs/model.md#eq-2a).
     assert implemented == pytest.approx(printed_2a(mu, f_n, l1, l2) * l2 / 12.0, rel=1e-12)
     assert implemented != pytest.approx(printed_2a(mu, f_n, l1, l2), rel=0.5)
 
 
 def test_mean_distance_is_not_one_of_the_common_shortcuts() -> None:
-    # NOTES.md §1: for a square the polar radius of gyration is +6.7 % and sqrt(2 I / m) +51 %.
+    # docs/model.md#eq-2a: for a square the polar radius of gyration is +6.7 % and sqrt(2 I / m) +51 %.
     d = float(rectangle_mean_distance((1.0, 1.0)))
     radius_of_gyration = np.sqrt(2.0 / 12.0)
     box2d = np.sqrt(2.0 * 2.0 / 12.0)
@@ -239,11 +239,12 @@ def test_gravity_and_normal_force() -> None:
 
 
 def test_f_max_and_m_max_ice_tea() -> None:
-    # paper Table I: ice tea 0.419 kg, mu_s object-table 0.298; footprint 0.09 x 0.09 m (NOTES.md §3).
+    # paper Table I: ice tea 0.419 kg, mu_s object-table 0.298; footprint 0.09 x 0.09 m
+    # (docs/model.md#reference-objects).
     f_n = 0.419 * GRAVITY
     assert float(f_max(0.298, f_n)) == pytest.approx(0.298 * f_n)  # eq. (2b)
     assert float(m_max(0.298, f_n, Rectangle((0.09, 0.09)))) == pytest.approx(0.298 * f_n * 0.034434, rel=2e-5)
-    # Only the ratio is a shape property: m_max / f_max = mean distance (NOTES.md §4).
+    # Only the ratio is a shape property: m_max / f_max = mean distance (docs/model.md#friction-and-weight-cancel).
     assert float(m_max(0.7, 3.0, Polygon(HEXAGON)) / f_max(0.7, 3.0)) == pytest.approx(
         polygon_mean_distance(HEXAGON), rel=1e-14
     )
@@ -340,7 +341,8 @@ def test_start_stop_threshold_on_both_sides_of_one(
 
 
 def test_start_stop_ratio_with_static_and_kinetic_coefficients() -> None:
-    # paper Table I, ice tea: mu_s 0.298, mu_k 0.269, 0.419 kg; footprint 0.09 x 0.09 m (NOTES.md §3).
+    # paper Table I, ice tea: mu_s 0.298, mu_k 0.269, 0.419 kg; footprint 0.09 x 0.09 m
+    # (docs/model.md#reference-objects).
     # A force between the kinetic and the static thresholds keeps a sliding box sliding but cannot start it.
     shape, f_n = Rectangle((0.09, 0.09)), 0.419 * GRAVITY
     p_OC, direction = np.array([-0.045, 0.01]), np.array([1.0, 0.0])

@@ -12,7 +12,7 @@ from pushcli.model.params import FrictionPair, ObjectModel
 from pushcli.model.shapes import Rectangle
 
 # paper Table I, ice tea: 0.419 kg; object-table 0.298 / 0.269; finger-object 0.693 / 0.567.
-# Footprint 0.09 x 0.09 m (NOTES.md §3).
+# Footprint 0.09 x 0.09 m (docs/model.md#reference-objects).
 ICE_TEA = ObjectModel(Rectangle((0.09, 0.09)), 0.419, FrictionPair(0.298, 0.269), FrictionPair(0.693, 0.567))
 
 
@@ -20,8 +20,8 @@ def test_ice_tea_derived_quantities() -> None:
     assert ICE_TEA.normal_force == pytest.approx(0.419 * 9.80665)  # m g, standard gravity
     assert ICE_TEA.f_max() == pytest.approx(0.298 * 0.419 * GRAVITY)  # eq. (2b), static
     assert ICE_TEA.f_max(kinetic=True) == pytest.approx(0.269 * 0.419 * GRAVITY)  # eq. (2b), kinetic
-    assert ICE_TEA.rho == pytest.approx(0.034434, abs=5e-7)  # NOTES.md §1, 0.09 x 0.09 m
-    assert ICE_TEA.m_max() == pytest.approx(ICE_TEA.f_max() * 0.034434, rel=2e-5)  # NOTES.md §1
+    assert ICE_TEA.rho == pytest.approx(0.034434, abs=5e-7)  # docs/model.md#eq-2a, 0.09 x 0.09 m
+    assert ICE_TEA.m_max() == pytest.approx(ICE_TEA.f_max() * 0.034434, rel=2e-5)  # docs/model.md#eq-2a
 
 
 @given(
@@ -36,7 +36,8 @@ def test_ice_tea_derived_quantities() -> None:
 def test_rho_is_the_ratio_for_either_coefficient_and_ignores_mass_and_friction(
     mass: float, static: float, kinetic_fraction: float, scale: float, l1: float, l2: float
 ) -> None:
-    # End of paper Sec. IV / NOTES.md §4: only m_max / f_max shapes the motion; mu and f_n cancel.
+    # End of paper Sec. IV / docs/model.md#friction-and-weight-cancel: only m_max / f_max shapes the
+    # motion; mu and f_n cancel.
     table = FrictionPair(static, kinetic_fraction * static)
     obj = ObjectModel(Rectangle((l1, l2)), mass, table, FrictionPair(0.9, 0.6), m_max_scale=scale)
     assert obj.rho == pytest.approx(obj.m_max() / obj.f_max(), rel=1e-12)

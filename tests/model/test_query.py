@@ -14,7 +14,7 @@ from pushcli.model.se2 import rotate_twist
 from pushcli.model.shapes import Rectangle
 
 # paper Table I, ice tea: 0.419 kg; object-table 0.298 / 0.269; finger-object 0.693 / 0.567.
-# Footprint 0.09 x 0.09 m (NOTES.md §3).
+# Footprint 0.09 x 0.09 m (docs/model.md#reference-objects).
 ICE_TEA = ObjectModel(Rectangle((0.09, 0.09)), 0.419, FrictionPair(0.298, 0.269), FrictionPair(0.693, 0.567))
 
 

@@ -10,14 +10,14 @@ from hypothesis import strategies as st
 from pushcli.errors import GeometryError, InputError
 from pushcli.model.shapes import Polygon, Rectangle, area_centroid, check_polygon
 
-#: MIT push dataset hexagon: circumradius 0.0605 m, corners at k x 60 degrees (paper/NOTES.md §5).
+#: MIT push dataset hexagon: circumradius 0.0605 m, corners at k x 60 degrees (docs/model.md#the-mit-push-dataset).
 HEX_R = 0.0605
 HEXAGON = Polygon(tuple((HEX_R * np.cos(k * np.pi / 3.0), HEX_R * np.sin(k * np.pi / 3.0)) for k in range(6)))
 PENTAGON = Polygon(((-0.03, -0.02), (0.05, -0.035), (0.07, 0.01), (0.02, 0.06), (-0.04, 0.03)))
 TRIANGLE = Polygon(((-0.04, -0.03), (0.06, -0.01), (-0.01, 0.05)))
 SHAPES = [
-    Rectangle((0.09, 0.09)),  # ice tea, paper/NOTES.md §3
-    Rectangle((0.052, 0.192)),  # cereal, paper/NOTES.md §3
+    Rectangle((0.09, 0.09)),  # ice tea, docs/model.md#reference-objects
+    Rectangle((0.052, 0.192)),  # cereal, docs/model.md#reference-objects
     HEXAGON,
     PENTAGON,
     TRIANGLE,

@@ -60,7 +60,8 @@ def test_the_pushing_point_in_the_table_frame_turns_with_the_object() -> None:
 def test_the_pushing_point_keeps_off_the_corners() -> None:
     box = Rectangle((0.09, 0.09))
     # A goal along the diagonal puts the line through a corner: the point moves in along the face,
-    # to 0.8 of the angle to the corner (NOTES §2): 0.045 tan(0.8 x 45 deg) from the face's middle.
+    # to 0.8 of the angle to the corner (docs/model.md#the-push-controllers-constants): 0.045 tan(0.8 x 45 deg)
+    # from the face's middle.
     p = pushing_point(box, [0.0, 0.0, 0.0], [1.0, 1.0, 0.0])
     offset = 0.045 * math.tan(math.radians(36.0))
     assert max(abs(p.point[0]), abs(p.point[1])) == pytest.approx(0.045)

@@ -17,7 +17,7 @@ from pushcli.robot.estimators import (
 )
 
 RATE = 120.0  # Hz, the fingertip sensor
-NOISE = 0.02  # N, default force noise (DESIGN §4)
+NOISE = 0.02  # N, default force noise (docs/config.md#robots)
 MASS, MU_S, MU_K = 0.4, 0.298, 0.269  # ice tea: scale weight, paper Table I
 
 

@@ -1,10 +1,11 @@
 """``pushcli fit`` on simulated pushes with known parameters (the Real pushes issue's check).
 
-The simulator's ground truth is per-point support friction, not the ellipsoid (paper/NOTES.md §4),
-so the fit must recover what the simulator was given (the finger friction, the centre of pressure
-that ``com_offset`` puts off the centroid, the finger radius) while ``m_max_scale`` absorbs the
-ellipsoid's own error: the README measured the ellipsoid turning a pushed box about a fifth slower
-than the support grid does, so the factor comes out near 0.8, not 1.
+The simulator's ground truth is per-point support friction, not the ellipsoid
+(docs/model.md#the-model-against-the-simulator), so the fit must recover what the simulator was
+given (the finger friction, the centre of pressure that ``com_offset`` puts off the centroid, the
+finger radius) while ``m_max_scale`` absorbs the ellipsoid's own error: the README measured the
+ellipsoid turning a pushed box about a fifth slower than the support grid does, so the factor comes
+out near 0.8, not 1.
 """
 
 from __future__ import annotations

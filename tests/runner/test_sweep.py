@@ -75,7 +75,7 @@ vary:
 """
     plan = plan_sweep(load_sweep(write(tmp_path, text)))
     assert [p.id for p in plan.trials] == list(range(2 * 3 * 4))
-    # id = point * trials + sample, the first grid key slowest (README, DESIGN §4)
+    # id = point * trials + sample, the first grid key slowest (README, docs/config.md#sweeps)
     points = [(r, t) for r in (5, 15) for t in ("paper", "fused", "paper")]
     for p in plan.trials:
         rate, kind = points[p.id // 4]
@@ -398,7 +398,7 @@ def test_json_summary_of_a_sweep(tmp_path: Path) -> None:
     assert result.exit_code == 0, result.output
     summary = json.loads(result.stdout)
     for key in ("command", "trial", "seed", "log", "sim_time_s", "wall_time_s", "success"):
-        assert key in summary  # DESIGN §6: always
+        assert key in summary  # docs/summaries.md#keys-of-every-run: always
     assert (summary["command"], summary["trial"], summary["seed"]) == ("sweep", "predict-icetea", 1)
     assert (summary["trials"], summary["completed"], summary["failed"]) == (6, 6, 0)
     assert summary["results"] == str(tmp_path / "out" / "results.csv")

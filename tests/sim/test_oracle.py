@@ -1,4 +1,4 @@
-"""The simulated object against an exact quasi-static solution (paper/NOTES.md §4).
+"""The simulated object against an exact quasi-static solution (docs/model.md#the-exact-quasi-static-oracle).
 
 The oracle is written here, independently of the simulator and of the paper's ellipsoid: with
 the finger sticking at contact point c and moving at v_c, the object twist is

@@ -1,7 +1,7 @@
 """The push controller (Sec. VII-B, eqs. 22-23, Figs. 8-10): one fingertip velocity from the object's
 believed pose, the contact point and the goal.
 
-Frames and symbols (Figs. 8 and 9, NOTES §2):
+Frames and symbols (Figs. 8 and 9, docs/model.md#the-push-controllers-constants):
 
 * the **pushing frame** (Fig. 9) has its x axis from the contact point through the centre, so the
   contact is at ``(c_x, 0)`` with ``c_x < 0``; the finger's velocity there is ``v_for`` along x and
@@ -16,7 +16,7 @@ Frames and symbols (Figs. 8 and 9, NOTES §2):
 * ``e`` is the pushing axis' direction less the wanted one, ``phi`` the orientation error.
 
 Eq. 23: ``v_for = v_ref alpha``; ``v_lat = r_e + r_phi``; ``r_e = s1 e v_for d_extra^2``;
-``r_phi = s2 phi v_for / exp(|t2| d / t1)`` (the magnitude of ``t2``: NOTES §1 on 23d). Both terms
+``r_phi = s2 phi v_for / exp(|t2| d / t1)`` (the magnitude of ``t2``: docs/model.md#eq-23d). Both terms
 turn the object against their error because ``t2 < 0``. ``v_lat`` is then limited to ``15.8 v_for``
 and to the finger's friction cone (eq. 19, with a safety share of the finger friction) plus a
 largest slip speed (eq. 20). ``alpha`` slows the push near the goal; the push stops at the goal or
@@ -39,7 +39,7 @@ from pushcli.model.se2 import rotate_xy, wrap
 
 Array = NDArray[np.float64]
 
-#: ``|v_lat| <= LATERAL_RATIO v_for`` (the authors' code, NOTES §2).
+#: ``|v_lat| <= LATERAL_RATIO v_for`` (the authors' code, docs/model.md#the-push-controllers-constants).
 LATERAL_RATIO = 15.8
 #: The friction cone used to limit ``v_lat``: this share of the finger's static friction (a band).
 CONE_SHARE = 0.8
@@ -77,8 +77,9 @@ class Command:
 
 
 def slow_down(d: float, size: tuple[float, float]) -> float:
-    """``alpha`` (NOTES §2): 1 far away, in proportion to ``d`` below ``max(size) / 1.5`` and
-    quadratically below ``min(size) / 4``; ``size`` is the footprint's extent (m)."""
+    """``alpha`` (docs/model.md#the-push-controllers-constants): 1 far away, in proportion to ``d``
+    below ``max(size) / 1.5`` and quadratically below ``min(size) / 4``; ``size`` is the footprint's
+    extent (m)."""
     far, near = max(size) / 1.5, min(size) / 4.0
     if d >= far:
         return 1.0

@@ -1,5 +1,5 @@
 """Where to push (Sec. VII-A, Fig. 7): the line from the goal through the centre of mass meets the
-far face; the point is kept away from the corners (NOTES §2).
+far face; the point is kept away from the corners (docs/model.md#the-push-controllers-constants).
 
 With ``lead`` > 0 the line is turned by ``-lead`` times the orientation change still to make, so
 that the pushed object turns both ways along its path (an arc) instead of heading straight for the
@@ -21,7 +21,7 @@ from pushcli.model.shapes import Shape
 Array = NDArray[np.float64]
 
 #: A contact may be at most this share of the angle (seen from the centre) between the face's
-#: foot of the normal and its corner (NOTES §2: 0.8 atan(b / a) for a rectangle).
+#: foot of the normal and its corner (docs/model.md#the-push-controllers-constants: 0.8 atan(b / a) for a rectangle).
 CORNER_SHARE = 0.8
 
 

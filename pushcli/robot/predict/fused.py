@@ -9,9 +9,10 @@ An extended Kalman filter on the object's pose (x, y, theta in the table frame):
 * **update**, for each camera pose, *at its capture time*: the filter goes back to its state then,
   applies the pose and runs the model again over the fingertip samples since (a late camera then
   does not drag the estimate behind the motion);
-* camera poses farther than the gate (a Mahalanobis distance, and 3 cm: NOTES §2) are rejected;
-  after ``RESET_AFTER`` rejections in a row the filter believes the camera again (the object was
-  moved by something the model does not see, a poke);
+* camera poses farther than the gate (a Mahalanobis distance, and 3 cm:
+  docs/model.md#the-push-controllers-constants) are rejected; after ``RESET_AFTER`` rejections in a
+  row the filter believes the camera again (the object was moved by something the model does not
+  see, a poke);
 * dropouts need nothing: the model carries on.
 """
 
@@ -45,7 +46,7 @@ SCALE_WALK = 0.1
 STATE_STEP = (1e-5, 1e-5, 1e-4, 1e-3)
 #: Gate on camera poses: squared Mahalanobis distance (chi-square, 3 dof, p = 0.999) and a jump.
 GATE = 16.27
-JUMP = 0.03  # m, or this many camera position deviations if more (a camera far noisier than NOTES §2's)
+JUMP = 0.03  # m, or this many camera deviations if more (docs/model.md#the-push-controllers-constants)
 JUMP_SIGMAS = 5.0
 RESET_AFTER = 3
 #: Seconds of fingertip samples kept to re-integrate after a late camera pose.

@@ -1,5 +1,5 @@
 """The exploration program: the robot measures weight, table friction and finger friction by acting
-on the object (paper Sec. V, Fig. 5, Table I; NOTES §4).
+on the object (paper Sec. V, Fig. 5, Table I; docs/model.md#friction-and-weight-cancel).
 
 One repetition, all on one face of the object, chosen each time so as to push the object back
 towards where it was first seen (re-centring):
@@ -63,7 +63,7 @@ from pushcli.robot.tasks.program import (
 Array = NDArray[np.float64]
 
 # The program's settings. Speeds in m/s, forces relative to the measured noise or limits.
-CORNER_MARGIN = 0.01  # m between a touched point and the face's corners (NOTES §2)
+CORNER_MARGIN = 0.01  # m between a touched point and the face's corners (docs/model.md#the-push-controllers-constants)
 PROBE_SPEED = (0.003, 0.003)  # m/s and m/s^2: the first, pacing push starts slow and speeds up
 LOAD_FAST_TIME = 0.2  # s: a load rises this fast to most of the expected break-away force ...
 LOAD_SLOW_TIME = 0.35  # s: ... and its last part, at least this long, slowly:
