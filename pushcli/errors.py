@@ -3,7 +3,8 @@
 Every error pushcli raises on purpose derives from :class:`PushcliError`, and each subclass also
 derives from the builtin it refines (``ConfigError`` is a ``ValueError``), so callers can catch
 either. Only the command line (``pushcli.cli``) turns them into exit codes: bad input (a
-:class:`InputError`) exits 2, anything else 1.
+:class:`InputError`) exits 2, anything else 1. Input that is usable but looks wrong gives a
+:class:`PushcliWarning` (Python's ``warnings``), which the command line prints and exits 0.
 """
 
 from __future__ import annotations
@@ -58,6 +59,29 @@ class ConfigError(InputError):
     def __init__(self, issues: list[ConfigIssue]) -> None:
         self.issues = list(issues)
         super().__init__("\n".join(str(issue) for issue in self.issues))
+
+
+class PushcliWarning(UserWarning):
+    """Base class of the warnings pushcli gives: the input is usable but looks wrong."""
+
+
+class ConfigWarning(PushcliWarning):
+    """A config value outside the range plausible for a tabletop push (:mod:`pushcli.config.plausible`).
+
+    Parameters
+    ----------
+    issue : ConfigIssue
+        Where the value is and what looks wrong; ``str(warning)`` is ``file:line:col: warning:
+        key: message``.
+    """
+
+    def __init__(self, issue: ConfigIssue) -> None:
+        super().__init__(issue)
+        self.issue = issue
+
+    def __str__(self) -> str:
+        issue = self.issue
+        return f"{issue.where}: warning: {issue.key + ': ' if issue.key else ''}{issue.message}"
 
 
 class LogWriteError(PushcliError, OSError):

@@ -1,7 +1,10 @@
-"""What every command shares: the typer app, its option types, messages, errors and exit codes.
+"""What every command shares: the typer app, its option types, messages, warnings, errors, exit
+codes and ``--json`` output.
 
 Exit codes (DESIGN §3): 0 done; 1 runtime failure; 2 bad input (one line per problem, no
-traceback); 130 interrupted; 143 terminated.
+traceback); 130 interrupted; 143 terminated. Warnings (a config value outside its plausible range)
+go to stderr, each once, and leave the exit code alone. ``--json`` prints JSON Lines: every object
+on one line; a command of many inputs prints one per input, then its aggregate (key ``aggregate``).
 """
 
 from __future__ import annotations
@@ -10,6 +13,7 @@ import json
 import os
 import signal
 import sys
+import warnings
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -50,7 +54,8 @@ SetOption = Annotated[
     ),
 ]
 JsonOption = Annotated[
-    bool, typer.Option("--json", help="Print one JSON object on stdout; human output goes to stderr.")
+    bool,
+    typer.Option("--json", help="Print JSON on stdout, one object per line (JSON Lines); human output goes to stderr."),
 ]
 SeedOption = Annotated[
     int | None, typer.Option("--seed", help="Seed of the run's random draws (default: the trial's seed).")
@@ -65,10 +70,26 @@ def say(message: str) -> None:
     print(message, file=sys.stderr)
 
 
+def json_line(payload: Any) -> str:
+    """One object as a line of JSON Lines: compact, no line breaks."""
+    return json.dumps(payload, separators=(",", ":"))
+
+
 def emit_json(payload: Any, json_out: bool) -> None:
-    """``--json``: the command's one JSON object on stdout."""
+    """``--json``: the command's JSON object on stdout, on one line."""
     if json_out:
-        print(json.dumps(payload, indent=2))
+        print(json_line(payload), flush=True)
+
+
+def emit_json_lines(items: list[dict[str, Any]], aggregate: dict[str, Any] | None, json_out: bool) -> None:
+    """``--json`` of a command of many inputs: one line per input, then ``aggregate`` (under the key
+    ``aggregate``, beside the command's name) on a line of its own."""
+    if json_out:
+        for item in items:
+            print(json_line(item))
+        if aggregate is not None:
+            command = items[0].get("command") if items else None
+            print(json_line({"command": command, "aggregate": aggregate}), flush=True)
 
 
 def fail(message: str, code: int) -> NoReturn:
@@ -98,7 +119,8 @@ def errors(run: bool = False) -> Iterator[None]:
     if run:
         signal.signal(signal.SIGTERM, _on_sigterm)
     try:
-        yield
+        with shown_warnings():
+            yield
     except typer.Exit:
         raise
     except InputError as exc:
@@ -115,6 +137,42 @@ def errors(run: bool = False) -> Iterator[None]:
         if os.environ.get("PUSHCLI_DEBUG"):
             raise
         fail(f"internal error: {type(exc).__name__}: {exc} (set PUSHCLI_DEBUG=1 for a traceback)", 1)
+
+
+@contextmanager
+def shown_warnings() -> Iterator[None]:
+    """pushcli's warnings on stderr as they come, each text once (a sweep loads its base trial once
+    per sample, and each time it would warn again)."""
+    from pushcli.errors import PushcliWarning
+
+    seen: set[str] = set()
+    with warnings.catch_warnings():
+        warnings.simplefilter("always", PushcliWarning)
+        others = warnings.showwarning
+
+        def show(message: Warning | str, category: type[Warning], *where: Any, **more: Any) -> None:
+            if not issubclass(category, PushcliWarning):
+                others(message, category, *where, **more)
+            elif str(message) not in seen:
+                seen.add(str(message))
+                say(str(message))
+
+        warnings.showwarning = show
+        yield
+
+
+def recorded_warnings(caught: list[warnings.WarningMessage]) -> list[str]:
+    """The texts of the pushcli warnings ``warnings.catch_warnings(record=True)`` caught, each once
+    (any other warning caught is shown as it would have been)."""
+    from pushcli.errors import PushcliWarning
+
+    texts = []
+    for w in caught:
+        if issubclass(w.category, PushcliWarning):
+            texts.append(str(w.message))
+        else:  # not ours: shown as it would have been
+            warnings.showwarning(w.message, w.category, w.filename, w.lineno, w.file, w.line)
+    return list(dict.fromkeys(texts))
 
 
 def overrides(values: list[str] | None) -> list[Override]:

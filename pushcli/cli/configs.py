@@ -9,7 +9,18 @@ from typing import Annotated, Any
 
 import typer
 
-from pushcli.cli.common import PANEL_CONFIG, JsonOption, SetOption, app, emit_json, errors, overrides, say
+from pushcli.cli.common import (
+    PANEL_CONFIG,
+    JsonOption,
+    SetOption,
+    app,
+    emit_json,
+    emit_json_lines,
+    errors,
+    overrides,
+    recorded_warnings,
+    say,
+)
 from pushcli.cli.render import answer_json, show_model
 
 
@@ -36,39 +47,54 @@ def validate(
     set_: SetOption = None,
     json_out: JsonOption = False,
 ) -> None:
-    """Load and check configs; print [b]file:line:col: key.path: message[/b] for each problem."""
-    with errors():
-        from pushcli.config import load
-        from pushcli.config.document import display_path
-        from pushcli.errors import ConfigError
+    """Load and check configs; print [b]file:line:col: key.path: message[/b] for each problem.
 
+    Values that are valid but implausible for a tabletop push (a size in cm, a mass in g, ...) get
+    [b]file:line:col: warning: key.path: message[/b] with the unit expected; they keep exit 0.
+    """
+    with errors():
         changes = overrides(set_)
-        results: list[dict[str, Any]] = []
-        for path, problem in _config_files(paths):
-            shown = display_path(path)
-            if problem is not None:
-                results.append({"path": shown, "kind": None, "ok": False, "errors": [f"{shown}: {problem}"]})
-                continue
-            try:
-                spec = load(path, changes)
-            except ConfigError as exc:
-                # An override's problem names the --set; say which file it was applied to.
-                found = [f"{i} (in {shown})" if i.where.startswith("--set") else str(i) for i in exc.issues]
-                results.append({"path": shown, "kind": None, "ok": False, "errors": found})
-                continue
-            kind = type(spec).__name__.removesuffix("Spec").lower()
-            name = getattr(spec, "name", None) or ""
-            results.append({"path": shown, "kind": kind, "name": name, "ok": True, "errors": []})
+        results = [_validated(path, problem, changes) for path, problem in _config_files(paths)]
         bad = [r for r in results if not r["ok"]]
         for r in results:
             if r["ok"]:
                 say(f"ok    {r['path']}  ({r['kind']}{' ' + r['name'] if r['name'] else ''})")
-            for line in r["errors"]:
+            for line in (*r["errors"], *r["warnings"]):
                 say(line)
-        say(f"{len(results) - len(bad)} of {len(results)} config files valid")
-        emit_json({"command": "validate", "ok": not bad, "files": results}, json_out)
+        warned = sum(len(r["warnings"]) for r in results)
+        say(f"{len(results) - len(bad)} of {len(results)} config files valid, {warned} warnings")
+        if len(results) == 1 and paths[0].is_file():
+            emit_json(results[0], json_out)
+        else:
+            aggregate = {"files": len(results), "valid": len(results) - len(bad), "warnings": warned}
+            emit_json_lines(results, aggregate, json_out)
         if bad:
             raise typer.Exit(2)
+
+
+def _validated(path: Path, problem: str | None, changes: list[Any]) -> dict[str, Any]:
+    """One file's result: its kind and name, errors and warnings (the lines printed for them)."""
+    import warnings
+
+    from pushcli.config import load
+    from pushcli.config.document import display_path
+    from pushcli.errors import ConfigError
+
+    shown = display_path(path)
+    result: dict[str, Any] = {"command": "validate", "path": shown, "kind": None, "name": "", "ok": False}
+    if problem is not None:
+        return {**result, "errors": [f"{shown}: {problem}"], "warnings": []}
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            spec = load(path, changes)
+        except ConfigError as exc:
+            # An override's problem names the --set; say which file it was applied to.
+            found = [f"{i} (in {shown})" if i.where.startswith("--set") else str(i) for i in exc.issues]
+            return {**result, "errors": found, "warnings": recorded_warnings(caught)}
+    kind = type(spec).__name__.removesuffix("Spec").lower()
+    name = getattr(spec, "name", None) or ""
+    return {**result, "kind": kind, "name": name, "ok": True, "errors": [], "warnings": recorded_warnings(caught)}
 
 
 @app.command(rich_help_panel=PANEL_CONFIG)

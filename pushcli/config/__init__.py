@@ -19,7 +19,7 @@ _LAZY = {
     "load_trial_text": "loader",
     "load_sweep": "sweeps",
     "load_estimates": "loader",
-    "estimates_text": "loader",
+    "estimates_text": "estimates",
     "detect_kind": "loader",
     "parse_override": "overrides",
     "make_override": "overrides",

@@ -7,7 +7,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from pathlib import Path
 
-from pushcli.config.loader import Kind, load_document, validate_document
+from pushcli.config.loader import Kind, read_document, validate_document
 from pushcli.config.overrides import Override
 from pushcli.config.sweeps import sweep_of
 from pushcli.config.types import ConfigSpec
@@ -30,8 +30,8 @@ def load(path: Path | str, overrides: Iterable[Override] = (), expect: Kind | No
     ConfigError
         With every problem found, each at its file, line, column and key.
     """
-    kind, doc = load_document(path, overrides, expect)
+    kind, doc, early = read_document(path, overrides, expect)
     source = Path(path).resolve()
     if kind == "sweep":
-        return sweep_of(doc, source)
-    return validate_document(kind, doc, source)
+        return sweep_of(doc, source)  # a sweep includes no file (its base is checked as a trial)
+    return validate_document(kind, doc, source, early)

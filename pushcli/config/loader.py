@@ -2,35 +2,38 @@
 
 Every problem becomes a :class:`~pushcli.errors.ConfigIssue` that names the file, line and
 column of the offending value and its dotted key, so ``pushcli validate`` can print them all.
+They are reported together: an include that is missing, the schema's errors of the rest, and the
+checks of what did validate (a trial's object and robot when the trial itself does not). Values
+outside their plausible range (:mod:`pushcli.config.plausible`) are warned of
+(:class:`~pushcli.errors.ConfigWarning`), also beside errors.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import difflib
-import re
 import typing
-from collections.abc import Iterable, Sequence
+import warnings
+from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any, Literal, TypeVar
 
 from pydantic import BaseModel, ValidationError
 
 from pushcli.config import build
-from pushcli.config.checks import check_estimates, check_object, check_robot, check_trial
-from pushcli.config.document import Document, Key, Origin, display_path, dump_yaml, parse_yaml, read_yaml, step
+from pushcli.config.checks import Problems, check_estimates, check_object, check_robot, check_trial
+from pushcli.config.document import Document, Key, Origin, display_path, dump_yaml, parse_yaml, read_yaml
 from pushcli.config.overrides import Override, apply_override
+from pushcli.config.plausible import plausible_estimates, plausible_object, plausible_robot, plausible_trial
 from pushcli.config.schema import EstimatesConfig, ObjectConfig, RobotConfig, SweepConfig, TrialConfig
+from pushcli.config.schema_errors import located
 from pushcli.config.types import (
-    ESTIMATE_NAMES,
     ConfigSpec,
     EstimatesSpec,
     ObjectSpec,
     RobotSpec,
     TrialSpec,
 )
-from pushcli.errors import ConfigError, ConfigIssue
-from pushcli.model.params import Estimate
+from pushcli.errors import ConfigError, ConfigIssue, ConfigWarning
 
 Kind = Literal["object", "robot", "trial", "sweep", "estimates"]
 SCHEMAS: dict[Kind, type[BaseModel]] = {
@@ -43,6 +46,9 @@ SCHEMAS: dict[Kind, type[BaseModel]] = {
 #: Keys of a trial that may name another config file, and the kind that file must be.
 INCLUDES: dict[str, Kind] = {"object": "object", "robot": "robot"}
 T = TypeVar("T", bound=BaseModel)
+#: Problems found before validation, each with the key it leaves unusable (where the schema's own
+#: error would only repeat it).
+Early = list[tuple[Key, ConfigIssue]]
 
 
 def detect_kind(data: Any) -> Kind | None:
@@ -86,20 +92,24 @@ def _resolve(doc: Document, key: Key) -> Path:
     return path if path.is_absolute() else (doc.origin(key).base_dir / path).resolve()
 
 
-def _expand_includes(doc: Document, issues: list[ConfigIssue]) -> None:
-    """Replace ``object:`` and ``robot:`` paths by the files they name."""
+def _expand_includes(doc: Document, early: Early) -> None:
+    """Replace ``object:`` and ``robot:`` paths by the files they name (each reported once)."""
     for key, kind in INCLUDES.items():
-        if not isinstance(doc.get((key,)), str):
+        if not isinstance(doc.get((key,)), str) or any(found == (key,) for found, _ in early):
             continue
         path = _resolve(doc, (key,))
         if not path.is_file():
-            issues.append(doc.issue((key,), f"no {kind} config at {display_path(path)}"))
+            early.append(((key,), doc.issue((key,), f"no {kind} config at {display_path(path)}")))
             continue
-        included = read_yaml(path, root=(key,))
+        try:
+            included = read_yaml(path, root=(key,))
+        except ConfigError as exc:  # unreadable, or a syntax error: reported with the trial's problems
+            early += [((key,), issue) for issue in exc.issues]
+            continue
         found = detect_kind(included.data)
         if found != kind:
             what = _a(found) + " config" if found else "not a recognisable config"
-            issues.append(doc.issue((key,), f"{display_path(path)} is {what}, expected {_a(kind)} config"))
+            early.append(((key,), doc.issue((key,), f"{display_path(path)} is {what}, expected {_a(kind)} config")))
             continue
         doc.graft((key,), included)
 
@@ -121,94 +131,52 @@ def _resolve_paths(doc: Document, kind: Kind, issues: list[ConfigIssue]) -> None
 # --- pydantic errors to located issues ------------------------------------------------------
 
 
-def _match(doc: Document, loc: Sequence[str | int]) -> Key:
-    """Follow a pydantic error location through the data, skipping union tags it inserts."""
-    node, key = doc.data, []
-    for part in loc:
-        found, child = step(node, part)
-        if found:
-            node = child
-            key.append(part)
-    return tuple(key)
-
-
-def _models_in(annotation: Any) -> list[type[BaseModel]]:
-    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return [annotation]
-    found: list[type[BaseModel]] = []
-    if typing.get_origin(annotation) is typing.Annotated:
-        return _models_in(typing.get_args(annotation)[0])
-    for arg in typing.get_args(annotation):
-        found += _models_in(arg)
-    return found
-
-
-def _tagged(model: type[BaseModel], tag: str) -> bool:
-    field = model.model_fields.get("type")
-    return field is not None and typing.get_args(field.annotation) == (tag,)
-
-
-def _allowed_keys(schema: type[BaseModel], loc: Sequence[str | int]) -> list[str]:
-    """Keys the schema allows at a location (following union tags such as a shape's type)."""
-    models = [schema]
-    for part in loc:
-        if any(part in model.model_fields for model in models):
-            fields = [model.model_fields[str(part)] for model in models if part in model.model_fields]
-            models = [m for field in fields for m in _models_in(field.annotation)]
-        elif isinstance(part, str) and any(_tagged(model, part) for model in models):
-            models = [model for model in models if _tagged(model, part)]
-    return sorted({name for model in models for name in model.model_fields})
-
-
-def _describe(value: Any) -> str:
-    if isinstance(value, dict):
-        return "a mapping"
-    if isinstance(value, list):
-        return f"a list of {len(value)}"
-    return repr(value)
-
-
-def _message(error: Any, schema: type[BaseModel]) -> str:
-    kind, loc, value = error["type"], error["loc"], error.get("input")
-    if kind == "missing":
-        return "missing required key"
-    if kind == "extra_forbidden":
-        name = str(loc[-1])
-        allowed = _allowed_keys(schema, loc[:-1])
-        close = difflib.get_close_matches(name, allowed, n=1, cutoff=0.75)
-        hint = f" (did you mean '{close[0]}'?)" if close else f"; allowed keys: {', '.join(allowed)}"
-        return f"unknown key{hint}"
-    if kind == "shape_type":
-        kinds = "rectangle (with size) or polygon (with vertices)"
-        if isinstance(value, dict) and "type" in value:
-            return f"unknown shape type {value['type']!r}; expected {kinds}"
-        return f"missing key type: {kinds}" if isinstance(value, dict) else f"expected a mapping with type: {kinds}"
-    if kind == "union_tag_invalid":
-        return f"unknown type '{error['ctx']['tag']}'; expected one of {error['ctx']['expected_tags']}"
-    if kind == "union_tag_not_found":
-        return f"missing key {error['ctx']['discriminator']} (which kind of value this is)"
-    message = re.sub(r" or instance of \w+", "", str(error["msg"]).removeprefix("Value error, "))
-    if kind == "value_error" or isinstance(value, dict):
-        return message
-    hint = "; quote it if you mean text" if isinstance(value, bool) and kind in ("string_type", "literal_error") else ""
-    return f"{message} (got {_describe(value)}{hint})"
-
-
-def _validate(doc: Document, schema: type[T]) -> T:
+def _validate(doc: Document, schema: type[T], early: Sequence[tuple[Key, ConfigIssue]] = ()) -> tuple[T | None, Early]:
+    """The document checked against ``schema``: the model, or None and the errors in file order
+    (but those under a key of an ``early`` problem, which already said what is wrong there)."""
     try:
-        return schema.model_validate(doc.data)
+        return schema.model_validate(doc.data), []
     except ValidationError as exc:
-        issues = []
-        for error in exc.errors(include_url=False):
-            key = _match(doc, error["loc"])
-            if error["type"] == "missing":
-                key = (*key, error["loc"][-1])
-            at_key = error["type"] in ("extra_forbidden", "missing")
-            origin = doc.locate(key, at_key)
-            issues.append(
-                ((origin.source, origin.line or 0, origin.col or 0), doc.issue(key, _message(error, schema), at_key))
-            )
-        raise ConfigError([issue for _, issue in sorted(issues, key=lambda pair: pair[0])]) from None
+        blocked = [key for key, _ in early]
+        found = located(doc, schema, exc)
+        return None, [(key, issue) for key, issue in found if not any(key[: len(b)] == b for b in blocked)]
+
+
+#: A trial's parts checked on their own when the trial does not validate: key, schema, builder,
+#: checks, plausible ranges.
+PARTS: tuple[
+    tuple[str, type[BaseModel], Callable[[Any], Any], Callable[..., Problems], Callable[..., Problems]], ...
+] = (
+    ("object", ObjectConfig, build.object_spec, check_object, plausible_object),
+    ("robot", RobotConfig, build.robot_spec, check_robot, plausible_robot),
+)
+
+
+def _parts(doc: Document, bad: list[Key], warn: bool) -> list[ConfigIssue]:
+    """The checks (and warnings) of a trial's object and robot that validated, the trial failing."""
+    issues: list[ConfigIssue] = []
+    for name, schema, make, check, plausible in PARTS:
+        data = doc.get((name,))
+        if not isinstance(data, dict) or any(key[:1] == (name,) for key in bad):
+            continue
+        try:
+            spec = make(schema.model_validate(data))
+        except ValidationError:  # not reached: the trial's validation found nothing here
+            continue
+        problems = check(spec, (name,))
+        issues += [doc.issue(key, message) for key, message in problems]
+        if warn:
+            _warn(doc, plausible(spec, (name,)), problems)
+    return issues
+
+
+def _warn(doc: Document, doubts: Problems, problems: Problems) -> None:
+    """Warn of each value outside its plausible range, at its file, line and key (but those the
+    ``problems`` found wrong: an error says it)."""
+    wrong = {key for key, _ in problems}
+    for key, message in doubts:
+        if key not in wrong:
+            warnings.warn(ConfigWarning(doc.issue(key, message)), stacklevel=4)
 
 
 # --- the pipeline ---------------------------------------------------------------------------
@@ -225,21 +193,47 @@ def load_document(
         For an unreadable file, a syntax error, an unknown kind, a missing include or an
         override that cannot be placed.
     """
-    doc = read_yaml(Path(path))
-    kind = _kind_or_fail(doc, expect)
-    issues: list[ConfigIssue] = []
-    if kind == "trial":
-        _expand_includes(doc, issues)
-    for override in overrides:
-        apply_override(doc, override)
-        if kind == "trial":
-            _expand_includes(doc, issues)
-    if issues:
-        raise ConfigError(issues)
+    kind, doc, early = read_document(path, overrides, expect)
+    if early:
+        raise ConfigError([issue for _, issue in early])
     return kind, doc
 
 
-def validated(kind: Kind, doc: Document) -> BaseModel:
+def read_document(
+    path: Path | str, overrides: Iterable[Override] = (), expect: Kind | None = None
+) -> tuple[Kind, Document, Early]:
+    """:func:`load_document`, the problems of its includes returned (to report with the rest).
+
+    Raises
+    ------
+    ConfigError
+        For an unreadable file, a syntax error, an unknown kind or an override that cannot be placed.
+    """
+    doc = read_yaml(Path(path))
+    kind = _kind_or_fail(doc, expect)
+    early: Early = []
+    if kind == "trial":
+        _expand_includes(doc, early)
+    for override in overrides:
+        apply_override(doc, override)
+        if kind == "trial":
+            _expand_includes(doc, early)
+    return kind, doc, early
+
+
+def _checked(kind: Kind, doc: Document, early: Early, warn: bool) -> tuple[BaseModel | None, list[ConfigIssue]]:
+    """Paths resolved and the schema checked: the model (None if it failed) and every problem so far,
+    with the checks of a failing trial's parts that validated."""
+    issues = [issue for _, issue in early]
+    _resolve_paths(doc, kind, issues)
+    config, found = _validate(doc, SCHEMAS[kind], early)
+    issues += [issue for _, issue in found]
+    if config is None and kind == "trial":
+        issues += _parts(doc, [key for key, _ in (*early, *found)], warn)
+    return config, issues
+
+
+def validated(kind: Kind, doc: Document, early: Sequence[tuple[Key, ConfigIssue]] = ()) -> BaseModel:
     """A loaded document's paths resolved and its keys and values checked against its kind's schema.
 
     Raises
@@ -247,42 +241,52 @@ def validated(kind: Kind, doc: Document) -> BaseModel:
     ConfigError
         With one located issue per problem found.
     """
-    issues: list[ConfigIssue] = []
-    _resolve_paths(doc, kind, issues)
-    if issues:
+    config, issues = _checked(kind, doc, list(early), warn=True)
+    if issues or config is None:
         raise ConfigError(issues)
-    return _validate(doc, SCHEMAS[kind])
+    return config
 
 
-def validate_document(kind: Kind, doc: Document, source: Path | None = None) -> ConfigSpec:
+def validate_document(
+    kind: Kind,
+    doc: Document,
+    source: Path | None = None,
+    early: Sequence[tuple[Key, ConfigIssue]] = (),
+    warn: bool = True,
+) -> ConfigSpec:
     """Validate a loaded document (any kind but a sweep: :mod:`pushcli.config.sweeps`) and build its
-    frozen dataclass.
+    frozen dataclass. ``early``: the problems :func:`read_document` found; ``warn``: warn of values
+    outside their plausible range.
 
     Raises
     ------
     ConfigError
         With one located issue per problem found.
     """
-    config = validated(kind, doc)
+    config, issues = _checked(kind, doc, list(early), warn)
+    if config is None:
+        raise ConfigError(issues)
     spec: ConfigSpec
     if kind == "object":
         spec = build.object_spec(config)
-        problems = check_object(spec)
+        problems, doubts = check_object(spec), plausible_object(spec)
     elif kind == "robot":
         spec = build.robot_spec(config)
-        problems = check_robot(spec)
+        problems, doubts = check_robot(spec), plausible_robot(spec)
     elif kind == "estimates":
         spec = build.estimates_spec(config, source)
-        problems = check_estimates(spec)
+        problems, doubts = check_estimates(spec), plausible_estimates(spec)
     else:
         assert kind == "trial", f"a {kind} is validated by its own module"
         spec = build.trial_spec(config, source, "")
         resolved = config.model_dump(mode="json")
         resolved["predictor"]["type"] = spec.predictor.type  # the predictor that runs (a push's default)
         spec = dataclasses.replace(spec, resolved_yaml=dump_yaml(resolved))
-        problems = check_trial(spec)
-    if problems:
-        raise ConfigError([doc.issue(key, message) for key, message in problems])
+        problems, doubts = check_trial(spec), plausible_trial(spec)
+    if warn:
+        _warn(doc, doubts, problems)
+    if issues or problems:
+        raise ConfigError([*issues, *(doc.issue(key, message) for key, message in problems)])
     if isinstance(spec, TrialSpec) and spec.belief.kind == "file":
         # The belief's file is read once the trial is sound (its object's name is checked against it).
         belief = dataclasses.replace(spec.belief, estimates=_estimates_of(config, doc))
@@ -312,8 +316,8 @@ def _load(path: Path | str, overrides: Iterable[Override], kind: Kind) -> Config
     ConfigError
         With every problem found, each at its file, line, column and key.
     """
-    found, doc = load_document(path, overrides, kind)
-    return validate_document(found, doc, Path(path).resolve())
+    found, doc, early = read_document(path, overrides, kind)
+    return validate_document(found, doc, Path(path).resolve(), early)
 
 
 def load_trial_text(text: str, source: str, overrides: Iterable[Override] = ()) -> TrialSpec:
@@ -330,14 +334,14 @@ def load_trial_text(text: str, source: str, overrides: Iterable[Override] = ()) 
     """
     doc = parse_yaml(text, Origin(source, Path.cwd()))
     kind = _kind_or_fail(doc, "trial")
-    issues: list[ConfigIssue] = []
-    _expand_includes(doc, issues)
+    early: Early = []
+    _expand_includes(doc, early)
     for override in overrides:
         apply_override(doc, override)
-        _expand_includes(doc, issues)
-    if issues:
-        raise ConfigError(issues)
-    return typing.cast(TrialSpec, validate_document(kind, doc, None))
+        _expand_includes(doc, early)
+    # Written by pushcli (a log's config, an import's): no warnings of its values, which were the
+    # user's files' (warned of when they were loaded).
+    return typing.cast(TrialSpec, validate_document(kind, doc, None, early, warn=False))
 
 
 def load_object(path: Path | str, overrides: Iterable[Override] = ()) -> ObjectSpec:
@@ -364,67 +368,13 @@ def check_trial_keys(path: Path | str, overrides: Iterable[Override] = ()) -> No
     ConfigError
         With one located issue per problem found.
     """
-    kind, doc = load_document(path, overrides, "trial")
-    issues: list[ConfigIssue] = []
+    kind, doc, early = read_document(path, overrides, "trial")
+    issues = [issue for _, issue in early]
     _resolve_paths(doc, kind, issues)
+    _, found = _validate(doc, TrialConfig, early)
+    issues += [issue for _, issue in found]
     if issues:
         raise ConfigError(issues)
-    _validate(doc, TrialConfig)
-
-
-ESTIMATED = ("mass", "table_static", "table_kinetic", "finger_static", "finger_kinetic")
-#: The header of an estimates file, by what wrote it.
-ESTIMATES_HEADER = {
-    "explore": "# What exploration measured (pushcli explore); a trial's `belief:` may point here.\n"
-    "# Each value's std is its standard error; spread is the repetitions' standard deviation.\n",
-    "fit": "# What a fit of recorded pushes found (pushcli fit); a trial's `belief:` and `replay --belief`\n"
-    "# may point here. The values it does not hold are the object config's.\n",
-}
-
-
-def estimates_text(
-    obj: ObjectSpec,
-    values: dict[str, Estimate],
-    source: dict[str, str | int | float],
-    by: Literal["explore", "fit"] = "explore",
-) -> str:
-    """The estimates YAML a trial's ``belief:`` accepts, for what was measured of ``obj``.
-
-    Parameters
-    ----------
-    obj : ObjectSpec
-        The explored object (its name and footprint go into the file).
-    values : dict
-        An :class:`~pushcli.config.types.Estimate` per measured parameter: exploration gives all
-        of mass (kg), table_static, table_kinetic, finger_static and finger_kinetic; a fit of
-        pushes some of :data:`~pushcli.config.types.ESTIMATE_NAMES`.
-    source : dict
-        Where the estimates came from (trial, log, seed, ...), for the reader.
-    by : {"explore", "fit"}
-        What measured them.
-    """
-    needed = ESTIMATED if by == "explore" else ()
-    missing = [name for name in needed if name not in values]
-    unknown = [name for name in values if name not in ESTIMATE_NAMES]
-    if missing or unknown or not values:
-        what = f"no value for {', '.join(missing)}" if missing else f"unknown estimates {', '.join(unknown) or 'none'}"
-        raise ConfigError([ConfigIssue("estimates", "", what)])
-    data = {
-        "object": obj.name,
-        "shape": build.shape_config(obj.shape),
-        "estimates": {name: _estimate_entry(values[name]) for name in ESTIMATE_NAMES if name in values},
-        "source": dict(source),
-    }
-    return ESTIMATES_HEADER[by] + dump_yaml(data)
-
-
-def _estimate_entry(estimate: Estimate) -> dict[str, Any]:
-    """An estimate as the file holds it: value, std (its standard error), n, and the repetitions'
-    spread where there were several."""
-    entry: dict[str, Any] = {"value": estimate.value, "std": estimate.std, "n": estimate.n}
-    if estimate.spread is not None:
-        entry["spread"] = estimate.spread
-    return entry
 
 
 def load_estimates(path: Path | str, overrides: Iterable[Override] = ()) -> EstimatesSpec:

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from pushcli.config import load_object
-from pushcli.config.loader import estimates_text
+from pushcli.config.estimates import estimates_text
 from pushcli.config.types import ObjectSpec
 from pushcli.data import PROBE_RADIUS, OutlineFit, outline_fit
 from pushcli.errors import InputError

@@ -175,3 +175,62 @@ def test_folder_is_searched(tmp_path: Path) -> None:
     assert code == 2
     assert "1 of 2 config files valid" in out
     assert "b.yml:4:7: mass:" in out
+
+
+# --- every stage in one pass -----------------------------------------------------------------
+
+ROBOT = Path(__file__).resolve().parents[2] / "configs" / "robots" / "rosie.yaml"
+TRIAL = """\
+name: t
+task: predict
+object: missing.yaml
+robot: robot.yaml
+start: [0.6, 0.0, 0.0]
+colour: red
+time_limit: -3
+finger_path: [{to: [0.6, 0.0], speed: 0.02}]
+"""
+
+
+def test_a_missing_object_hides_neither_the_trials_errors_nor_the_robots_checks(tmp_path: Path) -> None:
+    """The object file is missing, the trial has an unknown key and a bad value, and its robot's
+    home is outside a joint limit (a check on the built robot): all four at once, in that order
+    (missing files, the trial's schema, the checks of the parts that validated)."""
+    rosie = ROBOT.read_text()
+    assert "home: [-1.64, 1.70, 0.94]" in rosie
+    robot = write(tmp_path, rosie.replace("home: [-1.64, 1.70, 0.94]", "home: [-1.64, 1.70, 3.00]"), "robot.yaml")
+    trial = write(tmp_path, TRIAL, "trial.yaml")
+    code, out = validate(str(trial))
+    assert code == 2, out
+    allowed = "belief, controller, finger_path, goal, name, object, perturbations, predictor, repetitions, robot, "
+    allowed += "seed, sim, start, table, task, time_limit"
+    home = rosie.splitlines().index(next(line for line in rosie.splitlines() if line.startswith("  home:"))) + 1
+    assert [line for line in out.splitlines() if line.startswith(str(tmp_path))] == [
+        f"{trial}:3:9: object: no object config at {tmp_path / 'missing.yaml'}",
+        f"{trial}:6:1: colour: unknown key; allowed keys: {allowed}",
+        f"{trial}:7:13: time_limit: Input should be greater than 0 (got -3)",
+        f"{robot}:{home}:23: arm.home.2: 3.0 rad is outside joint 2's limits [-2.6, 2.6]",
+    ]
+
+
+def test_an_unreadable_include_and_the_trials_own_errors_come_together(tmp_path: Path) -> None:
+    write(tmp_path, "name: [box\n", "missing.yaml")  # a YAML syntax error in the object file
+    trial = write(tmp_path, TRIAL.replace("robot: robot.yaml", f"robot: {ROBOT}"), "trial.yaml")
+    code, out = validate(str(trial))
+    assert code == 2, out
+    located = [line for line in out.splitlines() if line.startswith(str(tmp_path))]
+    assert len(located) == 3, out
+    assert located[0].startswith(f"{tmp_path / 'missing.yaml'}:2:1: YAML syntax error")
+    assert located[1].startswith(f"{trial}:6:1: colour: unknown key")
+    assert located[2] == f"{trial}:7:13: time_limit: Input should be greater than 0 (got -3)"
+
+
+def test_a_missing_belief_file_and_the_domain_checks_come_together(tmp_path: Path) -> None:
+    configs = Path(__file__).resolve().parents[2] / "configs"
+    text = (configs / "trials" / "push-icetea.yaml").read_text().replace("../", f"{configs}/")
+    text = text.replace("belief: nominal", "belief: nope.yaml").replace("goal: [0.70, -0.12, 0.0]", "goal: [5, 0, 0]")
+    trial = write(tmp_path, text, "trial.yaml")
+    code, out = validate(str(trial))
+    assert code == 2, out
+    located = [line.split(": ")[1] for line in out.splitlines() if line.startswith(str(trial))]
+    assert located == ["belief", "goal", "goal"], out  # missing file; off the table, out of reach
