@@ -97,7 +97,9 @@ def import_mcube(
     probe and the force /sensors/fingertip; times start at 0. [b]pushcli replay[/b] then runs a
     predictor on it.
 
-    A file refused among several (malformed, foreign, or an outline the probe enters) is reported
+    A file whose name names another shape than the object config (shape=rect1 read with
+    mcube-rect3: an object config's shape is its name less "mcube-") is refused, as is a file
+    malformed, foreign, or with an outline the probe enters. Refused among several, it is reported
     and skipped; the others are converted, and the command then exits 2.
     """
     with errors():

@@ -25,6 +25,11 @@ every convention it relies on against the data, repairs what is safe to repair, 
   force: untared, 10 of them would be ``contradicts``.
 - **Outline.** :func:`check_outline` puts the probe centre in the object frame and refuses an
   object config whose outline (grown by the probe radius) the probe would enter.
+- **Shape.** :func:`check_shape` refuses a file whose name names another shape than the object
+  config's (a rect1 push read with the rect3 plate: where the two outlines agree on the pushed
+  side, the outline check passes). An object config names its shape by its ``name``, less a
+  leading ``mcube-``: ``mcube-rect1`` is ``rect1``, and ``mcube-rect1-plywood`` (anything after a
+  further hyphen) a variant of it. A file name without ``shape=`` passes.
 
 Times are left as recorded (Unix seconds); the importer shifts them to start at 0.
 """
@@ -51,6 +56,7 @@ __all__ = [
     "Push",
     "Source",
     "check_outline",
+    "check_shape",
     "find_pushes",
     "fingertip_samples",
     "outline_fit",
@@ -158,6 +164,36 @@ def parse_name(name: str) -> dict[str, str | float]:
         except ValueError:
             meta[key] = value
     return meta
+
+
+def check_shape(source: Source, object_name: str, object_file: object) -> None:
+    """Refuse a push whose file name says ``shape=K`` when the object config is of another shape.
+
+    Parameters
+    ----------
+    source : Path or (Path, str)
+        The push file (its name is read, not its content).
+    object_name : str
+        The object config's ``name``: its shape, less a leading ``mcube-`` and any ``-<variant>``
+        after the shape (``mcube-rect1``, ``mcube-rect1-plywood``: rect1).
+    object_file : object
+        The object config's file, for the message.
+
+    Raises
+    ------
+    InputError
+        Naming the file, its shape and the object config's.
+    """
+    found = re.search(r"(?:^|_)shape=([^_]+)", stem(source))
+    own = object_name.removeprefix("mcube-")
+    if found is None or own == found.group(1) or own.startswith(f"{found.group(1)}-"):
+        return
+    named = found.group(1)
+    raise InputError(
+        f"{label(source)}: a push of shape {named} (its name says shape={named}), but the object config "
+        f"{object_file} is {object_name!r}, of shape {own.split('-', 1)[0]}: give the {named} object (an object "
+        f"config named mcube-{named}, or mcube-{named}-<variant>)"
+    )
 
 
 def _in_order(t: np.ndarray) -> np.ndarray:

@@ -52,12 +52,15 @@ def push_from_log(path: Path) -> RecordedPush:
     return RecordedPush(str(path), tip, pose, trial.robot.finger.radius)
 
 
-def push_from_dataset(source: Any) -> RecordedPush:
+def push_from_dataset(source: Any, obj: ObjectSpec | None = None, object_file: Path | None = None) -> RecordedPush:
     """A recorded push from a file of the MIT push dataset, laid out as ``import mcube`` writes it:
     fingertip samples at the force samples (the probe's position interpolated there), times from
-    the earliest sample of the three streams."""
-    from pushcli.data.mcube import fingertip_samples, read_push
+    the earliest sample of the three streams. With ``obj``, a file whose name names another shape
+    is refused (:func:`pushcli.data.check_shape`)."""
+    from pushcli.data.mcube import check_shape, fingertip_samples, read_push
 
+    if obj is not None:
+        check_shape(source, obj.name, object_file or obj.name)
     push = read_push(source)
     tips = fingertip_samples(push)
     tips[:, 0] -= push.start
@@ -66,14 +69,16 @@ def push_from_dataset(source: Any) -> RecordedPush:
     return RecordedPush(str(push.source), tips, poses)
 
 
-def read_pushes(paths: Sequence[Path]) -> list[RecordedPush]:
+def read_pushes(
+    paths: Sequence[Path], obj: ObjectSpec | None = None, object_file: Path | None = None
+) -> list[RecordedPush]:
     """Every push under ``paths``: pushcli logs (files, or folders holding them) and MIT push
-    dataset files, folders or archives.
+    dataset files, folders or archives (with ``obj``, each of its shape: :func:`push_from_dataset`).
 
     Raises
     ------
     InputError
-        For a path that holds no push, or a file that is not one.
+        For a path that holds no push, a file that is not one, or a dataset file of another shape.
     """
     pushes: list[RecordedPush] = []
     for path in paths:
@@ -87,7 +92,7 @@ def read_pushes(paths: Sequence[Path]) -> list[RecordedPush]:
         else:
             from pushcli.data.mcube import find_pushes
 
-            pushes += [push_from_dataset(source) for source in find_pushes([path])]
+            pushes += [push_from_dataset(source, obj, object_file) for source in find_pushes([path])]
     if not pushes:
         raise InputError(f"no pushes found in {', '.join(map(str, paths))}")
     return pushes
@@ -149,7 +154,7 @@ def run_fit(
     if probe_radius is not None and not (probe_radius > 0 and math.isfinite(probe_radius)):
         raise InputError(f"--probe-radius must be > 0 m, got {probe_radius:g}")
     obj = load_object(object_file)
-    pushes = read_pushes(paths)
+    pushes = read_pushes(paths, obj, object_file)
     fits = check_outlines(pushes, obj.shape, probe_radius)
     started = time.perf_counter()
     radius_std, radius_n = None, 0

@@ -1,6 +1,7 @@
 """``pushcli import mcube``: pushes of the MIT push dataset (NOTES §5) as pushcli logs.
 
-Each push is read and checked by :func:`pushcli.data.read_push` (repairs, force convention) and
+Each push is matched to the object config by its file name's shape (:func:`pushcli.data.check_shape`),
+read and checked by :func:`pushcli.data.read_push` (repairs, force convention) and
 :func:`pushcli.data.check_outline` (the object config's outline against the probe), then written
 with times shifted to start at 0: ``/sensors/fingertip`` at the force samples (the probe centre
 interpolated there; the force the probe applies to the object, or for a file whose force
@@ -31,6 +32,7 @@ from pushcli.data import (
     Push,
     Source,
     check_outline,
+    check_shape,
     find_pushes,
     fingertip_samples,
     read_push,
@@ -170,10 +172,12 @@ def import_push(
     Raises
     ------
     InputError
-        For a malformed or foreign file, an outline the probe enters, or a bad object config.
+        For a file whose name names another shape than the object config's, a malformed or foreign
+        file, an outline the probe enters, or a bad object config.
     """
-    push = read_push(source)
     spec = load_object(object_file)
+    check_shape(source, spec.name, object_file)
+    push = read_push(source)
     try:
         fit = check_outline(push, spec.shape, probe_radius, TOLERANCE)
     except InputError as exc:

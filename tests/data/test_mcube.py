@@ -14,7 +14,7 @@ import pytest
 from mcube_files import FORCE, NAME, OFFSET, RADIUS, UNIX, direction, streams, write_h5, write_json
 
 from pushcli.config import load_object, parse_override
-from pushcli.data import check_outline, find_pushes, parse_name, read_push
+from pushcli.data import check_outline, check_shape, find_pushes, parse_name, read_push
 from pushcli.data.checks import PUSH_SPEED, running_median
 from pushcli.errors import InputError
 
@@ -355,3 +355,35 @@ def test_every_shared_push_reads_and_fits_its_outline() -> None:
         assert push.force != "applied", push.source
     assert found[("abs", "reaction")] >= 30 and found[("plywood", "reaction")] >= 25
     assert PUSH_SPEED == 0.005  # the README's figures were measured with this threshold
+
+
+# --- a file's shape against the object config's -----------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("name", "object_name"),
+    [
+        (NAME, "mcube-rect1"),  # the dataset's name, the shipped config (configs/objects/mcube-rect1.yaml)
+        (NAME, "mcube-rect1-plywood"),  # a variant of it
+        (NAME, "rect1"),
+        ("pushed-by-hand", "mcube-rect3"),  # no shape= in the name: nothing to compare
+    ],
+)
+def test_a_file_of_the_object_configs_shape_passes(name: str, object_name: str) -> None:
+    check_shape(Path(f"{name}.json"), object_name, "object.yaml")
+
+
+@pytest.mark.parametrize("object_name", ["mcube-rect3", "mcube-rect", "mcube-rect10", "icetea"])
+def test_a_file_of_another_shape_is_refused_naming_both(object_name: str) -> None:
+    with pytest.raises(InputError) as refused:
+        check_shape(Path(f"{NAME}.json"), object_name, "object.yaml")
+    own = object_name.removeprefix("mcube-")
+    assert str(refused.value).startswith(f"{NAME}.json: a push of shape rect1 (its name says shape=rect1), ")
+    assert f"the object config object.yaml is {object_name!r}, of shape {own}: give the rect1 object" in str(
+        refused.value
+    )
+
+
+def test_a_member_of_an_archive_is_named_by_its_own_file_name() -> None:
+    with pytest.raises(InputError, match="shape rect1"):
+        check_shape((Path("abs.zip"), f"abs/{NAME}.h5"), "mcube-hex", "hex.yaml")

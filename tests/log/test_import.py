@@ -19,6 +19,7 @@ from typer.testing import CliRunner
 
 from pushcli.cli import app
 from pushcli.config import load_trial, load_trial_text
+from pushcli.errors import InputError
 from pushcli.log.reader import read_log
 from pushcli.runner.import_mcube import import_mcube
 from pushcli.runner.replay import replay
@@ -311,3 +312,46 @@ def test_an_imported_push_is_predicted_open_loop_and_fits_the_same_from_file_and
     assert a.m_max_scale == pytest.approx(b.m_max_scale, rel=1e-5) and a.finger_mu == pytest.approx(
         b.finger_mu, rel=1e-4
     )
+
+
+# --- a file of another shape than the object config's ---------------------------------------------
+
+
+def test_a_push_named_for_another_shape_is_refused_though_its_outline_fits(tmp_path: Path) -> None:
+    """A rect1 push (tests/data/mcube_files.py: its -x face pushed) read with mcube-rect2, whose
+    x extent (0.08991 m) is rect1's (0.090 m) to 0.1 mm: the outline check passes it, the name
+    does not. A file without shape= in its name is judged by its outline alone."""
+    from mcube_files import NAME as RECT1_NAME
+    from mcube_files import streams, write_json
+
+    from pushcli.config import load_object
+    from pushcli.runner.fit import read_pushes
+
+    named = write_json(tmp_path / f"{RECT1_NAME}.json", streams())
+    rect2 = CONFIGS / "objects" / "mcube-rect2.yaml"
+    code, output = invoke(named, "--object", rect2, "-o", tmp_path / "x.mcap")
+    assert code == 2 and not (tmp_path / "x.mcap").exists(), output
+    assert output.startswith(f"{named}: a push of shape rect1 (its name says shape=rect1), but the object config ")
+    assert f"{rect2} is 'mcube-rect2', of shape rect2: give the rect1 object" in output
+    unnamed = write_json(tmp_path / "by-hand.json", streams())
+    assert invoke(unnamed, "--object", rect2, "-o", tmp_path / "y.mcap")[0] == 0  # the outline fits
+    code, output = invoke(named, "--object", CONFIGS / "objects" / "mcube-rect1.yaml", "-o", tmp_path / "z.mcap")
+    assert code == 0, output
+    with pytest.raises(InputError, match="a push of shape rect1"):  # fit reads dataset files the same way
+        read_pushes([named], load_object(rect2), rect2)
+    assert len(read_pushes([named, unnamed], load_object(CONFIGS / "objects" / "mcube-rect1.yaml"))) == 2
+
+
+def test_of_several_pushes_those_of_another_shape_are_refused_the_others_imported(tmp_path: Path) -> None:
+    from mcube_files import NAME as RECT1_NAME
+    from mcube_files import streams, write_json
+
+    folder = tmp_path / "pushes"
+    folder.mkdir()
+    write_json(folder / f"{RECT1_NAME}.json", streams())
+    write_json(folder / f"{RECT1_NAME.replace('shape=rect1', 'shape=rect2')}.json", streams())
+    out = tmp_path / "logs"
+    code, output = invoke(folder, "--object", CONFIGS / "objects" / "mcube-rect2.yaml", "-o", out)
+    assert code == 2, output
+    assert f"refused  {folder / RECT1_NAME}.json: a push of shape rect1" in output
+    assert f"imported 1 of 2 pushes into {out}/, 1 refused" in output
