@@ -3,15 +3,14 @@
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 import typer
 
-from pushcli.cli.common import PANEL_LOGS, JsonOption, app, emit_json, errors, import_app, say
-from pushcli.cli.render import show_analysis, show_fit, show_import, show_info, show_replay
+from pushcli.cli.common import PANEL_LOGS, JsonOption, app, emit_json, emit_json_lines, errors, import_app, say
+from pushcli.cli.render import show_analysis, show_fit, show_import, show_info, show_replay, show_replays
 
 #: ``pushcli fit --fit`` words -> the fit's parameter names.
 FIT_NAMES = {"scale": ("m_max_scale",), "mu": ("finger_mu",), "cof": ("cof_x", "cof_y")}
@@ -19,7 +18,12 @@ FIT_NAMES = {"scale": ("m_max_scale",), "mu": ("finger_mu",), "cof": ("cof_x", "
 
 @app.command(rich_help_panel=PANEL_LOGS)
 def replay(
-    log: Annotated[Path, typer.Argument(metavar="LOG", help="A pushcli log with fingertip and camera streams.")],
+    logs: Annotated[
+        list[Path],
+        typer.Argument(
+            metavar="LOG...", help="pushcli logs with fingertip and camera streams, or folders of them (*.mcap)."
+        ),
+    ],
     predictor: Annotated[
         str | None, typer.Option("--predictor", metavar="NAME", help="paper | fused (default: the log's).")
     ] = None,
@@ -37,24 +41,53 @@ def replay(
         typer.Option("--contact", metavar="HOW", help="force | geometry: what tells that the finger pushes."),
     ] = None,
     out: Annotated[
-        Path | None, typer.Option("--out", "-o", metavar="OUT", help="New log (default LOG.replay.mcap).")
+        Path | None,
+        typer.Option(
+            "--out",
+            "-o",
+            metavar="OUT",
+            help="One log: the new log (default LOG.replay.mcap). Several, or a folder: the folder the new logs go "
+            "to (default: each beside its log).",
+        ),
     ] = None,
     json_out: JsonOption = False,
 ) -> None:
-    """Run a predictor again on a log's recorded sensor streams; write a new log; print its metrics.
+    """Run a predictor again on logs' recorded sensor streams; write a new log per log; print the metrics.
 
     With the predictor and beliefs the log was recorded with, the prediction is reproduced exactly.
     [b]--camera-rate[/b] keeps fewer camera poses (the paper's slowed-camera experiment, Fig. 6);
     [b]--open-loop[/b] only the first, so the whole motion is predicted from the fingertip stream.
+    Several logs (or folders of them; replays, *.replay.mcap, are left out) give a table, a row per
+    log, then each metric's median and 90th percentile. A log that cannot be replayed is reported
+    and the others still run; the command then exits 2.
     """
     with errors(run=True):
-        from pushcli.runner.replay import replay as run_replay
+        from pushcli.runner import replay as run
 
-        name = log.name[: -len(".mcap")] if log.name.endswith(".mcap") else log.name
-        target = out or log.with_name(f"{name}.replay.mcap")
-        summary = run_replay(log, target, predictor, belief, camera_rate, open_loop, contact)
-        show_replay(summary)
-        emit_json(summary, json_out)
+        options = run.Options(predictor, belief, camera_rate, open_loop, contact)
+        if len(logs) == 1 and not logs[0].is_dir():
+            log = logs[0]
+            summary = run.replay_with(log, out or log.with_name(run.replayed_name(log)), options)
+            show_replay(summary)
+            emit_json(summary, json_out)
+            return
+        found = run.find_logs(logs)
+        pairs = list(zip(found, run.targets(found, out), strict=True))
+
+        def progress(i: int, result: dict[str, Any]) -> None:
+            where = f"[{i + 1}/{len(pairs)}]"
+            if "error" in result:
+                say(f"{where} refused  {result['error']}")
+            else:
+                say(f"{where} replayed {result['source']} -> {result['log']}")
+
+        results = run.replay_many(pairs, options, progress)
+        totals = run.aggregate(results)
+        show_replays(results, totals)
+        emit_json_lines(results, totals, json_out)
+        failed = [r for r in results if "error" in r]
+        if failed:
+            raise typer.Exit(2 if any(r["bad_input"] for r in failed) else 1)
 
 
 @import_app.command("mcube")
@@ -121,16 +154,11 @@ def import_mcube(
         else:
             done = len(results) - len(refused)
             say(f"imported {done} of {len(results)} pushes into {folder}/, {len(refused)} refused")
-        if json_out:
-            total = {
-                "command": "import",
-                "log": str(folder),
-                "pushes": len(results),
-                "imported": len(results) - len(refused),
-                "refused": len(refused),
-                "results": results,
-            }
-            print(json.dumps(results[0] if single else total, indent=2))
+        if single:
+            emit_json(results[0], json_out)
+        else:
+            total = {"log": str(folder), "pushes": len(results), "imported": len(results) - len(refused)}
+            emit_json_lines(results, {**total, "refused": len(refused)}, json_out)
         if refused:
             raise typer.Exit(2)
 
@@ -219,7 +247,7 @@ def info(
                 "topics": found.counts,
                 "config": meta.get("config"),
             }
-            print(json.dumps(payload, indent=2))
+            emit_json(payload, json_out)
 
 
 @app.command(rich_help_panel=PANEL_LOGS)
@@ -236,7 +264,7 @@ def analyze(
         show_analysis(log, found)
         if json_out:
             payload = {"command": "analyze", "log": str(log), "run_command": found.command}
-            print(json.dumps({**payload, "complete": found.data.complete, "metrics": found.metrics}, indent=2))
+            emit_json({**payload, "complete": found.data.complete, "metrics": found.metrics}, json_out)
 
 
 @app.command(rich_help_panel=PANEL_LOGS)
@@ -259,7 +287,7 @@ def recover(
             say(f"stopped  at the damage: {kept.problem}")
         if json_out:
             payload = {"command": "recover", "log": str(log), "out": str(kept.path), "messages": kept.messages}
-            print(json.dumps({**payload, "span_s": kept.span, "problem": kept.problem}, indent=2))
+            emit_json({**payload, "span_s": kept.span, "problem": kept.problem}, json_out)
 
 
 @app.command(rich_help_panel=PANEL_LOGS)

@@ -212,9 +212,44 @@ def show_sweep(summary: dict[str, Any]) -> None:
 def show_replay(summary: dict[str, Any]) -> None:
     """``pushcli replay``: the new log, the predictor run on it, its errors."""
     say(f"log        {summary['log']} (from {summary['source']}; {summary['camera_poses']} camera poses)")
+    _show_predictor(summary)
+    show_prediction(summary["metrics"])
+
+
+def _show_predictor(summary: dict[str, Any]) -> None:
     loop = ", open loop (the first camera pose only)" if summary["open_loop"] else ""
     say(f"predictor  {summary['predictor']}, contact from {summary['contact']}{loop}")
-    show_prediction(summary["metrics"])
+
+
+def show_replays(results: list[dict[str, Any]], totals: dict[str, Any]) -> None:
+    """``pushcli replay`` of many logs: a row per replayed log, then each metric's median and 90th
+    percentile over them (m as mm, rad as deg); then how many were replayed."""
+    from rich.console import Console
+    from rich.table import Table
+
+    from pushcli.analysis.sweeps import metric_label, metric_scale
+
+    def cell(name: str, value: float | None) -> str:
+        return "-" if value is None or not math.isfinite(value) else f"{metric_scale(name)[0] * value:.2f}"
+
+    names = list(totals["metrics"])
+    table = Table(title=f"replay of {totals['logs']} logs", title_justify="left")
+    table.add_column("log", justify="left")
+    for name in names:
+        table.add_column(metric_label(name).replace(" (", "\n("), justify="right")
+    done = [r for r in results if "error" not in r]
+    for r in done:
+        table.add_row(Path(r["source"]).name.removesuffix(".mcap"), *(cell(n, r["metrics"].get(n)) for n in names))
+    table.add_section()
+    for label, key in (("median", "median"), ("90th percentile", "p90")):
+        table.add_row(label, *(cell(name, totals["metrics"][name][key]) for name in names))
+    console = Console(stderr=True)
+    if not console.is_terminal:
+        console.width = max(console.width, 240)  # a log file keeps the whole table
+    console.print(table)
+    if done:
+        _show_predictor(done[0])
+    say(f"replayed   {totals['replayed']} of {totals['logs']} logs, {totals['refused']} refused")
 
 
 def show_import(summary: dict[str, Any]) -> None:

@@ -231,8 +231,9 @@ def import_mcube(
     Returns
     -------
     list of dict
-        Per push, in order: its summary, or ``{"source", "error"}`` for a push refused (a bad
-        file, or an outline the probe enters); the others are converted all the same.
+        Per push, in order: its summary, or ``{"command", "source", "error"}`` for a push refused
+        (a bad file, one of another shape, or an outline the probe enters); the others are
+        converted all the same.
 
     Raises
     ------
@@ -256,7 +257,7 @@ def import_mcube(
         try:
             results.append(import_push(source, object_file, target, probe_radius, camera_rate))
         except InputError as exc:
-            results.append({"source": label(source), "error": str(exc)})
+            results.append({"command": "import", "source": label(source), "error": str(exc)})
     return results
 
 

@@ -2,17 +2,24 @@
 
 The recording is played back (:mod:`pushcli.runner.playback`) to the predictor as the run fed it,
 on the one task runner, so replaying a log with the predictor and the beliefs it was recorded with
-reproduces its prediction exactly.
+reproduces its prediction exactly. Many logs (:func:`replay_many`) are replayed one after the
+other, each into its own new log; one that cannot be is reported and the others still run; the
+metrics' median and 90th percentile over them are :func:`aggregate`'s.
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from pushcli.analysis.metrics import run_metrics
-from pushcli.config import make_override
-from pushcli.errors import InputError
+from pushcli.config import load_estimates, make_override
+from pushcli.errors import InputError, PushcliError
 from pushcli.log.reader import read_log
 from pushcli.robot.tasks.predict import Predicting
 from pushcli.runner.offline import has_streams, trial_of
@@ -55,8 +62,7 @@ def replay(
     if not tips or not camera:
         raise InputError(f"{log}: no fingertip or camera stream to predict from")
     if camera_rate is not None:
-        if not camera_rate > 0:
-            raise InputError(f"--camera-rate must be > 0 Hz, got {camera_rate:g}")
+        check_rate(camera_rate)
         camera = thin(camera, camera_rate)
     if open_loop:
         camera = camera[:1]
@@ -76,3 +82,138 @@ def replay(
     task = Task("replay", Predicting(None, predictor_for(trial)), None, result, header)
     seed = int(data.metadata.get("seed", 0))
     return run_task(trial, out, seed, task, world=lambda robot, writer: Playback(robot, events, writer))
+
+
+def check_rate(camera_rate: float | None) -> None:
+    """``--camera-rate``, if given, must be a rate.
+
+    Raises
+    ------
+    InputError
+        For a rate that is not > 0 Hz.
+    """
+    if camera_rate is not None and not camera_rate > 0:
+        raise InputError(f"--camera-rate must be > 0 Hz, got {camera_rate:g}")
+
+
+@dataclass(frozen=True)
+class Options:
+    """How to replay (the arguments of :func:`replay` but the logs)."""
+
+    predictor: str | None = None
+    belief: Path | None = None
+    camera_rate: float | None = None  # Hz
+    open_loop: bool = False
+    contact: str | None = None
+
+
+def replay_with(log: Path, out: Path, options: Options) -> dict[str, Any]:
+    """:func:`replay` with its settings in ``options``."""
+    o = options
+    return replay(log, out, o.predictor, o.belief, o.camera_rate, o.open_loop, o.contact)
+
+
+#: A replayed log's name: the log's, ``.mcap`` replaced.
+SUFFIX = ".replay.mcap"
+
+
+def find_logs(paths: Sequence[Path]) -> list[Path]:
+    """The logs to replay: each file as given; each folder's ``*.mcap`` files (searched recursively,
+    sorted) but the replays in it (``*.replay.mcap``, what replay writes); no repeats.
+
+    Raises
+    ------
+    InputError
+        For a path that does not exist, or a folder without logs.
+    """
+    found: list[Path] = []
+    for path in paths:
+        if path.is_dir():
+            logs = sorted(p for p in path.rglob("*.mcap") if p.is_file() and not p.name.endswith(SUFFIX))
+            if not logs:
+                raise InputError(f"{path}: no logs in this folder (*.mcap, other than replays *{SUFFIX})")
+        elif path.exists():
+            logs = [path]
+        else:
+            raise InputError(f"{path}: no such file or folder")
+        found += [log for log in logs if log not in found]
+    return found
+
+
+def replayed_name(log: Path) -> str:
+    """``NAME.replay.mcap`` of ``NAME.mcap`` (of any other name, the name with ``.replay.mcap``)."""
+    return f"{log.name.removesuffix('.mcap')}{SUFFIX}"
+
+
+def targets(logs: Sequence[Path], folder: Path | None) -> list[Path]:
+    """Where each log's replay goes: beside it, or in ``folder`` (a name met again gets ``-2``, ...).
+
+    Raises
+    ------
+    InputError
+        For a ``folder`` that names a log file.
+    """
+    if folder is None:
+        return [log.with_name(replayed_name(log)) for log in logs]
+    if folder.name.endswith(".mcap"):
+        raise InputError(f"-o {folder}: with several logs -o is a folder, not a log file")
+    seen: dict[str, int] = {}
+    out = []
+    for log in logs:
+        name = replayed_name(log)
+        seen[name] = seen.get(name, 0) + 1
+        out.append(folder / (name if seen[name] == 1 else f"{name.removesuffix(SUFFIX)}-{seen[name]}{SUFFIX}"))
+    return out
+
+
+def replay_many(
+    pairs: Sequence[tuple[Path, Path]],
+    options: Options,
+    progress: Callable[[int, dict[str, Any]], None] | None = None,
+) -> list[dict[str, Any]]:
+    """Replay each ``(log, out)``; return per log its summary, or ``{"command", "source", "error",
+    "bad_input"}`` for one that could not be replayed (``bad_input``: an input error, not a failure).
+
+    ``progress(i, result)`` is called after each. The settings are checked first, once: a bad rate
+    or belief file stops everything.
+
+    Raises
+    ------
+    InputError
+        For a bad ``--camera-rate`` or belief file.
+    """
+    check_rate(options.camera_rate)
+    if options.belief is not None:
+        load_estimates(options.belief)  # once, before any log: its errors are the command's
+    results = []
+    for i, (log, out) in enumerate(pairs):
+        try:
+            out.parent.mkdir(parents=True, exist_ok=True)
+            result = replay_with(log, out, options)
+        except PushcliError as exc:
+            reason = str(exc) if str(log) in str(exc) else f"{log}: {exc}"
+            result = {
+                "command": "replay",
+                "source": str(log),
+                "error": reason,
+                "bad_input": isinstance(exc, InputError),
+            }
+        results.append(result)
+        if progress is not None:
+            progress(i, result)
+    return results
+
+
+def aggregate(results: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """Over the replayed logs: how many, and each metric's median and 90th percentile (linear
+    interpolation between order statistics, numpy's default; None where no log has the metric)."""
+    done = [r for r in results if "error" not in r]
+    names = list(dict.fromkeys(name for r in done for name in r["metrics"]))
+    metrics: dict[str, dict[str, float | None]] = {}
+    for name in names:
+        values = [r["metrics"][name] for r in done if r["metrics"].get(name) is not None]
+        values = [v for v in values if math.isfinite(v)]
+        found = bool(values)
+        median = float(np.median(values)) if found else None
+        metrics[name] = {"median": median, "p90": float(np.percentile(values, 90)) if found else None}
+    return {"logs": len(results), "replayed": len(done), "refused": len(results) - len(done), "metrics": metrics}

@@ -199,9 +199,11 @@ def test_of_several_pushes_a_refused_one_is_reported_the_others_written(
     assert re.search(re.escape(f"refused  {pushes / 'b.json'}: the probe centre goes ") + r"10\.\d mm inside", output)
     assert f"refused  {pushes / 'c.json'}: not a JSON or HDF5 file" in output
     assert f"imported 2 of 4 pushes into {out}/, 2 refused" in output
-    total = last_json()
-    assert (total["pushes"], total["imported"], total["refused"]) == (4, 2, 2)
-    assert [r.get("error", "") == "" for r in total["results"]] == [True, False, False, True]
+    lines = [json.loads(line) for line in printed[-1].splitlines()]  # JSON Lines: a push a line, then the total
+    assert len(lines) == 5 and all(line["command"] == "import" for line in lines)
+    assert [r.get("error", "") == "" for r in lines[:4]] == [True, False, False, True]
+    total = lines[4]["aggregate"]
+    assert (total["pushes"], total["imported"], total["refused"], total["log"]) == (4, 2, 2, str(out))
 
 
 def test_members_of_a_zip_archive_import(tmp_path: Path, mcube_file: tuple[Path, dict]) -> None:  # type: ignore[type-arg]
