@@ -62,7 +62,8 @@ def validate(
             for line in (*r["errors"], *r["warnings"]):
                 say(line)
         warned = sum(len(r["warnings"]) for r in results)
-        say(f"{len(results) - len(bad)} of {len(results)} config files valid, {warned} warnings")
+        plural = "" if warned == 1 else "s"
+        say(f"{len(results) - len(bad)} of {len(results)} config files valid, {warned} warning{plural}")
         if len(results) == 1 and paths[0].is_file():
             emit_json(results[0], json_out)
         else:
@@ -84,17 +85,22 @@ def _validated(path: Path, problem: str | None, changes: list[Any]) -> dict[str,
     result: dict[str, Any] = {"command": "validate", "path": shown, "kind": None, "name": "", "ok": False}
     if problem is not None:
         return {**result, "errors": [f"{shown}: {problem}"], "warnings": []}
+
+    def placed(lines: list[str]) -> list[str]:
+        """An override's problem names the --set; say which file it was applied to."""
+        return [f"{line} (in {shown})" if line.startswith("--set") else line for line in lines]
+
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
             spec = load(path, changes)
         except ConfigError as exc:
-            # An override's problem names the --set; say which file it was applied to.
-            found = [f"{i} (in {shown})" if i.where.startswith("--set") else str(i) for i in exc.issues]
-            return {**result, "errors": found, "warnings": recorded_warnings(caught)}
+            errors = placed([str(issue) for issue in exc.issues])
+            return {**result, "errors": errors, "warnings": placed(recorded_warnings(caught))}
     kind = type(spec).__name__.removesuffix("Spec").lower()
     name = getattr(spec, "name", None) or ""
-    return {**result, "kind": kind, "name": name, "ok": True, "errors": [], "warnings": recorded_warnings(caught)}
+    found = placed(recorded_warnings(caught))
+    return {**result, "kind": kind, "name": name, "ok": True, "errors": [], "warnings": found}
 
 
 @app.command(rich_help_panel=PANEL_CONFIG)

@@ -13,6 +13,7 @@ from typer.testing import CliRunner
 
 from pushcli.cli import app
 from pushcli.config import estimates_text, load, load_object, parse_override
+from pushcli.config.document import display_path
 from pushcli.config.plausible import RANGES
 from pushcli.errors import ConfigWarning
 from pushcli.model.params import Estimate
@@ -213,3 +214,15 @@ def test_a_sweep_warns_once_of_its_base_trial(tmp_path: Path) -> None:
     lines = [line for line in result.stderr.splitlines() if ": warning: " in line]
     row = 1 + [line.split(":")[0] for line in text.splitlines()].index("time_limit")
     assert len(lines) == 1 and lines[0].startswith(f"{trial}:{row}:13: warning: time_limit: 30000 s "), lines
+
+
+def test_a_warning_of_an_override_says_which_file_it_was_applied_to() -> None:
+    path = CONFIGS / "objects" / "icetea.yaml"
+    result = runner.invoke(app, ["validate", str(path), "--set", "mass=400"])
+    assert result.exit_code == 0
+    warned = [line for line in result.stderr.splitlines() if ": warning: " in line]
+    assert warned == [
+        "--set mass=400: warning: mass: 400 kg is not plausible for a tabletop object's mass "
+        f"(expected kilograms, about 0.01 to 5 kg; g?) (in {display_path(path)})"
+    ]
+    assert "1 of 1 config files valid, 1 warning" in result.stderr
