@@ -30,10 +30,22 @@ frction:
   table: {static: 0.3, kinetic: 0.27}
 """
 
+# An object written in centimetres and grams: valid, and warned of (README, Config files).
+CM_G_OBJECT = """\
+name: box-cm
+shape: {type: rectangle, size: [12, 8]}
+height: 0.1
+mass: 300
+friction:
+  table: {static: 0.3, kinetic: 0.27}
+  finger: {static: 0.6, kinetic: 0.5}
+"""
+
 EXAMPLES: dict[str, list[str]] = {
     "model": ["pushcli model configs/objects/icetea.yaml --contact -0.045 0.01 --push 0.02 0 --force 1.3 0"],
     "explore": ["pushcli explore configs/trials/explore-icetea.yaml -o logs/explore-icetea.mcap"],
     "validate": ["pushcli validate configs/objects/bad.yaml"],
+    "validate-warn": ["pushcli validate box.yaml"],
     "sweep": ["pushcli sweep configs/sweeps/push-random.yaml --set trials=12 -o logs/sweeps/push-random-12"],
     "sweep-camera": [
         "pushcli sweep configs/sweeps/predict-camera.yaml -o logs/sweeps/predict-camera",
@@ -74,6 +86,7 @@ def main() -> None:
             work = Path(tmp)
             shutil.copytree(ROOT / "configs", work / "configs")
             (work / "configs" / "objects" / "bad.yaml").write_text(BAD_OBJECT)
+            (work / "box.yaml").write_text(CM_G_OBJECT)
             (work / "logs").mkdir()
             tables = Tables(f"console-{name}", "make readme")
             tables.text(run(EXAMPLES[name], work))
