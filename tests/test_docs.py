@@ -340,13 +340,21 @@ SUMMARIES = DOCS / "summaries.md"
 RUNS = ("simulate", "predict", "push", "explore", "replay", "sweep", "fit", "import mcube, one file")
 
 
-def invoke(*args: Any) -> dict[str, Any]:
-    """Run a command with ``--json``; its JSON object."""
+def invoke_lines(*args: Any) -> list[dict[str, Any]]:
+    """Run a command with ``--json``; its JSON Lines, one object a line."""
     result = runner.invoke(app, [*map(str, args), "--json"])
     assert result.exit_code == 0, result.output
-    text: str = result.stdout
-    loaded: dict[str, Any] = json.loads(text[text.index("{\n") :])
+    lines = [line for line in result.stdout.splitlines() if line.startswith("{")]
+    loaded = [json.loads(line) for line in lines]
+    assert all(isinstance(item, dict) for item in loaded)
     return loaded
+
+
+def invoke(*args: Any) -> dict[str, Any]:
+    """Run a command of one input with ``--json``; its one JSON object."""
+    loaded = invoke_lines(*args)
+    assert len(loaded) == 1, loaded
+    return loaded[0]
 
 
 def mcube_files() -> Any:
@@ -363,8 +371,10 @@ def summaries(tmp_path_factory: pytest.TempPathFactory) -> dict[str, dict[str, A
     out = tmp_path_factory.mktemp("summaries")
     trials, objects = CONFIGS / "trials", CONFIGS / "objects"
     short = "finger_path=[{to: [0.50, 0.05], speed: 0.03}]"
+    checked = invoke_lines("validate", objects / "icetea.yaml", objects / "coffee.yaml")
     found = {
-        "validate": invoke("validate", objects / "icetea.yaml"),
+        "validate": checked[0],
+        "validate, aggregate": checked[-1],
         "simulate": invoke("simulate", trials / "predict-icetea.yaml", "--set", short, "-o", out / "sim.mcap"),
         "predict": invoke("predict", trials / "predict-icetea.yaml", "--set", short, "-o", out / "pred.mcap"),
         "push": invoke("push", trials / "push-icetea.yaml", "--set", "goal=[0.60, 0.05, 0.0]", "-o", out / "push.mcap"),
@@ -385,7 +395,12 @@ def summaries(tmp_path_factory: pytest.TempPathFactory) -> dict[str, dict[str, A
     (out / "many").mkdir()
     files.write_json(out / "many" / f"{files.NAME}.json", files.streams("applied"))
     files.write_json(out / "many" / "flat.json", files.streams("flat"))
-    found["import mcube, several files"] = invoke("import", "mcube", out / "many", "--object", rect1, "-o", out / "m")
+    several = invoke_lines("import", "mcube", out / "many", "--object", rect1, "-o", out / "m")
+    found["import mcube, several files"] = several[-1]
+    found["import mcube, several files, a file"] = {"lines": several[:-1]}
+    logs = invoke_lines("replay", out / "sim.mcap", out / "pred.mcap", "-o", out / "replays")
+    found["replay, several logs"] = logs[-1]
+    found["replay, several logs, a log"] = {"lines": logs[:-1]}
     found["fit"] = invoke("fit", out / "one.mcap", "--object", rect1, "-o", out / "fit.yaml")
     sweep = out / "tiny.yaml"
     sweep.write_text(
@@ -464,7 +479,9 @@ def rows_of(command: str) -> list[Row]:
     [
         *RUNS,
         "import mcube, several files",
+        "replay, several logs",
         "validate",
+        "validate, aggregate",
         "model",
         "info",
         "analyze",
@@ -482,11 +499,15 @@ def test_every_key_of_the_summary_is_documented_with_its_type(
     inner = {
         "sweep": [summary.get("aggregates")],
         "report": [summary.get("overall"), *(g for p in summary.get("parameters", []) for g in p["groups"])],
-        "import mcube, several files": summary.get("results", []),
+        "import mcube, several files": summaries["import mcube, several files, a file"]["lines"],
+        "replay, several logs": summaries["replay, several logs, a log"]["lines"],
     }
     for item in inner.get(command, []):
         assert isinstance(item, dict)
         if command == "import mcube, several files":
-            assert check_summary(item, rows_of("import mcube, one file")) == []
+            one = rows_of("import mcube, one file") if "error" not in item else documented("A refused input")
+            assert check_summary(item, one) == []
+        elif command == "replay, several logs":
+            assert check_summary(item, rows_of("replay")) == []
         else:
             assert check_summary(item, [r for r in groups if not (command == "sweep" and r[0] in ("label", "x"))]) == []
