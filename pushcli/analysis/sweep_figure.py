@@ -4,7 +4,7 @@ One row of panels per varied key (or part of one: a pose's x, y, theta; a relati
 distance, heading, turn), one column per quantity: the success rate with its Wilson interval, then
 each error metric's median with the order-statistic interval of the median (bars) and its 90th
 percentile (open markers, dashed). With a ``by`` key each of its values is a line of its own.
-Metres are drawn as millimetres, radians as degrees.
+Metres are drawn as millimetres, radians as degrees (metrics and varied angles alike).
 """
 
 from __future__ import annotations
@@ -19,13 +19,15 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
+from matplotlib.figure import Figure
 
-from pushcli.analysis.sweeps import Group, Parameter, metric_label, metric_scale
+from pushcli.analysis.sweeps import Group, Parameter, metric_label, metric_scale, shown_label, shown_x
 
 
 def _positions(parameter: Parameter) -> tuple[np.ndarray, list[str] | None]:
+    """Where the groups sit (an angle in degrees), and the tick labels of groups that are no numbers."""
     if parameter.numeric:
-        return np.array([g.x for g in parameter.groups], dtype=float), None
+        return np.array([shown_x(parameter, g) for g in parameter.groups], dtype=float), None
     labels = [g.label if len(g.label) <= 20 else g.label[:19] + "…" for g in parameter.groups]
     return np.arange(len(parameter.groups), dtype=float), labels
 
@@ -63,7 +65,16 @@ def _metric(ax: Axes, x: np.ndarray, groups: Sequence[Group], name: str, label: 
 def plot_report(
     parameters: Sequence[Parameter], metrics: Sequence[str], title: str, out: Path, by: str | None = None
 ) -> Path:
-    """Draw a sweep's report and write a PNG.
+    """Draw a sweep's report (:func:`draw_report`) and write a PNG to ``out``."""
+    fig = draw_report(parameters, metrics, title, by)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=100)
+    plt.close(fig)
+    return out
+
+
+def draw_report(parameters: Sequence[Parameter], metrics: Sequence[str], title: str, by: str | None = None) -> Figure:
+    """Draw a sweep's report: a row of panels per varied key, a column per quantity.
 
     Parameters
     ----------
@@ -73,8 +84,6 @@ def plot_report(
         Error metrics (table columns) to draw beside the success rate.
     title : str
         The figure's title.
-    out : Path
-        PNG to write.
     by : str, optional
         The key whose values are the lines (for the legend).
     """
@@ -95,15 +104,17 @@ def plot_report(
                 else:
                     _metric(ax, x + offset, parameter.groups, column, parameter.series)
                 if labels is not None:
-                    ax.set_xticks(x, labels, rotation=20 if max(len(t) for t in labels) > 8 else 0)
+                    slanted = sum(len(t) + 2 for t in labels) > 36  # wider than a panel: slant them
+                    ax.set_xticks(x, labels, rotation=30 if slanted else 0, ha="right" if slanted else "center")
             numeric = [p for p in mine if p.numeric]
-            xs = [g.x for p in numeric for g in p.groups if g.x is not None and g.x > 0]
+            xs = [at for p in numeric for g in p.groups if (at := shown_x(p, g)) is not None and at > 0]
             if numeric and len(xs) == sum(len(p.groups) for p in numeric) and max(xs) / min(xs) >= 8:
                 ax.set_xscale("log")
                 if not numeric[0].binned:  # a few values of their own: label them, not the decades
-                    ax.set_xticks([g.x for g in numeric[0].groups], [g.label for g in numeric[0].groups])
+                    ticks = [shown_x(numeric[0], g) for g in numeric[0].groups]
+                    ax.set_xticks(ticks, [g.label for g in numeric[0].groups])
                     ax.minorticks_off()
-            ax.set_xlabel(mine[0].label)
+            ax.set_xlabel(shown_label(mine[0]))
             ax.set_ylabel("success (%)" if column == "success" else metric_label(column))
             if column == "success":
                 ax.set_ylim(-2, 102)
@@ -111,7 +122,4 @@ def plot_report(
             if by is not None and r == 0 and c == 0 and ax.get_legend_handles_labels()[0]:
                 ax.legend(title=by, fontsize=8)
     fig.suptitle(f"{title}\nmedian with its 95 % interval (bars), 90th percentile (dashed); success: Wilson 95 %")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=100)
-    plt.close(fig)
-    return out
+    return fig

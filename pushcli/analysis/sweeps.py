@@ -42,10 +42,11 @@ def metric_scale(name: str) -> tuple[float, str]:
 
 
 def metric_label(name: str) -> str:
-    """``final_position_error_m`` -> ``final position error (mm)``."""
+    """``final_position_error_m`` -> ``final position error (mm)``; ``angle_rmse_rad`` -> ``angle RMSE (deg)``."""
     _, unit = metric_scale(name)
     stem = name.rsplit("_", 1)[0] if unit else name
-    return stem.replace("_", " ") + (f" ({unit})" if unit else "")
+    words = ["RMSE" if word == "rmse" else word for word in stem.split("_")]
+    return " ".join(words) + (f" ({unit})" if unit else "")
 
 
 def wilson_interval(successes: int, n: int, confidence: float = CONFIDENCE) -> tuple[float, float]:
@@ -115,6 +116,7 @@ class Group:
     successes: int
     success_interval: tuple[float, float]
     metrics: dict[str, Quantiles]
+    edges: tuple[float, float] | None = None  # a bin's ends, in its key's unit (SI)
 
     @property
     def success_rate(self) -> float | None:
@@ -132,6 +134,27 @@ class Parameter:
     groups: tuple[Group, ...]
     series: str | None = None
     binned: bool = False  # groups are bins of a range (else values of their own)
+    unit: str = ""  # the values' SI unit where the sweep tells it (m, rad)
+
+
+def shown_label(parameter: Parameter) -> str:
+    """A varied key's label as people read it: an angle in degrees (``goal turn (deg)``)."""
+    return parameter.label.replace("(rad)", "(deg)") if parameter.unit == "rad" else parameter.label
+
+
+def shown_x(parameter: Parameter, group: Group) -> float | None:
+    """Where a group sits on its key's axis as people read it (an angle in degrees)."""
+    if group.x is None or parameter.unit != "rad":
+        return group.x
+    return math.degrees(group.x)
+
+
+def shown_value(parameter: Parameter, group: Group) -> str:
+    """A group's value as people read it: a bin of angles with its ends in degrees (``[-45, -27)``)."""
+    if parameter.unit != "rad" or group.edges is None:
+        return group.label
+    lo, hi = (math.degrees(v) for v in group.edges)
+    return f"[{lo + 0.0:.4g}, {hi + 0.0:.4g}{group.label[-1]}"
 
 
 def number(text: str) -> float | None:
@@ -143,8 +166,14 @@ def number(text: str) -> float | None:
     return value if math.isfinite(value) else None
 
 
-def group_stats(label: str, x: float | None, rows: Sequence[dict[str, str]], metrics: Sequence[str]) -> Group:
-    """Success rate and error quantiles over some rows."""
+def group_stats(
+    label: str,
+    x: float | None,
+    rows: Sequence[dict[str, str]],
+    metrics: Sequence[str],
+    edges: tuple[float, float] | None = None,
+) -> Group:
+    """Success rate and error quantiles over some rows (a bin's with its ``edges``)."""
     finished = [r for r in rows if r.get("status") == "ok"]
     rated = [r for r in finished if r.get("success") in ("true", "false")]
     successes = sum(1 for r in rated if r["success"] == "true")
@@ -165,6 +194,7 @@ def group_stats(label: str, x: float | None, rows: Sequence[dict[str, str]], met
         successes,
         wilson_interval(successes, len(rated)),
         found,
+        edges,
     )
 
 
@@ -189,9 +219,11 @@ def value_label(text: str) -> str:
     return text if len(text) <= 48 else text[:47] + "…"
 
 
-def _component_names(length: int) -> tuple[str, ...]:
-    """A pose's parts, a point's, or a vector's indices."""
-    return ("x (m)", "y (m)", "theta (rad)")[:length] if length in (2, 3) else tuple(f"[{i}]" for i in range(length))
+def _component_names(length: int) -> tuple[tuple[str, str], ...]:
+    """A pose's parts, a point's, or a vector's indices, each with its unit."""
+    if length in (2, 3):
+        return (("x (m)", "m"), ("y (m)", "m"), ("theta (rad)", "rad"))[:length]
+    return tuple((f"[{i}]", "") for i in range(length))
 
 
 def _cell_component(text: str, index: int | None) -> float | None:
@@ -213,6 +245,7 @@ def _binned(
     span: tuple[float, float],
     bins: int,
     metrics: Sequence[str],
+    unit: str = "",
 ) -> Parameter:
     low, high = span
     edges = np.linspace(low, high, bins + 1)
@@ -224,8 +257,9 @@ def _binned(
             if value is not None and (edges[i] <= value < edges[i + 1] or (i == bins - 1 and value == edges[-1])):
                 inside.append(row)
         text = f"[{edges[i]:.4g}, {edges[i + 1]:.4g}" + ("]" if i == bins - 1 else ")")
-        groups.append(group_stats(text, float(0.5 * (edges[i] + edges[i + 1])), inside, metrics))
-    return Parameter(name, label, True, tuple(groups), binned=True)
+        ends = (float(edges[i]), float(edges[i + 1]))
+        groups.append(group_stats(text, 0.5 * (ends[0] + ends[1]), inside, metrics, ends))
+    return Parameter(name, label, True, tuple(groups), binned=True, unit=unit)
 
 
 def parameters(
@@ -251,7 +285,9 @@ def parameters(
             names = _component_names(len(v["low"]))
             for i, (lo, hi) in enumerate(zip(v["low"], v["high"], strict=True)):
                 if hi > lo:
-                    found.append(_binned(f"{key}[{i}]", f"{key} {names[i]}", rows, key, i, (lo, hi), bins, metrics))
+                    part_name, unit = names[i]
+                    label = f"{key} {part_name}"
+                    found.append(_binned(f"{key}[{i}]", label, rows, key, i, (lo, hi), bins, metrics, unit))
         elif kind == "uniform":
             if v["high"] > v["low"]:
                 found.append(_binned(key, key, rows, key, None, (v["low"], v["high"]), bins, metrics))
@@ -260,7 +296,8 @@ def parameters(
                 lo, hi = v[part]
                 column = f"{key}.{part}"
                 if hi > lo:
-                    found.append(_binned(column, f"{key} {part} ({unit})", rows, column, None, (lo, hi), bins, metrics))
+                    label = f"{key} {part} ({unit})"
+                    found.append(_binned(column, label, rows, column, None, (lo, hi), bins, metrics, unit))
     return found
 
 

@@ -301,7 +301,7 @@ def report(
     with errors():
         from rich.console import Console
 
-        from pushcli.cli.render import report_table
+        from pushcli.cli.report_table import report_table
         from pushcli.sweep.report import make_report, plot_report_file, report_json
 
         found = make_report(folder, metric or (), by, bins)

@@ -7,7 +7,7 @@ module reads the sweep's folder and puts them together.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -71,7 +71,7 @@ def make_report(folder: Path, metrics: Sequence[str] = (), by: str | None = None
         for text in dict.fromkeys(split["cells"]):
             mine = [r for r in rows if r.get(by) == text]
             for p in parameters(others, mine, chosen, bins):
-                found.append(Parameter(p.name, p.label, p.numeric, p.groups, value_label(text), p.binned))
+                found.append(replace(p, series=value_label(text)))
     overall = group_stats("all", None, rows, chosen)
     return Report(folder, info, chosen, overall, tuple(found), by)
 

@@ -8,12 +8,15 @@ import math
 import statistics
 from pathlib import Path
 
+import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+from pushcli.analysis.sweep_figure import draw_report
 from pushcli.analysis.sweeps import group_stats, parameters, quantile_interval, value_label, wilson_interval
 from pushcli.cli import app
+from pushcli.sweep.report import make_report
 
 runner = CliRunner()
 
@@ -158,3 +161,47 @@ def test_report_by_a_key_and_its_errors(tmp_path: Path) -> None:
         assert result.exit_code == 2 and words in result.output, result.output
     result = runner.invoke(app, ["report", str(tmp_path)])
     assert result.exit_code == 2 and "not a sweep's folder (no sweep.json" in result.output
+
+
+def table_lines(output: str) -> list[str]:
+    """The report's table as printed (title to caption), without the line that names the PNG."""
+    return [line.rstrip() for line in output.splitlines() if not line.startswith("wrote")]
+
+
+@pytest.mark.parametrize("args", [[], ["--by", "object"]])
+def test_the_report_table_fits_120_columns(tmp_path: Path, args: list[str]) -> None:
+    """Three varied keys, success and two metrics: within a 100-120 column terminal (it took ~190)."""
+    folder = make_folder(tmp_path)
+    result = runner.invoke(app, ["report", str(folder), *args, "-o", str(tmp_path / "r.png")])
+    assert result.exit_code == 0, result.output
+    lines = table_lines(result.output)
+    assert max(len(line) for line in lines) <= 120, "\n".join(lines)
+    assert any("final position" in line for line in lines) and any("6/7" in line for line in lines)
+
+
+def test_angles_read_in_degrees_and_stay_radians_in_json(tmp_path: Path) -> None:
+    """A goal's heading drawn from [-pi, pi] rad: the table and the figure's axis say deg; --json keeps SI."""
+    folder = tmp_path / "sweep"
+    folder.mkdir()
+    vary = [{"key": "goal", "kind": "relative", "to": "start", "distance": [0.1, 0.1], "heading": [-math.pi, math.pi],
+             "turn": [0.0, 0.0]}]  # fmt: skip
+    info = {"fingerprint": "x", "name": "s", "task": "push", "trials": 10, "vary": vary}
+    (folder / "sweep.json").write_text(json.dumps(info))
+    with open(folder / "results.csv", "w", encoding="utf-8", newline="") as file:
+        writer = csv.writer(file, lineterminator="\n")
+        writer.writerow(["id", "goal.heading", "status", "final_position_error_m", "final_angle_error_rad", "success"])
+        for i in range(10):
+            writer.writerow([i, -math.pi + 0.2 * math.pi * (i + 0.5), "ok", 0.001 * (i + 1), 0.01, "true"])
+    result = runner.invoke(app, ["report", str(folder), "--json", "-o", str(tmp_path / "r.png")])
+    assert result.exit_code == 0, result.output
+    lines = table_lines(result.output[: result.output.index("{")])
+    assert "goal heading (deg)" in lines and "  [-180, -108)" in [line[:14] for line in lines]
+    assert not any("(rad)" in line for line in lines)
+    (heading,) = json.loads(result.stdout)["parameters"]
+    assert heading["label"] == "goal heading (rad)"  # the contract's SI units
+    assert heading["groups"][0]["x"] == pytest.approx(-math.pi + 0.2 * math.pi)  # the first fifth's centre, rad
+    fig = draw_report(make_report(folder).parameters, ["final_position_error_m"], "s")
+    success = fig.axes[0]
+    assert success.get_xlabel() == "goal heading (deg)"
+    assert success.lines[0].get_xdata()[0] == pytest.approx(-144.0)  # the same centre: -180 + 36 deg
+    plt.close(fig)
