@@ -168,6 +168,46 @@ def predict_metrics(truth_object: ArrayLike, prediction: ArrayLike, camera: Arra
     return out
 
 
+#: The finger touches the object when its centre is this close to the footprint less its radius (m).
+CONTACT_GAP = 1e-3
+
+
+def _finger_in_object(truth: np.ndarray, finger: np.ndarray) -> np.ndarray:
+    """Finger centres (t, x, y rows, table frame) in the object frame of the truth rows at the same index."""
+    c, s = np.cos(truth[:, 3]), np.sin(truth[:, 3])
+    dx, dy = finger[:, 1] - truth[:, 1], finger[:, 2] - truth[:, 2]
+    return np.stack([c * dx + s * dy, -s * dx + c * dy], axis=-1)
+
+
+def closest_gap(
+    truth_object: ArrayLike, finger: ArrayLike, boundary_gap: Callable[[np.ndarray], ArrayLike]
+) -> float | None:
+    """How close the finger came to touching the object over a run (m; <= ``CONTACT_GAP``: it touched).
+
+    Parameters
+    ----------
+    truth_object : array_like, shape (n, 4)
+        ``/truth/object`` as (t s, x, y, theta), time order.
+    finger : array_like, shape (k, 3)
+        The finger centre as (t s, x, y), table frame: ``/truth/finger``, or the fingertip sensor's
+        measured position where there is no truth (imported real data).
+    boundary_gap : callable
+        ``gap(points_O) -> m``, as for :func:`push_metrics`.
+
+    Returns
+    -------
+    float or None
+        The smallest gap between the finger and the object's outline, the object's pose taken at
+        each finger sample's time; None when either stream is empty.
+    """
+    poses = np.asarray(truth_object, dtype=float).reshape(-1, 4)
+    tips = np.asarray(finger, dtype=float).reshape(-1, 3)
+    if not len(poses) or not len(tips):
+        return None
+    at = np.column_stack([tips[:, 0], _truth_at(poses, tips[:, 0])])
+    return float(np.min(np.asarray(boundary_gap(_finger_in_object(at, tips)))))
+
+
 def push_metrics(
     truth_object: ArrayLike,
     truth_finger: ArrayLike,
@@ -225,10 +265,8 @@ def push_metrics(
     if n == 0:
         out.update(max_slip_m=0.0, contact_losses=0)
         return out
-    c, s = np.cos(truth[:n, 3]), np.sin(truth[:n, 3])
-    dx, dy = finger[:n, 1] - truth[:n, 1], finger[:n, 2] - truth[:n, 2]
-    finger_O = np.stack([c * dx + s * dy, -s * dx + c * dy], axis=-1)
-    touching = np.asarray(boundary_gap(finger_O)) <= 1e-3
+    finger_O = _finger_in_object(truth[:n], finger[:n])
+    touching = np.asarray(boundary_gap(finger_O)) <= CONTACT_GAP
     times = np.array([t for t, _ in phases])
     names = [p for _, p in phases]
     slip, losses, began = 0.0, 0, None

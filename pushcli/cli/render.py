@@ -11,16 +11,13 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from pushcli.cli.common import say
+from pushcli.cli.report_table import interval
 
 if TYPE_CHECKING:
-    from rich.table import Table
-
-    from pushcli.analysis.sweeps import Group
     from pushcli.config.types import ObjectSpec
     from pushcli.log.reader import LogInfo
     from pushcli.model.query import PushAnswer
     from pushcli.runner.offline import Analysis
-    from pushcli.sweep.report import Report
 
 #: An exploration's parameters: summary key -> (label, unit).
 PARAMETER_LABELS = {
@@ -45,17 +42,6 @@ def fmt(values: tuple[float, ...] | list[float], digits: int = 5) -> str:
     return "(" + ", ".join(f"{v + 0.0:.{digits}g}" for v in values) + ")"
 
 
-def mm_or_deg(name: str, value: float | None) -> str:
-    """A metric value in the unit people read it in (mm for m, deg for rad)."""
-    if value is None or not math.isfinite(value):
-        return "-"
-    if name.endswith("_m"):
-        return f"{1000 * value:.2f} mm"
-    if name.endswith("_rad"):
-        return f"{math.degrees(value):.2f} deg"
-    return f"{value:.4g}"
-
-
 def show_prediction(metrics: dict[str, Any]) -> None:
     """The prediction's errors beside the raw camera's (``predict``, ``replay``), "-" where missing."""
 
@@ -71,7 +57,15 @@ def show_prediction(metrics: dict[str, Any]) -> None:
     say(f"prediction position RMSE {rmse}, max {worst}, final {final}")
     rmse, worst, final = deg("angle_rmse_rad"), deg("angle_max_rad"), deg("final_angle_error_rad")
     say(f"           angle RMSE {rmse}, max {worst}, final {final}")
-    say(f"camera     position RMSE {mm('camera_position_rmse_m')}, angle RMSE {deg('camera_angle_rmse_rad')}")
+    camera = f"camera     position RMSE {mm('camera_position_rmse_m')}, angle RMSE {deg('camera_angle_rmse_rad')}"
+    ratios = [
+        metrics[mine] / metrics[its]
+        for mine, its in (("position_rmse_m", "camera_position_rmse_m"), ("angle_rmse_rad", "camera_angle_rmse_rad"))
+        if metrics.get(mine) is not None and metrics.get(its)  # a camera without error (the truth thinned) has no ratio
+    ]
+    if len(ratios) == 2:
+        camera += f"; the prediction's are {ratios[0]:.2f}x and {ratios[1]:.2f}x these"
+    say(camera)
 
 
 def answer_json(answer: PushAnswer) -> dict[str, Any]:
@@ -149,12 +143,17 @@ def show_simulate(summary: dict[str, Any]) -> None:
     """``pushcli simulate``: where the log is, how fast it ran, what the object did."""
     metrics = summary["metrics"]
     factor = summary["sim_time_s"] / max(summary["wall_time_s"], 1e-9)
-    travel, turn = metrics["object_travel_m"] * 1000, math.degrees(metrics["object_rotation_rad"])
     say(f"log      {summary['log']}")
-    sim, wall, force = summary["sim_time_s"], summary["wall_time_s"], metrics["max_finger_force_n"]
+    sim, wall = summary["sim_time_s"], summary["wall_time_s"]
     say(f"ran      {sim:.2f} s simulated in {wall:.2f} s ({factor:.0f}x real time)")
     say(f"stopped  {summary['stop_reason']}")
-    say(f"object   moved {travel:.1f} mm, turned {turn:.1f} deg; largest finger force {force:.3f} N")
+    say(f"object   {_travel(metrics)}")
+
+
+def _travel(metrics: dict[str, Any]) -> str:
+    """A simulation's object motion and largest finger force (``simulate``, ``analyze``)."""
+    travel, turn = metrics["object_travel_m"] * 1000, math.degrees(metrics["object_rotation_rad"])
+    return f"moved {travel:.1f} mm, turned {turn:.1f} deg; largest finger force {metrics['max_finger_force_n']:.3f} N"
 
 
 def show_predict(summary: dict[str, Any]) -> None:
@@ -163,6 +162,8 @@ def show_predict(summary: dict[str, Any]) -> None:
     say(f"log        {summary['log']}")
     say(f"ran        {sim:.2f} s simulated in {wall:.2f} s; predictor {summary['predictor']}")
     show_prediction(summary["metrics"])
+    for warning in summary.get("warnings", []):
+        say(f"warning    {warning}")
 
 
 def show_push(summary: dict[str, Any]) -> None:
@@ -172,8 +173,13 @@ def show_push(summary: dict[str, Any]) -> None:
     say(f"log        {summary['log']}")
     say(f"ran        {sim:.2f} s simulated in {wall:.2f} s ({sim / max(wall, 1e-9):.0f}x real time)")
     say(f"program    {summary['stop_reason']}; {summary['approaches']} approach(es): " + "; ".join(summary["pushes"]))
+    _push_outcome(m, summary["success"])
+
+
+def _push_outcome(m: dict[str, Any], success: bool | None) -> None:
+    """Where a push left the object, whether that is a success, and the push's path (``push``, ``analyze``)."""
     if m["final_position_error_m"] is not None:
-        verdict = "success" if summary["success"] else "missed (1 cm, 5 deg)"
+        verdict = "success" if success else "missed (1 cm, 5 deg)"
         say(
             f"final      {1000 * m['final_position_error_m']:.1f} mm, "
             f"{math.degrees(m['final_angle_error_rad']):.2f} deg from the goal (truth): {verdict}"
@@ -196,16 +202,23 @@ def show_sweep(summary: dict[str, Any]) -> None:
     say(f"results    {summary['results']}")
     if agg["rated"]:
         lo, hi = agg["success_interval"]
+        percent = interval(100 * lo, 100 * hi, lambda v: f"{v:.1f}")
         say(
             f"success    {agg['successes']} of {agg['rated']} ({100 * agg['success_rate']:.1f} %; "
-            f"95 % interval {100 * lo:.1f}-{100 * hi:.1f} %)"
+            f"95 % interval {percent} %)"
         )
+    from pushcli.analysis.sweeps import metric_scale
+
     for name, q in agg["metrics"].items():
+        scale, unit = metric_scale(name)
+
+        def text(value: float, scale: float = scale) -> str:
+            return f"{scale * value + 0.0:.2f}"
+
+        unit = f" {unit}" if unit else ""
         lo, hi = q["median_interval"]
-        say(
-            f"{name}  median {mm_or_deg(name, q['median'])} ({mm_or_deg(name, lo)} to "
-            f"{mm_or_deg(name, hi)}), 90th percentile {mm_or_deg(name, q['p90'])}"
-        )
+        median, p90 = text(q["median"]) + unit, text(q["p90"]) + unit
+        say(f"{name}  median {median} (95 % interval {interval(lo, hi, text)}{unit}), 90th percentile {p90}")
     say(f"ran        {summary['wall_time_s']:.1f} s, {summary['sim_time_s']:.0f} s simulated in all")
 
 
@@ -319,58 +332,21 @@ def show_info(log: Path, found: LogInfo) -> None:
 
 
 def show_analysis(log: Path, found: Analysis) -> None:
-    """``pushcli analyze``: the metrics (or an exploration's estimates) recomputed from the log."""
+    """``pushcli analyze``: the metrics (or an exploration's estimates) recomputed from the log, in the
+    words and units of the run's own output (mm, deg, s; a push's success, a prediction beside the camera)."""
     if not found.data.complete:
         say(f"warning: {log}: {found.data.problem}; analysed what could be read")
-    say(f"log      {log} ({found.command}, seed {found.data.metadata.get('seed', '?')})")
-    for name, value in found.metrics.items():
-        if isinstance(value, dict):  # an exploration's estimate
-            text = f"{value['value']:.6g} +- {value['std']:.2g} (n = {value['n']})"
-        else:
-            text = "none" if value is None else f"{value:.6g}"
-        say(f"  {name:22s} {text}")
-
-
-def _number(name: str, value: float) -> str:
-    from pushcli.analysis.sweeps import metric_scale
-
-    return f"{metric_scale(name)[0] * value:.3g}" if math.isfinite(value) else "?"
-
-
-def _cells(report: Report, key: str, series: str | None, group: Group) -> list[str]:
-    cells = [key, *([series or ""] if report.by else []), group.label, str(group.trials), str(group.failed)]
-    if report.overall.rated:
-        rate = group.success_rate
-        lo, hi = group.success_interval
-        cells += ["-", ""] if rate is None else [f"{group.successes}/{group.rated}", f"{100 * lo:.0f}-{100 * hi:.0f} %"]
-    for name in report.metrics:
-        q = group.metrics.get(name)
-        if q is None:
-            cells += ["-", "-"]
-            continue
-        lo, hi = q.median_interval
-        cells += [f"{_number(name, q.median)} ({_number(name, lo)} to {_number(name, hi)})", _number(name, q.p90)]
-    return cells
-
-
-def report_table(report: Report) -> Table:
-    """``pushcli report``: the whole sweep, then each varied key's groups (m as mm, rad as deg)."""
-    from rich.table import Table
-
-    from pushcli.analysis.sweeps import metric_label
-
-    table = Table(title=f"{report.info.get('name', '?')} sweep ({report.folder})", title_justify="left")
-    columns = ["key", *([report.by.rsplit(".", 1)[-1]] if report.by else []), "value", "trials", "failed"]
-    columns += ["success", "95 %"] if report.overall.rated else []
-    for column in columns:
-        table.add_column(column, justify="left" if column in ("key", "value") else "right")
-    for name in report.metrics:
-        table.add_column(f"{metric_label(name)}: median (95 %)", justify="right")
-        table.add_column("90th", justify="right")
-    table.add_row(*_cells(report, "all", None, report.overall))
-    for parameter in report.parameters:
-        table.add_section()
-        for i, group in enumerate(parameter.groups):
-            first = i == 0
-            table.add_row(*_cells(report, parameter.label if first else "", parameter.series if first else None, group))
-    return table
+    seed = found.data.metadata.get("seed", "?")
+    say(f"log        {log} ({found.command}, seed {seed}): recomputed from the log")
+    if found.command == "push":
+        _push_outcome(found.metrics, found.success)
+    elif found.command in ("predict", "replay"):
+        show_prediction(found.metrics)
+    elif found.command == "simulate":
+        say(f"object     {_travel(found.metrics)}")
+    for name, (label, unit) in PARAMETER_LABELS.items() if found.command == "explore" else ():
+        value = found.metrics.get(name)
+        text = "not measured" if value is None else f"{value['value']:.4g} +- {value['std']:.2g} {unit}".strip()
+        say(f"  {label:18s} {text}" + ("" if value is None else f" (n = {value['n']})"))
+    for warning in found.warnings:
+        say(f"warning    {warning}")

@@ -6,17 +6,20 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from pushcli.analysis.metrics import Recorded, run_metrics
+from pushcli.analysis.metrics import Recorded, closest_gap, run_metrics
 from pushcli.config.loader import load_trial_text
 from pushcli.config.overrides import Override, make_override
 from pushcli.config.types import TrialSpec
-from pushcli.errors import InputError
+from pushcli.errors import ConfigError, InputError
 from pushcli.log.reader import LogData, read_log
 from pushcli.streams import NS
+
+if TYPE_CHECKING:
+    from pushcli.analysis.plots import Scene, Streams
 
 
 @dataclass(frozen=True)
@@ -26,6 +29,8 @@ class Analysis:
     data: LogData
     command: str
     metrics: dict[str, Any]
+    success: bool | None = None  # a push's, by the rule its run applied
+    warnings: tuple[str, ...] = ()  # a prediction's: the finger never touched the object
 
 
 def has_streams(log: Path, data: LogData, what: str) -> None:
@@ -59,21 +64,43 @@ def analyze_log(log: Path) -> Analysis:
     """
     data = read_log(log)
     has_streams(log, data, "recompute")
+    return _analysis(log, data)
+
+
+def _analysis(log: Path, data: LogData) -> Analysis:
     command = data.metadata.get("command", "")
-    if command in ("simulate", "predict", "replay"):
-        metrics = run_metrics(command, recorded(data))
-    elif command == "push":
-        from pushcli.runner.push import gap_function
+    if command == "simulate":
+        return Analysis(data, command, run_metrics(command, recorded(data)))
+    if command in ("predict", "replay"):
+        from pushcli.runner.predict import contact_warnings, gap_function
+
+        streams = recorded(data)
+        try:
+            gap = closest_gap(streams.truth, _finger(data, streams), gap_function(trial_of(log, data)))
+        except ConfigError:  # the metrics need no config: a log whose config will not load is still scored
+            gap = None
+        return Analysis(data, command, run_metrics(command, streams), warnings=tuple(contact_warnings(gap)))
+    if command == "push":
+        from pushcli.runner.predict import gap_function
+        from pushcli.runner.push import push_success
 
         trial = trial_of(log, data)
         metrics = run_metrics(command, recorded(data), trial.goal, gap_function(trial))
-    elif command == "explore":
-        metrics = _explore_estimates(log, data)
-    else:
-        raise InputError(
-            f"{log}: cannot analyse a '{command or 'unknown'}' run (simulate, predict, replay, push and explore runs)"
-        )
-    return Analysis(data, command, metrics)
+        return Analysis(data, command, metrics, success=push_success(metrics))
+    if command == "explore":
+        return Analysis(data, command, _explore_estimates(log, data))
+    raise InputError(
+        f"{log}: cannot analyse a '{command or 'unknown'}' run (simulate, predict, replay, push and explore runs)"
+    )
+
+
+def _finger(data: LogData, streams: Recorded) -> np.ndarray:
+    """The finger's path: its truth, or (imported real data has none) the fingertip sensor's position."""
+    if len(streams.finger):
+        return streams.finger
+    values = data.column("/sensors/fingertip", "t", "x", "y")
+    values[:, 0] /= NS
+    return values
 
 
 def _explore_estimates(log: Path, data: LogData) -> dict[str, Any]:
@@ -131,22 +158,60 @@ def _slips(data: LogData) -> tuple[tuple[float, float], ...]:
     return tuple(spans)
 
 
+def _outcome(log: Path, data: LogData, command: str) -> str:
+    """The run's outcome for the figure's title: from its summary, or, for a log cut short before
+    it, from the metrics recomputed (an imported push: how the object moved)."""
+    from pushcli.analysis.outcome import outcome
+
+    summary = data.summary()
+    if command == "import":
+        summary = {"metrics": run_metrics("simulate", recorded(data))}
+    if summary is not None:
+        return outcome(command, summary)
+    try:
+        found = _analysis(log, data)
+    except InputError as error:
+        return f"no summary in the log, nothing to recompute it from ({error})"
+    if command == "explore":
+        recomputed: dict[str, Any] = {"estimates": found.metrics}
+    else:
+        recomputed = {"metrics": found.metrics, "success": found.success, "warnings": list(found.warnings)}
+    return outcome(command, recomputed) + " (recomputed: the log has no summary)"
+
+
 def plot_log(log: Path, out: Path | None = None) -> tuple[Path, LogData]:
     """Draw a log's run (see :func:`pushcli.analysis.plots.plot_run`); return the PNG and the data."""
-    from pushcli.analysis.plots import Scene, Streams, plot_run  # matplotlib only when drawing
+    from pushcli.analysis.plots import plot_run  # matplotlib only when drawing
+
+    scene, streams, data = figure_inputs(log)
+    target = out or log.with_name(log.name.removesuffix(".part").removesuffix(".mcap") + ".png")
+    return plot_run(scene, streams, target), data
+
+
+def figure_inputs(log: Path) -> tuple[Scene, Streams, LogData]:
+    """What a log's figure shows: its world and title (with the run's outcome) and its streams.
+
+    Raises
+    ------
+    InputError
+        For a log that is not a pushcli log, or that keeps only its summary.
+    """
+    from pushcli.analysis.plots import Scene, Streams
 
     data = read_log(log)
     has_streams(log, data, "draw")
     trial = trial_of(log, data)
     arm = trial.robot.arm
+    command = data.metadata.get("command", "?")
     scene = Scene(
-        title=f"{trial.name}: {data.metadata.get('command', '?')}, seed {data.metadata.get('seed', '?')}",
+        title=f"{trial.name}: {command}, seed {data.metadata.get('seed', '?')}",
         corners=trial.object.shape.vertices,
         table_min=trial.table.min,
         table_max=trial.table.max,
         arm_base=(arm.base[0], arm.base[1]),
         arm_reach=arm.geometry.reach,
         goal=trial.goal,
+        outcome=_outcome(log, data, command),
     )
 
     def timed(topic: str, *fields: str) -> np.ndarray:
@@ -154,13 +219,16 @@ def plot_log(log: Path, out: Path | None = None) -> tuple[Path, LogData]:
         values[:, 0] /= 1e9
         return values
 
+    finger = timed("/truth/finger", "x", "y")
+    measured = not len(finger)  # imported real data: the probe as the fingertip sensor measured it
+    finger = timed("/sensors/fingertip", "x", "y") if measured else finger
     streams = Streams(
         truth=timed("/truth/object", "x", "y", "theta"),
         camera=timed("/sensors/camera", "x", "y", "theta"),
-        finger=timed("/truth/finger", "x", "y"),
+        finger=finger,
         force=timed("/sensors/fingertip", "fx", "fy"),
         prediction=timed("/predict/object", "x", "y", "theta") if "/predict/object" in data.messages else None,
         slips=_slips(data),
+        finger_measured=measured,
     )
-    target = out or log.with_name(log.name.removesuffix(".part").removesuffix(".mcap") + ".png")
-    return plot_run(scene, streams, target), data
+    return scene, streams, data

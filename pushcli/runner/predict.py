@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from pushcli.analysis.metrics import run_metrics
+import numpy as np
+
+from pushcli.analysis.metrics import CONTACT_GAP, closest_gap, run_metrics
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.log.writer import Keep
@@ -27,8 +30,33 @@ def predictor_for(trial: TrialSpec) -> PaperPredictor | FusedPredictor:
     return PaperPredictor(model, radius, contact)
 
 
+def gap_function(trial: TrialSpec) -> Callable[[np.ndarray], np.ndarray]:
+    """``gap(points_O)``: how far finger centres (object frame) are outside the footprint, less the
+    finger's radius (m); the contact test of :func:`~pushcli.analysis.metrics.push_metrics`."""
+    shape, radius = trial.object.shape, trial.robot.finger.radius
+
+    def gap(points: np.ndarray) -> np.ndarray:
+        return np.asarray(shape.closest_boundary_point(points).distance) - radius
+
+    return gap
+
+
+def contact_warnings(gap: float | None) -> list[str]:
+    """What a prediction run's closest finger-object gap (m, :func:`closest_gap`) warns of: nothing
+    when the finger touched the object or the streams cannot tell."""
+    if gap is None or gap <= CONTACT_GAP:
+        return []
+    return [
+        f"the finger never touched the object (it passed {1000 * gap:.1f} mm from it at the closest): "
+        "nothing was pushed, so the errors do not test the prediction"
+    ]
+
+
 def predict(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict[str, Any]:
     """Run the trial's ``finger_path`` with its predictor online; write the log; score the prediction.
+
+    A run whose finger never touched the object says so in its summary's ``warnings`` (a list of
+    text, there only when it has one): its errors then do not test the prediction.
 
     Returns
     -------
@@ -52,8 +80,11 @@ def predict(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict
     robot = Predicting(path, predictor_for(trial))
 
     def result(stats: RunStats) -> dict[str, Any]:
-        metrics = run_metrics("predict", stats.recorded())
-        return {"success": None, "metrics": metrics, "stop_reason": stats.stop_reason}
+        recorded = stats.recorded()
+        metrics = run_metrics("predict", recorded)
+        keys = {"success": None, "metrics": metrics, "stop_reason": stats.stop_reason}
+        warnings = contact_warnings(closest_gap(recorded.truth, recorded.finger, gap_function(trial)))
+        return {**keys, "warnings": warnings} if warnings else keys
 
     opening = f"prediction: the {kind} predictor, belief {trial.belief.kind}"
     return run_task(trial, out, seed, Task("predict", robot, opening, result, {"predictor": kind}), keep)

@@ -3,11 +3,8 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
-
-import numpy as np
 
 from pushcli.analysis.metrics import run_metrics
 from pushcli.config.types import TrialSpec
@@ -15,12 +12,18 @@ from pushcli.errors import InputError
 from pushcli.log.writer import Keep
 from pushcli.robot.control.law import Gains
 from pushcli.robot.tasks.push import Pusher, Tolerance
-from pushcli.runner.predict import predictor_for
+from pushcli.runner.predict import gap_function, predictor_for
 from pushcli.runner.task import Task, run_task
 from pushcli.runner.trial import RunStats
 
 #: The trial counts as a success when the object ends this close to the goal (m, rad): Control issue.
 SUCCESS = (0.01, math.radians(5.0))
+
+
+def push_success(metrics: dict[str, Any]) -> bool:
+    """Whether a push's metrics (:func:`~pushcli.analysis.metrics.push_metrics`) are within ``SUCCESS``."""
+    position, angle = metrics["final_position_error_m"], metrics["final_angle_error_rad"]
+    return bool(position is not None and position <= SUCCESS[0] and angle <= SUCCESS[1])
 
 
 def gains_for(trial: TrialSpec) -> Gains:
@@ -76,13 +79,8 @@ def push(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict[st
     def result(stats: RunStats) -> dict[str, Any]:
         metrics = run_metrics("push", stats.recorded(), goal, gap_function(trial))
         record = pusher.record
-        success = (
-            metrics["final_position_error_m"] is not None
-            and metrics["final_position_error_m"] <= SUCCESS[0]
-            and metrics["final_angle_error_rad"] <= SUCCESS[1]
-        )
         return {
-            "success": bool(success),
+            "success": push_success(metrics),
             "metrics": metrics,
             "stop_reason": record.outcome or stats.stop_reason,
             "approaches": record.approaches,
@@ -93,14 +91,3 @@ def push(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict[st
         f"push: goal ({goal[0]:.3f}, {goal[1]:.3f}) m, {math.degrees(goal[2]):.1f} deg; belief {trial.belief.kind}"
     )
     return run_task(trial, out, seed, Task("push", pusher, opening, result), keep)
-
-
-def gap_function(trial: TrialSpec) -> Callable[[np.ndarray], np.ndarray]:
-    """``gap(points_O)``: how far finger centres (object frame) are outside the footprint, less the
-    finger's radius (m); the contact test of :func:`~pushcli.analysis.metrics.push_metrics`."""
-    shape, radius = trial.object.shape, trial.robot.finger.radius
-
-    def gap(points: np.ndarray) -> np.ndarray:
-        return np.asarray(shape.closest_boundary_point(points).distance) - radius
-
-    return gap

@@ -179,6 +179,23 @@ def test_the_report_table_fits_120_columns(tmp_path: Path, args: list[str]) -> N
     assert any("final position" in line for line in lines) and any("6/7" in line for line in lines)
 
 
+def test_intervals_are_written_one_way_with_unknown_ends_as_a_question_mark(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from pushcli.cli.render import show_sweep
+
+    folder = make_folder(tmp_path)
+    output = runner.invoke(app, ["report", str(folder), "-o", str(tmp_path / "r.png")]).output
+    # 4 trials per camera rate: no order statistic holds the median with 95 % (Conover §3.2): both ends unknown.
+    assert "[?, ?]" in output and "(? to ?)" not in output and "(- to -)" not in output
+    metric = {"n": 3, "median": 0.002, "median_interval": [None, None], "p90": 0.003, "p90_interval": [None, None]}
+    aggregates = {"rated": 0, "metrics": {"final_position_error_m": metric}}
+    summary = {"folder": "f", "trials": 3, "completed": 3, "failed": 0, "pending": 0, "results": "f/results.csv"}
+    show_sweep({**summary, "aggregates": aggregates, "wall_time_s": 1.0, "sim_time_s": 2.0})
+    line = next(line for line in capsys.readouterr().err.splitlines() if line.startswith("final_position_error_m"))
+    assert line == "final_position_error_m  median 2.00 mm (95 % interval [?, ?] mm), 90th percentile 3.00 mm"
+
+
 def test_angles_read_in_degrees_and_stay_radians_in_json(tmp_path: Path) -> None:
     """A goal's heading drawn from [-pi, pi] rad: the table and the figure's axis say deg; --json keeps SI."""
     folder = tmp_path / "sweep"

@@ -311,3 +311,30 @@ def test_an_imported_push_is_predicted_open_loop_and_fits_the_same_from_file_and
     assert a.m_max_scale == pytest.approx(b.m_max_scale, rel=1e-5) and a.finger_mu == pytest.approx(
         b.finger_mu, rel=1e-4
     )
+
+
+def test_a_real_push_replayed_shows_the_probe_and_the_predicted_outline(
+    tmp_path: Path,
+    mcube_file: tuple[Path, dict],  # type: ignore[type-arg]
+) -> None:
+    """An imported push replayed open loop (as `pushcli replay --open-loop` then `pushcli plot`): its
+    figure draws the probe's measured path (the data has no finger truth) and the prediction's
+    outlines, and its title gives the prediction's final error."""
+    import matplotlib.pyplot as plt
+
+    from pushcli.analysis.plots import draw_run
+    from pushcli.runner.offline import figure_inputs
+
+    import_mcube([mcube_file[0]], OBJECT, tmp_path / "push.mcap", probe_radius=0.008)
+    summary = replay(tmp_path / "push.mcap", tmp_path / "push.replay.mcap", open_loop=True)
+    scene, streams, _ = figure_inputs(tmp_path / "push.replay.mcap")
+    fingertip = read_log(tmp_path / "push.mcap").messages["/sensors/fingertip"]
+    assert streams.finger_measured and len(streams.finger) == len(fingertip)
+    error = summary["metrics"]["final_position_error_m"]
+    assert scene.outcome.startswith(f"prediction's final error {1000 * error:.1f} mm")
+    fig = draw_run(scene, streams)
+    legend = fig.axes[0].get_legend()
+    names = [text.get_text() for text in legend.get_texts()]
+    assert {"finger path (measured)", "object (prediction)", "object (truth)"} <= set(names)
+    assert not {"table edge", "arm reach", "arm base"} & set(names)  # the imported table and arm lie outside
+    plt.close(fig)

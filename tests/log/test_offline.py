@@ -38,6 +38,16 @@ def test_analyze_equals_the_summary_exactly(run_log: tuple[Path, dict]) -> None:
     assert read_log(log).summary()["metrics"] == summary["metrics"]  # type: ignore[index]
 
 
+def test_analyze_prints_the_motion_in_mm_and_deg(run_log: tuple[Path, dict]) -> None:  # type: ignore[type-arg]
+    log, summary = run_log
+    result = runner.invoke(app, ["analyze", str(log)])
+    assert result.exit_code == 0, result.output
+    m = summary["metrics"]
+    travel, turn = 1000 * m["object_travel_m"], np.degrees(m["object_rotation_rad"])
+    assert f"object     moved {travel:.1f} mm, turned {turn:.1f} deg" in result.output
+    assert "object_travel_m" not in result.output  # no raw SI names and numbers
+
+
 def test_reader_gives_sorted_arrays(run_log: tuple[Path, dict]) -> None:  # type: ignore[type-arg]
     data = read_log(run_log[0])
     assert data.complete

@@ -226,6 +226,20 @@ def test_push_command_logs_and_summary(tmp_path: Path) -> None:
     pushing = [m for m in data.messages["/control/command"] if m["phase"] == "push"]
     assert max(abs(m["v_for"]) for m in pushing) == pytest.approx(0.015)
     assert analyze_log(tmp_path / "p.mcap").metrics == summary["metrics"]
+    # analyze says it as the push did: mm, deg, the verdict, the path; the figure's title too.
+    analysed = CliRunner().invoke(app, ["analyze", str(tmp_path / "p.mcap")])
+    assert analysed.exit_code == 0, analysed.output
+    m = summary["metrics"]
+    final = f"{1000 * m['final_position_error_m']:.1f} mm, {math.degrees(m['final_angle_error_rad']):.2f} deg"
+    assert f"final      {final} from the goal (truth): success" in analysed.output
+    assert f"time to goal {m['time_to_goal_s']:.1f} s" in analysed.output and "_rad" not in analysed.output
+    from pushcli.runner.offline import figure_inputs
+
+    scene, _, _ = figure_inputs(tmp_path / "p.mcap")
+    assert scene.outcome == (
+        f"success: {1000 * m['final_position_error_m']:.1f} mm, {math.degrees(m['final_angle_error_rad']):.1f} deg "
+        f"from the goal at {m['time_to_goal_s']:.1f} s"
+    )
 
 
 @pytest.mark.parametrize(

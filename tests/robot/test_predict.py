@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -141,6 +142,37 @@ def test_analyze_recomputes_the_online_prediction_metrics_exactly(tmp_path: Path
 
     summary = predict(trial_with(), tmp_path / "p.mcap", 0)
     assert analyze_log(tmp_path / "p.mcap").metrics == summary["metrics"]
+    assert "warnings" not in summary  # the shipped path pushes the box: nothing to warn of
+    # analyze prints it as predict does: mm and deg, the prediction beside the raw camera.
+    result = CliRunner().invoke(app, ["analyze", str(tmp_path / "p.mcap")])
+    assert result.exit_code == 0, result.output
+    m = summary["metrics"]
+    assert f"prediction position RMSE {1000 * m['position_rmse_m']:.2f} mm" in result.output
+    ratios = m["position_rmse_m"] / m["camera_position_rmse_m"], m["angle_rmse_rad"] / m["camera_angle_rmse_rad"]
+    assert f"the prediction's are {ratios[0]:.2f}x and {ratios[1]:.2f}x these" in result.output
+    assert "warning" not in result.output and "_m " not in result.output
+
+
+def test_a_finger_path_that_misses_the_object_is_warned_of(tmp_path: Path) -> None:
+    """From the home fingertip (0.449, -0.299) 10 cm towards +y: the box at (0.55, 0.05), 9 cm wide
+    (configs/objects/icetea.yaml), stays 20 cm away; predict and analyze say the finger never touched it."""
+    log = tmp_path / "miss.mcap"
+    path = "finger_path=[{to: [0.45, -0.2], speed: 0.05}]"
+    result = CliRunner().invoke(app, ["predict", str(TRIAL), "--set", path, "-o", str(log), "--json"])
+    assert result.exit_code == 0, result.output
+    (warning,) = json.loads(result.stdout)["warnings"]
+    # closest gap: to the box's corner (0.505, 0.005) from (0.45, -0.2), less the 8 mm finger (rosie.yaml);
+    # the finger ends within a millimetre of its waypoint (it follows the script through its impedance).
+    gap = 1000 * (math.hypot(0.505 - 0.45, 0.005 + 0.2) - 0.008)
+    found = re.fullmatch(
+        r"the finger never touched the object \(it passed ([\d.]+) mm from it at the closest\): .*", warning
+    )
+    assert found is not None, warning
+    assert float(found.group(1)) == pytest.approx(gap, abs=1.0)
+    assert f"warning    {warning}" in result.output
+    assert read_log(log).summary()["warnings"] == [warning]  # type: ignore[index]
+    analysed = CliRunner().invoke(app, ["analyze", str(log)])
+    assert analysed.exit_code == 0 and f"warning    {warning}" in analysed.output
 
 
 # The fused filter ----------------------------------------------------------------------------------
