@@ -27,11 +27,13 @@ def _deg(value: float | None, digits: int = 1) -> str:
 
 
 def push_outcome(summary: dict[str, Any]) -> str:
-    """``success: 2.1 mm, 0.6 deg from the goal at 26.2 s`` (or ``miss: ...``): the truth at the end."""
+    """``success: 2.1 mm, 0.6 deg from the goal at 26.2 s`` (or ``miss: ...``): the truth at the end;
+    ``no verdict: ...`` for a run that did not finish (``success`` None)."""
     m = summary.get("metrics") or {}
     if m.get("final_position_error_m") is None:
         return "no outcome: no object pose recorded"
-    verdict = "success" if summary.get("success") else "miss"
+    success = summary.get("success")
+    verdict = "no verdict" if success is None else "success" if success else "miss"
     at = m.get("time_to_goal_s")
     when = f" at {at:.1f} s" if at is not None else ""
     if at is None and summary.get("sim_time_s") is not None:

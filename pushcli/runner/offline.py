@@ -174,8 +174,11 @@ def _outcome(log: Path, data: LogData, command: str) -> str:
         return f"no summary in the log, nothing to recompute it from ({error})"
     if command == "explore":
         recomputed: dict[str, Any] = {"estimates": found.metrics}
-    else:
-        recomputed = {"metrics": found.metrics, "success": found.success, "warnings": list(found.warnings)}
+    else:  # no verdict on a run cut short: where it got to, when
+        recomputed = {"metrics": found.metrics, "warnings": list(found.warnings)}
+        recomputed["sim_time_s"] = (
+            data.messages["/truth/object"][-1]["t"] / NS if "/truth/object" in data.messages else None
+        )
     return outcome(command, recomputed) + " (recomputed: the log has no summary)"
 
 

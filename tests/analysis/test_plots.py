@@ -135,6 +135,12 @@ def test_outline_intervals_are_round_and_about_ten_per_run() -> None:
             "miss: 15.3 mm, 5.7 deg from the goal, stopped at 60.0 s",
         ),
         (
+            "push",  # a log cut short: no summary, metrics recomputed, no verdict
+            {"sim_time_s": 16.0,
+             "metrics": {"final_position_error_m": 0.031, "final_angle_error_rad": 0.0244, "time_to_goal_s": None}},
+            "no verdict: 31.0 mm, 1.4 deg from the goal, stopped at 16.0 s",
+        ),
+        (
             "simulate",
             {"metrics": {"object_travel_m": 0.1116, "object_rotation_rad": -1.2042, "max_finger_force_n": 1.392}},
             "object moved 111.6 mm, turned -69.0 deg; largest finger force 1.39 N",

@@ -173,6 +173,20 @@ def test_plot_writes_a_png(run_log: tuple[Path, dict], tmp_path: Path) -> None: 
     assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20_000
 
 
+def test_a_log_cut_before_its_summary_is_titled_from_recomputed_metrics(
+    run_log: tuple[Path, dict], tmp_path: Path
+) -> None:  # type: ignore[type-arg]
+    from pushcli.runner.offline import analyze_log, figure_inputs
+
+    cut = truncated(run_log[0], 0.6, tmp_path)
+    assert read_log(cut).summary() is None
+    scene, _, _ = figure_inputs(cut)
+    m = analyze_log(cut).metrics
+    travel, turn = 1000 * m["object_travel_m"], np.degrees(m["object_rotation_rad"])
+    assert scene.outcome.startswith(f"object moved {travel:.1f} mm, turned {turn:.1f} deg")
+    assert scene.outcome.endswith("(recomputed: the log has no summary)")
+
+
 @pytest.mark.parametrize(
     ("content", "words"),
     [
