@@ -38,6 +38,16 @@ def test_analyze_equals_the_summary_exactly(run_log: tuple[Path, dict]) -> None:
     assert read_log(log).summary()["metrics"] == summary["metrics"]  # type: ignore[index]
 
 
+def test_analyze_prints_the_motion_in_mm_and_deg(run_log: tuple[Path, dict]) -> None:  # type: ignore[type-arg]
+    log, summary = run_log
+    result = runner.invoke(app, ["analyze", str(log)])
+    assert result.exit_code == 0, result.output
+    m = summary["metrics"]
+    travel, turn = 1000 * m["object_travel_m"], np.degrees(m["object_rotation_rad"])
+    assert f"object     moved {travel:.1f} mm, turned {turn:.1f} deg" in result.output
+    assert "object_travel_m" not in result.output  # no raw SI names and numbers
+
+
 def test_reader_gives_sorted_arrays(run_log: tuple[Path, dict]) -> None:  # type: ignore[type-arg]
     data = read_log(run_log[0])
     assert data.complete
@@ -161,6 +171,20 @@ def test_plot_writes_a_png(run_log: tuple[Path, dict], tmp_path: Path) -> None: 
     assert "/predict/object" not in read_log(run_log[0]).messages
     data = png.read_bytes()
     assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20_000
+
+
+def test_a_log_cut_before_its_summary_is_titled_from_recomputed_metrics(
+    run_log: tuple[Path, dict], tmp_path: Path
+) -> None:  # type: ignore[type-arg]
+    from pushcli.runner.offline import analyze_log, figure_inputs
+
+    cut = truncated(run_log[0], 0.6, tmp_path)
+    assert read_log(cut).summary() is None
+    scene, _, _ = figure_inputs(cut)
+    m = analyze_log(cut).metrics
+    travel, turn = 1000 * m["object_travel_m"], np.degrees(m["object_rotation_rad"])
+    assert scene.outcome.startswith(f"object moved {travel:.1f} mm, turned {turn:.1f} deg")
+    assert scene.outcome.endswith("(recomputed: the log has no summary)")
 
 
 @pytest.mark.parametrize(
