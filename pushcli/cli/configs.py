@@ -124,3 +124,40 @@ def model(
         summary = {"command": "model", "object": spec.name, **limits, **answer_json(answer)}
         show_model(spec.name, limits, answer, to_stderr=json_out)
         emit_json(summary, json_out)
+
+
+@app.command(rich_help_panel=PANEL_CONFIG)
+def examples(
+    folder: Annotated[Path, typer.Argument(metavar="DIR", help="Folder to write them into (created if need be).")],
+    force: Annotated[bool, typer.Option("--force", help="Overwrite shipped files that exist in DIR.")] = False,
+    json_out: JsonOption = False,
+) -> None:
+    """Write the shipped configs into DIR: objects/, robots/, trials/ and sweeps/, their references
+    to each other intact (a trial's [b]object: ../objects/icetea.yaml[/b] works there).
+
+    Refuses to replace a file that exists, unless [b]--force[/b].
+    Example: [b]pushcli examples ex && pushcli push ex/trials/push-icetea.yaml -o push.mcap[/b]
+    """
+    with errors():
+        import shlex
+
+        from pushcli.config.examples import FOLDERS, write_examples
+
+        written = write_examples(folder, force)
+        here = shlex.quote(str(folder))
+        trial = shlex.quote(str(folder / "trials" / "push-icetea.yaml"))
+        upcoming = [f"pushcli validate {here}", f"pushcli push {trial} -o push.mcap"]
+        for kind in FOLDERS:
+            names = [name.split("/", 1)[1] for name in written.files if name.startswith(f"{kind}/")]
+            say(f"{kind + '/':9}{', '.join(names)}")
+        replaced = f", {len(written.overwritten)} of them replaced (--force)" if written.overwritten else ""
+        say(f"wrote    {len(written.files)} files into {folder}{replaced}")
+        say(f"next     {' && '.join(upcoming)}")
+        summary = {
+            "command": "examples",
+            "folder": str(folder),
+            "files": list(written.files),
+            "overwritten": list(written.overwritten),
+            "next": upcoming,
+        }
+        emit_json(summary, json_out)
