@@ -160,9 +160,19 @@ class LogData:
     problem: str = ""  # what stopped the reading early
 
     def column(self, topic: str, *fields: str) -> np.ndarray:
-        """The named fields of a topic's messages as an array, shape (n, len(fields))."""
-        rows = [[m[f] for f in fields] for m in self.messages.get(topic, [])]
-        return np.asarray(rows, dtype=float).reshape(-1, len(fields))
+        """The named fields of a topic's messages as an array, shape (n, len(fields)).
+
+        Raises
+        ------
+        LogReadError
+            For a message without a number in one of the fields (a damaged log).
+        """
+        try:
+            rows = [[m[f] for f in fields] for m in self.messages.get(topic, [])]
+            return np.asarray(rows, dtype=float).reshape(-1, len(fields))
+        except (KeyError, TypeError, ValueError):
+            wanted = ", ".join(fields)
+            raise LogReadError(f"{self.path}: a {topic} message without numbers {wanted} (a damaged log)") from None
 
     def summary(self) -> dict[str, Any] | None:
         """The run's ``/summary``, if it got that far."""
