@@ -21,6 +21,7 @@ from pushcli.config.schema import (
     BeliefConfig,
     ChoiceVary,
     CycleVary,
+    EstimatesConfig,
     GridVary,
     PolygonShape,
     RectangleShape,
@@ -102,9 +103,12 @@ def robot_spec(c: Any) -> t.RobotSpec:
 
 
 def belief_spec(belief: Any, estimates: t.EstimatesSpec | None = None) -> t.BeliefSpec:
-    """Build a :class:`~pushcli.config.types.BeliefSpec` (a path is already absolute here)."""
+    """Build a :class:`~pushcli.config.types.BeliefSpec` (a path is already absolute here; the
+    estimates of a file are read by the loader, those given inline are built here)."""
     if isinstance(belief, BeliefConfig):
         return built(t.BeliefSpec, belief, kind="inline")
+    if isinstance(belief, EstimatesConfig):
+        return t.BeliefSpec(kind="file", estimates=estimates_spec(belief, None))
     if belief == "nominal":
         return t.BeliefSpec(kind="nominal")
     return t.BeliefSpec(kind="file", path=Path(belief), estimates=estimates)

@@ -31,6 +31,7 @@ from pushcli.config.types import (
 )
 from pushcli.errors import ConfigError, ConfigIssue
 from pushcli.model.params import Estimate
+from pushcli.paths import portable_text
 
 Kind = Literal["object", "robot", "trial", "sweep", "estimates"]
 SCHEMAS: dict[Kind, type[BaseModel]] = {
@@ -277,30 +278,60 @@ def validate_document(kind: Kind, doc: Document, source: Path | None = None) -> 
     else:
         assert kind == "trial", f"a {kind} is validated by its own module"
         spec = build.trial_spec(config, source, "")
-        resolved = config.model_dump(mode="json")
-        resolved["predictor"]["type"] = spec.predictor.type  # the predictor that runs (a push's default)
-        spec = dataclasses.replace(spec, resolved_yaml=dump_yaml(resolved))
         problems = check_trial(spec)
     if problems:
         raise ConfigError([doc.issue(key, message) for key, message in problems])
-    if isinstance(spec, TrialSpec) and spec.belief.kind == "file":
-        # The belief's file is read once the trial is sound (its object's name is checked against it).
-        belief = dataclasses.replace(spec.belief, estimates=_estimates_of(config, doc))
-        spec = dataclasses.replace(spec, belief=belief)
+    if isinstance(spec, TrialSpec):
+        spec = _as_recorded(spec, config, doc)
     return spec
 
 
-def _estimates_of(config: Any, doc: Document) -> EstimatesSpec | None:
-    """Read the estimates file a trial's belief names; it must be about the trial's object."""
-    if not isinstance(config.belief, str) or config.belief == "nominal":
-        return None
-    try:
-        estimates = load_estimates(config.belief)
-    except ConfigError as exc:
-        raise ConfigError([doc.issue(("belief",), "the estimates file is not valid:"), *exc.issues]) from None
+def _as_recorded(spec: TrialSpec, config: Any, doc: Document) -> TrialSpec:
+    """The trial with its belief's estimates (from the file it names, or as given inline) and the
+    resolved config a log records: object, robot and estimates inline, no path of this machine, so
+    that the log's config loads anywhere without a file."""
+    resolved = config.model_dump(mode="json")
+    resolved["predictor"]["type"] = spec.predictor.type  # the predictor that runs (a push's default)
+    if spec.belief.kind == "file":
+        # The estimates are read once the trial is sound (its object's name is checked against them).
+        estimates, recorded = _estimates_of(config, doc)
+        spec = dataclasses.replace(spec, belief=dataclasses.replace(spec.belief, estimates=estimates))
+        resolved["belief"] = recorded
+    return dataclasses.replace(spec, resolved_yaml=dump_yaml(resolved))
+
+
+def _estimates_of(config: Any, doc: Document) -> tuple[EstimatesSpec, dict[str, Any]]:
+    """The estimates a trial's belief names (a file) or holds (inline), which must be about the
+    trial's object, and the inline form a log records: the values with their std and n, and in
+    ``source`` where they came from (an estimates file by its name alone, ``source.file``)."""
+    if isinstance(config.belief, str):
+        path = Path(config.belief)
+        try:
+            kind, found = load_document(path, (), "estimates")
+            estimates_config = validated(kind, found)
+            estimates = _checked_estimates(estimates_config, path, found, ())
+        except ConfigError as exc:
+            raise ConfigError([doc.issue(("belief",), "the estimates file is not valid:"), *exc.issues]) from None
+        given: dict[str, Any] = {"file": path.name}
+    else:
+        estimates_config, given = config.belief, {}
+        estimates = _checked_estimates(estimates_config, None, doc, ("belief",))
     if estimates.object != config.object.name:
         message = f"the estimates are for '{estimates.object}', but the trial's object is '{config.object.name}'"
         raise ConfigError([doc.issue(("belief",), message)])
+    recorded: dict[str, Any] = estimates_config.model_dump(mode="json", exclude_none=True)
+    source = {**given, **{k: v for k, v in recorded.pop("source", {}).items() if k not in given}}
+    if source:
+        recorded["source"] = {k: portable_text(v) if isinstance(v, str) else v for k, v in source.items()}
+    return estimates, recorded
+
+
+def _checked_estimates(config: Any, source: Path | None, doc: Document, at: Key) -> EstimatesSpec:
+    """Build estimates and check them; each problem at its key below ``at`` in ``doc``."""
+    estimates = build.estimates_spec(config, source)
+    problems = check_estimates(estimates)
+    if problems:
+        raise ConfigError([doc.issue((*at, *key), message) for key, message in problems])
     return estimates
 
 
@@ -322,7 +353,8 @@ def load_trial_text(text: str, source: str, overrides: Iterable[Override] = ()) 
     Parameters
     ----------
     text : str
-        The YAML of a whole trial (object and robot inline, paths absolute).
+        The YAML of a whole trial; a log's holds object, robot and the belief's estimates inline, so
+        that loading it reads no file.
     source : str
         How to name the text in messages.
     overrides : iterable of Override

@@ -177,6 +177,20 @@ CameraConfig = config_model(t.CameraSpec, "CameraConfig")
 SensorsConfig = config_model(t.SensorsSpec, "SensorsConfig")
 RobotConfig = config_model(t.RobotSpec, "RobotConfig")
 
+# --- estimates (written by exploration or a fit; a trial's belief names a file or holds one) -----
+
+#: Exploration measures the first five; a fit of pushes (``pushcli fit``) the finger friction and
+#: the last four. What a file leaves out, the trial's object config gives.
+EstimateValues = config_model(t.EstimatesSpec, "EstimateValues", {"object": None, "shape": None})
+
+
+class EstimatesConfig(Strict):
+    object: Annotated[str, Field(min_length=1, description="name of the explored object")]
+    shape: ShapeConfig
+    estimates: EstimateValues  # type: ignore[valid-type]
+    source: dict[str, str | int | float] = {}
+
+
 # --- trials ---------------------------------------------------------------------------------
 
 BeliefConfig = config_model(t.BeliefSpec, "BeliefConfig")
@@ -189,15 +203,23 @@ PredictorConfig = config_model(t.PredictorSpec, "PredictorConfig")
 
 
 def _belief_tag(value: Any) -> str | None:
-    return "path" if isinstance(value, str) else "values" if isinstance(value, (dict, BeliefConfig)) else None
+    if isinstance(value, str):
+        return "path"
+    if isinstance(value, EstimatesConfig) or (isinstance(value, dict) and "estimates" in value):
+        return "estimates"  # an estimates file's contents (what a log's config records of a file)
+    return "values" if isinstance(value, (dict, BeliefConfig)) else None
 
 
+PathBelief = Annotated[str, Tag("path")]
+EstimatesBelief = Annotated[EstimatesConfig, Tag("estimates")]
+ValuesBelief = Annotated[BeliefConfig, Tag("values")]  # type: ignore[valid-type]
 BeliefKey = Annotated[
-    Annotated[str, Tag("path")] | Annotated[BeliefConfig, Tag("values")],  # type: ignore[valid-type]
+    PathBelief | EstimatesBelief | ValuesBelief,
     Discriminator(
         _belief_tag,
         custom_error_type="belief",
-        custom_error_message="expected 'nominal', a path to an estimates YAML, or a mapping of believed values",
+        custom_error_message="expected 'nominal', a path to an estimates YAML, an estimates file's contents "
+        "(object, shape, estimates) or a mapping of believed values",
     ),
 ]
 TrialConfig = config_model(t.TrialSpec, "TrialConfig", {"belief": ("belief", BeliefKey, "nominal")})
@@ -324,17 +346,3 @@ SweepConfig = config_model(
         "resample": ("resample", ResampleKey, False),
     },
 )
-
-
-# --- estimates (written by exploration; a trial's belief may point to one) --------------------
-
-#: Exploration measures the first five; a fit of pushes (``pushcli fit``) the finger friction and
-#: the last four. What a file leaves out, the trial's object config gives.
-EstimateValues = config_model(t.EstimatesSpec, "EstimateValues", {"object": None, "shape": None})
-
-
-class EstimatesConfig(Strict):
-    object: Annotated[str, Field(min_length=1, description="name of the explored object")]
-    shape: ShapeConfig
-    estimates: EstimateValues  # type: ignore[valid-type]
-    source: dict[str, str | int | float] = {}

@@ -184,13 +184,15 @@ class EstimatesSpec:
 class BeliefSpec:
     """What the robot believes about the object.
 
-    ``kind`` is ``nominal`` (the object config's values), ``file`` (an estimates YAML written by
-    exploration, at ``path``) or ``inline`` (the given values replace the nominal ones). A trial's
-    ``belief:`` is ``nominal``, the path, or the mapping of the values.
+    ``kind`` is ``nominal`` (the object config's values), ``file`` (the estimates of an estimates
+    YAML written by exploration or a fit: read from ``path``, or given inline as a log's config
+    records them, ``path`` None) or ``inline`` (the given values replace the nominal ones). A
+    trial's ``belief:`` is ``nominal``, the path, an estimates file's contents (``object``,
+    ``shape``, ``estimates``, ``source``), or the mapping of the values.
     """
 
     kind: Literal["nominal", "file", "inline"] = field(default="nominal", metadata=DERIVED)
-    path: Path | None = field(default=None, metadata=DERIVED)
+    path: Path | None = field(default=None, metadata=DERIVED)  # kind "file": the file, if read from one
     mass: Positive | None = None  # kg
     table_static: NonNegative | None = None
     table_kinetic: NonNegative | None = None
@@ -296,7 +298,8 @@ class TrialSpec:
     predictor: PredictorSpec = PredictorSpec()  # a push's default is "fused"
     repetitions: Count = 10  # task: explore
     source: Path | None = field(default=None, metadata=DERIVED)  # the trial file, if it came from one
-    resolved_yaml: str = field(default="", metadata=DERIVED)  # the whole config, includes inlined, paths absolute
+    # The whole config as a log records it: object, robot and the belief's estimates inline, no path.
+    resolved_yaml: str = field(default="", metadata=DERIVED)
 
 
 Span = tuple[float, float]  # [low, high]; low == high: fixed, not drawn

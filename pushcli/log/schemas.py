@@ -7,8 +7,9 @@ from functools import cache
 from importlib import resources
 from typing import Any
 
-#: Version of the log layout; readers refuse logs with a newer one.
-LOG_FORMAT = 1
+#: Version of the log layout; readers refuse logs with a newer one. 2: the resolved config holds the
+#: belief's estimates inline (format 1 named an estimates file by its absolute path).
+LOG_FORMAT = 2
 PROFILE = "pushcli"
 
 _T = {"type": "integer", "description": "simulated time since the trial start (ns); equals the log time"}

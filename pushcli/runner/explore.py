@@ -10,6 +10,7 @@ from pushcli.config.types import TrialSpec
 from pushcli.errors import LogWriteError
 from pushcli.log.writer import Keep
 from pushcli.model.params import Estimate
+from pushcli.paths import portable
 from pushcli.robot.estimators import SYSTEMATIC, combine
 from pushcli.robot.tasks.explore import Explorer
 from pushcli.robot.tasks.explore_record import PARAMETERS, ExploreRecord
@@ -115,14 +116,14 @@ def explore(
             stop_reason=stats.stop_reason,
         )
         if keys["success"]:
-            keys["estimates_file"] = str(path)
+            keys["estimates_file"] = portable(path)
         return keys
 
     opening = f"exploration: {trial.repetitions} repetitions of touch, push, speed-up, finger slide"
     summary = run_task(trial, out, seed, Task("explore", robot, opening, result), keep)
     if summary["success"]:  # once the log it names is finished
         found = estimates_of(robot.record)
-        source: dict[str, str | int | float] = {"trial": trial.name, "log": str(out), "seed": seed}
+        source: dict[str, str | int | float] = {"trial": trial.name, "log": portable(out), "seed": seed}
         from pushcli.config import estimates_text  # the loader (pydantic, yaml): only when writing
 
         try:

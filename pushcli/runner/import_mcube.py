@@ -38,6 +38,7 @@ from pushcli.data import (
 from pushcli.data.files import label, stem
 from pushcli.errors import InputError
 from pushcli.log.writer import LogWriter
+from pushcli.paths import portable
 from pushcli.runner.playback import thin
 from pushcli.streams import NS
 
@@ -116,6 +117,13 @@ def _summary(push: Push, fit: OutlineFit, probe_radius: float, tolerance: float)
     }
 
 
+def _recorded_source(source: Source) -> str:
+    """The push's file as its log records it (:func:`pushcli.paths.portable`; ``archive:member``)."""
+    if isinstance(source, tuple):
+        return f"{portable(source[0])}:{source[1]}"
+    return portable(source)
+
+
 def _config_text(trial: TrialSpec, summary: dict[str, Any]) -> str:
     """The resolved config, headed by comments on where it came from (the log's metadata)."""
     meta = " ".join(f"{key}={value}" for key, value in summary["meta"].items()) or "none in its name"
@@ -179,8 +187,8 @@ def import_push(
     except InputError as exc:
         raise InputError(f"{exc} ({spec.name}, {object_file})") from None
     trial = _trial(push, stem(source), object_file, probe_radius, camera_rate)
-    summary: dict[str, Any] = {"command": "import", "trial": trial.name, "seed": 0, "log": str(out)}
-    summary.update(_summary(push, fit, probe_radius, TOLERANCE))
+    summary: dict[str, Any] = {"command": "import", "trial": trial.name, "seed": 0, "log": portable(out)}
+    summary.update(_summary(push, fit, probe_radius, TOLERANCE), source=_recorded_source(source))
     _write(push, out, _config_text(trial, summary), summary, camera_rate)
     return summary
 

@@ -36,9 +36,10 @@ def has_streams(log: Path, data: LogData, what: str) -> None:
 
 def trial_of(log: Path, data: LogData, nominal: bool = True, overrides: Iterable[Override] = ()) -> TrialSpec:
     """The trial a log ran, from the resolved config it carries (the record of its world: object,
-    robot, goal), loaded as any trial is, with ``overrides``. With ``nominal`` its belief is set
-    aside for the nominal one: drawing a run, scoring its outcome or fitting its push needs the
-    world, not a beliefs file that may not be on this machine.
+    robot, goal, and the belief's estimates inline), loaded as any trial is, with ``overrides``;
+    it reads no file. With ``nominal`` its belief is set aside for the nominal one: drawing a run,
+    scoring its outcome or fitting its push needs the world, not the beliefs (which a log of
+    format 1 named by a file's path, perhaps not on this machine).
 
     Raises
     ------

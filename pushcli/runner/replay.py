@@ -14,6 +14,7 @@ from pushcli.analysis.metrics import run_metrics
 from pushcli.config import make_override
 from pushcli.errors import InputError
 from pushcli.log.reader import read_log
+from pushcli.paths import portable
 from pushcli.robot.tasks.predict import Predicting
 from pushcli.runner.offline import has_streams, trial_of
 from pushcli.runner.playback import Playback, arrivals, thin
@@ -62,7 +63,7 @@ def replay(
         camera = camera[:1]
     events = arrivals(trial, {"tip": tips, "camera": camera, "truth": data.messages.get("/truth/object", [])})
     header = {
-        "source": str(log),
+        "source": portable(log),
         "predictor": trial.predictor.type,
         "camera_rate_hz": camera_rate,
         "open_loop": open_loop,

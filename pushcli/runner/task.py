@@ -16,6 +16,7 @@ from typing import Any, Protocol
 
 from pushcli.config.types import TrialSpec
 from pushcli.log.writer import Keep, LogWriter
+from pushcli.paths import portable
 from pushcli.robot.base import RobotStack
 from pushcli.runner.trial import RunStats, TrialLoop
 from pushcli.streams import NS
@@ -77,7 +78,7 @@ def run_task(
         When the simulation diverges; the log is finished first, with the error as an event and
         the summary so far.
     """
-    summary: dict[str, Any] = {"command": task.command, "trial": trial.name, "seed": seed, "log": str(out)}
+    summary: dict[str, Any] = {"command": task.command, "trial": trial.name, "seed": seed, "log": portable(out)}
     summary.update(task.header)
     with LogWriter(out, task.command, seed, trial.resolved_yaml, keep=keep) as log:
         loop = TrialLoop(trial, task.robot, log, seed) if world is None else world(task.robot, log)

@@ -129,7 +129,8 @@ def result_row(folder: Path, p: PlannedTrial, outcome: Outcome | None) -> dict[s
     summary = outcome.summary if outcome is not None else None
     if summary is not None:
         row.update(status="ok", error="", **flatten(summary))
-        row.update(success=summary.get("success"), log=_log_cell(folder, Path(summary["log"])))
+        # Where the trial's log is (its /summary names it portably: relative, or its file name).
+        row.update(success=summary.get("success"), log=_log_cell(folder, folder / LOGS / Path(summary["log"]).name))
         return row
     error = outcome.error if outcome is not None else p.error
     row.update(status="failed", error=error or "", success=None, log="")

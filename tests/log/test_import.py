@@ -211,7 +211,8 @@ def test_members_of_a_zip_archive_import(tmp_path: Path, mcube_file: tuple[Path,
     code, output = invoke(archive, "--object", OBJECT, "--probe-radius", "0.008", "-o", tmp_path / "out")
     assert code == 0, output
     log = read_log(tmp_path / "out" / f"{NAME}.mcap")
-    assert log.messages["/summary"][0]["source"] == f"{archive}:icetea/{path.name}"
+    # The archive lies outside the working folder: the log names it by its file name (pushcli/paths.py).
+    assert log.messages["/summary"][0]["source"] == f"{archive.name}:icetea/{path.name}"
     assert log.messages["/summary"][0]["meta"]["v"] == 20.0
 
 

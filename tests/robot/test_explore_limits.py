@@ -60,7 +60,7 @@ def test_estimates_report_their_standard_error_and_their_spread(tmp_path: Path) 
         assert found["n"] == 4 and found["spread"] > 0.0
         # The mean's error: the spread over sqrt(n) (never below what the fits say of it).
         assert found["std"] >= found["spread"] / 2.0 * (1 - 1e-12), key
-    written = load_estimates(summary["estimates_file"])
+    written = load_estimates(tmp_path / "four.estimates.yaml")  # next to the log
     assert written.mass is not None and written.mass.spread == summary["estimates"]["mass"]["spread"]
     one = explore(trial_with("repetitions=1"), tmp_path / "one.mcap", seed=0)
     assert one["success"] is True

@@ -57,14 +57,17 @@ def test_exploration_measures_the_paper_objects_and_the_hexagon(tmp_path: Path, 
         found = summary["estimates"][key]
         assert found["n"] == 10
         assert found["value"] == pytest.approx(summary["truth"][key], rel=bar), key
-    # The estimates file is what a trial's belief: accepts, about this object.
-    estimates = load_estimates(summary["estimates_file"])
+    # The estimates file is what a trial's belief: accepts, about this object. The summary names it as
+    # a log records a path outside the working folder: by its name (pushcli/paths.py).
+    path = tmp_path / "explore.estimates.yaml"
+    assert summary["estimates_file"] == path.name
+    estimates = load_estimates(path)
     assert estimates.object == trial.object.name
     assert estimates.mass.value == summary["estimates"]["mass"]["value"]
     believed = load_trial(
         TRIAL,
         [
-            parse_override(f"belief={summary['estimates_file']}"),
+            parse_override(f"belief={path}"),
             parse_override(f"object={CONFIGS}/objects/{name}.yaml"),
         ],
     )
@@ -111,7 +114,7 @@ def test_explore_command_json_and_exit_codes(tmp_path: Path) -> None:
     )
     assert ok.exit_code == 0, ok.output
     summary = json.loads(ok.stdout[ok.stdout.index("{") :])
-    assert summary["command"] == "explore" and summary["estimates_file"] == str(estimates)
+    assert summary["command"] == "explore" and summary["estimates_file"] == estimates.name
     assert set(summary["estimates"]) == set(BARS) and set(summary["truth"]) == set(BARS)
     assert estimates.exists() and out.exists()
     failed = runner.invoke(app, ["explore", str(TRIAL), "-o", str(tmp_path / "h.mcap"), "--set", "object.mass=8.0"])
