@@ -21,6 +21,7 @@ from pushcli.analysis.metrics import run_metrics
 from pushcli.config import load_estimates, make_override
 from pushcli.errors import InputError, PushcliError
 from pushcli.log.reader import read_log
+from pushcli.paths import portable
 from pushcli.robot.tasks.predict import Predicting
 from pushcli.runner.offline import has_streams, trial_of
 from pushcli.runner.playback import Playback, arrivals, thin
@@ -68,7 +69,7 @@ def replay(
         camera = camera[:1]
     events = arrivals(trial, {"tip": tips, "camera": camera, "truth": data.messages.get("/truth/object", [])})
     header = {
-        "source": str(log),
+        "source": portable(log),
         "predictor": trial.predictor.type,
         "camera_rate_hz": camera_rate,
         "open_loop": open_loop,
