@@ -34,7 +34,6 @@ from pushcli.config.types import (
     TrialSpec,
 )
 from pushcli.errors import ConfigError, ConfigIssue, ConfigWarning
-from pushcli.model.params import Estimate
 from pushcli.paths import portable_text
 
 Kind = Literal["object", "robot", "trial", "sweep", "estimates"]
