@@ -380,6 +380,7 @@ def summaries(tmp_path_factory: pytest.TempPathFactory) -> dict[str, dict[str, A
         "push": invoke("push", trials / "push-icetea.yaml", "--set", "goal=[0.60, 0.05, 0.0]", "-o", out / "push.mcap"),
         "explore": invoke("explore", trials / "explore-icetea.yaml", "--set", "repetitions=2", "-o", out / "ex.mcap"),
     }
+    found["examples"] = invoke("examples", out / "examples")
     found["model"] = invoke(
         "model", objects / "icetea.yaml", "--contact", "-0.045", "0.01", "--push", "0.02", "0", "--force", "1.3", "0"
     )
@@ -482,6 +483,7 @@ def rows_of(command: str) -> list[Row]:
         "replay, several logs",
         "validate",
         "validate, aggregate",
+        "examples",
         "model",
         "info",
         "analyze",
