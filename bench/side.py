@@ -30,6 +30,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from tables import Tables
+
 ROOT = Path(__file__).resolve().parents[1]
 TRIALS = ROOT / "configs" / "trials"
 
@@ -43,6 +45,14 @@ def peer(python: str, steps: int) -> dict[str, Any]:
     )
     result: dict[str, Any] = json.loads(out.stdout)
     return result
+
+
+def _load() -> str:
+    """The 1-minute load average: how busy the machine was (ratios hold better than times)."""
+    try:
+        return f"{os.getloadavg()[0]:.1f}"
+    except OSError:
+        return "unknown"
 
 
 def ours() -> dict[str, Callable[[Path], dict[str, Any]]]:
@@ -60,7 +70,7 @@ def ours() -> dict[str, Callable[[Path], dict[str, Any]]]:
     }
 
 
-def breakdown() -> None:
+def breakdown(tables: Tables) -> None:
     """Where a push's wall time goes, per fingertip sample: each part timed around its calls in one
     run of the demo push (timers patched onto the classes, removed after; they add a little)."""
     import time
@@ -105,11 +115,12 @@ def breakdown() -> None:
         for cls, attr, method in saved:
             setattr(cls, attr, method)
     samples = summary["sim_time_s"] * trial.robot.sensors.fingertip.rate
-    print(
-        f"where a push's time goes (the demo, {summary['sim_time_s']:.1f} s simulated, {summary['wall_time_s']:.2f} s)"
+    tables.table(
+        ("part", "us per fingertip sample", "s in all"),
+        [[name, f"{1e6 * seconds / samples:.0f}", f"{seconds:.2f}"] for name, seconds in spent.items()],
+        f"Where a push's time goes (the demo, {summary['sim_time_s']:.1f} s simulated, "
+        f"{summary['wall_time_s']:.2f} s; each part timed around its calls, which adds a little):",
     )
-    for name, seconds in spent.items():
-        print(f"  {name:32s} {1e6 * seconds / samples:7.0f} us per fingertip sample  ({seconds:.2f} s)")
 
 
 def before(tree: Path, name: str, out: Path) -> dict[str, Any]:
@@ -136,7 +147,7 @@ def checkout(revision: str, folder: Path) -> Path:
     return tree
 
 
-def sweep_overhead(folder: Path, rounds: int) -> None:
+def sweep_overhead(folder: Path, rounds: int, tables: Tables) -> None:
     """12 short predict trials as a sweep on 1 worker and on 2 (best of interleaved rounds): the
     speed-up, and the fixed cost per trial (the sweep's wall time less the trials' own)."""
     import csv
@@ -161,24 +172,28 @@ def sweep_overhead(folder: Path, rounds: int) -> None:
             if workers not in best or summary["wall_time_s"] < best[workers][0]:
                 best[workers] = (summary["wall_time_s"], own)
     (one, own), (two, _) = best[1], best[2]
-    print(f"sweep of 12 predict trials of 8 s simulated (best of {rounds} interleaved rounds)")
-    print(f"  1 worker {one:5.2f} s, 2 workers {two:5.2f} s: {one / two:.2f}x (bar 1.7x)")
     fixed = (one - own) / 12 * 1000
-    print(f"  fixed cost per trial on 1 worker: {fixed:.0f} ms (the sweep's time less the trials' own)")
+    tables.table(
+        ("workers", "wall time", "speed-up", "fixed cost per trial"),
+        [["1", f"{one:.2f} s", "", f"{fixed:.0f} ms"], ["2", f"{two:.2f} s", f"{one / two:.2f}x (bar 1.7x)", ""]],
+        f"A sweep of 12 predict trials of 8 s simulated, best of {rounds} interleaved rounds (fixed cost: the "
+        "sweep's time less the trials' own, on 1 worker):",
+    )
 
 
-def log_volume(folder: Path) -> None:
+def log_volume(folder: Path, tables: Tables) -> None:
     """MB of log per simulated minute of the demo push, for each choice of what a log keeps."""
     from pushcli.config import load_trial
     from pushcli.runner.push import push
 
     trial = load_trial(TRIALS / "push-icetea.yaml")
-    print("log volume of the demo push (lz4)")
+    rows = []
     for keep in ("full", "lean", "summary"):
         out = folder / f"volume-{keep}.mcap"
         summary = push(trial, out, trial.seed, keep=keep)  # type: ignore[arg-type]
         per_minute = out.stat().st_size / 1e6 / (summary["sim_time_s"] / 60.0)
-        print(f"  {keep:8s} {per_minute:6.2f} MB per simulated minute")
+        rows.append([f"`log: {keep}`", f"{out.stat().st_size / 1e6:.2f} MB", f"{per_minute:.2f} MB"])
+    tables.table(("keeps", "the demo push's log", "per simulated minute"), rows, "Log volume (lz4):")
 
 
 def main() -> None:
@@ -198,6 +213,8 @@ def main() -> None:
     if not Path(args.peer).exists():
         sys.exit(f"no peer at {args.peer}: make bench creates it (.venv-pusht with gym-pusht)")
     runs = ours()
+    tables = Tables("speed", "make bench")
+    load_before = _load()
     best: dict[str, dict[str, Any]] = {}
     old: dict[str, dict[str, Any]] = {}
 
@@ -218,31 +235,41 @@ def main() -> None:
                     keep(old, run_name, before(tree, run_name, folder / f"before-{r}.mcap"))
             print(f"round {r + 1} of {args.rounds} done", file=sys.stderr)
         p = best.pop("peer")
-        print(f"side by side with the Push-T peer (best of {args.rounds} interleaved rounds)")
-        print(
-            f"  {'peer: gym-pusht PushT-v0':28s} {p['realtime_factor']:7.1f}x real time, "
-            f"{p['physics_steps_per_s'] / 1e3:6.1f}k physics steps/s (no table friction, sensors or log)"
-        )
+        rows = [
+            [
+                "peer: gym-pusht PushT-v0 (no table friction, sensors or log)",
+                f"{p['realtime_factor']:.1f}x",
+                f"{p['physics_steps_per_s'] / 1e3:.1f}k",
+                "",
+            ]
+        ]
         for run_name, s in best.items():
             factor = s["sim_time_s"] / s["wall_time_s"]
             steps = s["sim_time_s"] * s["rate"] / s["wall_time_s"]
-            line = f"  {run_name:28s} {factor:7.1f}x real time, {steps / 1e3:6.1f}k physics steps/s"
             if run_name.startswith("push"):
-                line += f"  = {factor / p['realtime_factor']:.3f}x the peer's real-time factor (bar 0.12x, goal 0.25x)"
+                against = f"**{factor / p['realtime_factor']:.3f}x** its real-time factor (bar 0.12x, goal 0.25x)"
             else:
-                line += f"  = {steps / p['physics_steps_per_s']:.2f}x the peer's physics steps/s (bar 2.3x, goal 3x)"
-            print(line)
+                against = f"**{steps / p['physics_steps_per_s']:.2f}x** its physics steps/s (bar 2.3x, goal 3x)"
+            rows.append([run_name, f"{factor:.1f}x", f"{steps / 1e3:.1f}k", against])
+        tables.table(
+            ("run", "real-time factor", "physics steps/s", "against the peer"),
+            rows,
+            f"Side by side with the Push-T peer, best of {args.rounds} interleaved rounds (load average "
+            f"{load_before} before, {_load()} after):",
+        )
         if old:
-            print(f"against the code of {args.before} (same rounds): wall time before / now")
+            rows = []
             for run_name, s in old.items():
                 then = s["sim_time_s"] / s["wall_time_s"]
                 now = best[run_name]["sim_time_s"] / best[run_name]["wall_time_s"]
-                print(f"  {run_name:28s} {then:7.1f}x real time before, {now / then:5.2f}x faster now")
-        breakdown()
-        sweep_overhead(folder, 2)
-        log_volume(folder)
+                rows.append([run_name, f"{then:.1f}x", f"{now / then:.2f}x faster now"])
+            tables.table(("run", f"real-time factor at {args.before}", "now"), rows, "Against older code, same rounds:")
+        breakdown(tables)
+        sweep_overhead(folder, 2, tables)
+        log_volume(folder, tables)
         if tree is not None:
             subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)], check=False)
+    tables.write()
 
 
 if __name__ == "__main__":
