@@ -17,6 +17,7 @@ from mcube_files import TRAVEL, UNIX, streams, travel, write_json
 from typer.testing import CliRunner
 
 from pushcli.cli import app
+from pushcli.paths import portable
 from pushcli.runner.import_mcube import import_mcube
 from pushcli.runner.replay import aggregate, find_logs, targets
 
@@ -35,7 +36,8 @@ def logs(tmp_path_factory: pytest.TempPathFactory) -> list[Path]:
         obj[:, 2] += drift * travel(obj[:, 0] - UNIX) / TRAVEL  # the plate's y, along with the push
         source = write_json(folder / f"push-{i}.json", data)
         (summary,) = import_mcube([source], RECT1, folder / "logs" / f"push-{i}.mcap")
-        made.append(Path(summary["log"]))
+        assert summary["log"] == portable(folder / "logs" / f"push-{i}.mcap")
+        made.append(folder / "logs" / f"push-{i}.mcap")
     return made
 
 
@@ -49,8 +51,9 @@ def test_two_logs_give_two_json_lines_and_the_aggregate(logs: list[Path], tmp_pa
     assert code == 0, err
     lines = [json.loads(line) for line in out.splitlines()]
     assert len(lines) == 3  # a line per log, then the aggregate
-    assert [line["source"] for line in lines[:2]] == [str(logs[0]), str(logs[1])]
-    assert [line["log"] for line in lines[:2]] == [str(tmp_path / "out" / f"push-{i}.replay.mcap") for i in (0, 1)]
+    # Paths as a log records them (pushcli/paths.py): no absolute path of this machine.
+    assert [line["source"] for line in lines[:2]] == [portable(logs[0]), portable(logs[1])]
+    assert [line["log"] for line in lines[:2]] == [portable(tmp_path / "out" / f"push-{i}.replay.mcap") for i in (0, 1)]
     assert all((tmp_path / "out" / f"push-{i}.replay.mcap").is_file() for i in (0, 1))
     assert lines[2]["command"] == "replay" and set(lines[2]) == {"command", "aggregate"}
     assert (lines[2]["aggregate"]["logs"], lines[2]["aggregate"]["replayed"]) == (2, 2)
@@ -61,7 +64,7 @@ def test_one_log_keeps_one_summary(logs: list[Path], tmp_path: Path) -> None:
     code, out, _ = replay(logs[0], "--open-loop", "--json", "-o", tmp_path / "one.mcap")
     assert code == 0
     (line,) = out.splitlines()
-    assert json.loads(line)["log"] == str(tmp_path / "one.mcap") and "aggregate" not in json.loads(line)
+    assert json.loads(line)["log"] == portable(tmp_path / "one.mcap") and "aggregate" not in json.loads(line)
 
 
 def table_row(err: str, label: str) -> list[str]:
