@@ -102,10 +102,11 @@ explore: $(RUNTIME)  ## Explore the three paper objects; logs and estimate files
 	@echo "estimates: logs/explore/{icetea,coffee,cereal}.estimates.yaml (a trial's belief: may point"
 	@echo "at one); logs: logs/explore/*.mcap (pushcli plot logs/explore/icetea.mcap draws one)."
 
-bench-explore: $(RUNTIME)  ## Exploration accuracy and std coverage on 14 objects x 5 seeds, and error vs force noise
-	$(BIN)/python bench/explore.py --seeds 5 --noise
+# Seeds 0-4 are SYSTEMATIC's (robot/estimators.py): their table is its measurement; 5-9 are scored apart from it.
+bench-explore: $(RUNTIME)  ## Exploration accuracy, std coverage and SYSTEMATIC on 14 objects x 10 seeds, error vs force noise; bench/results/explore.md
+	$(BIN)/python bench/explore.py --seeds 10 --noise
 
-bench-predict: $(RUNTIME)  ## Fused and paper predictors against the raw camera; error vs camera rate
+bench-predict: $(RUNTIME)  ## Fused and paper predictors against the raw camera; error vs camera rate; bench/results/predict.md
 	$(BIN)/python bench/predict.py --seeds 4 --rates
 
 # The MIT push dataset (README, Real pushes): a folder with plywood-rect1/{train,val}/ and abs/train/.
@@ -117,8 +118,8 @@ bench-real: $(DEV)  ## Real pushes: fit, then predict held-out pushes of the MIT
 bench-real-console: $(DEV)  ## README's real-push console example (import, fit, replay), run as a user would (DATA=folder)
 	$(BIN)/python bench/real.py --data $(DATA) --console
 
-bench-push: $(RUNTIME)  ## 200 random pushes of the paper's boxes (Control issue bars), ~10 min
-	$(BIN)/python bench/push.py --trials 200
+bench-push: $(RUNTIME)  ## Random pushes in README's six conditions (1090 trials, Control issue bars; ~1 h); bench/results/push.md
+	$(BIN)/python bench/push.py --conditions all
 
 # Sweeps: each into its own folder under logs/sweeps/, resumed when run again (a finished sweep just
 # reports); delete the folder to run it afresh. `pushcli report DIR` prints the table again.
