@@ -218,6 +218,10 @@ def main() -> None:
     if args.conditions is None and args.trials is None:
         args.trials = TRIALS
     runs = conditions(args)
+    full = args.conditions == "all" and args.trials is None and not args.set
+    from tables import Tables  # here, not at the top: tests load this file for sample() alone
+
+    tables = Tables("push", "make bench-push" if full else "python bench/push.py " + " ".join(sys.argv[1:]))
     every = [(label, job) for label, opts in runs for job in jobs_of(opts)]
     started = time.perf_counter()
     rows: dict[str, list[dict[str, Any]]] = {label: [] for label, _ in runs}
@@ -231,9 +235,8 @@ def main() -> None:
         print(f"\n{label}:")
         report(rows[label], opts, args.show)
     print(f"\n{len(every)} trials in {elapsed:.0f} s ({args.workers} workers)")
-    full = args.conditions == "all" and args.trials is None and not args.set
     if full or args.results is not None:
-        write(runs, rows, full, args.results)
+        write(tables, runs, rows, args.results)
 
 
 def belief_overrides(obj: str, share: float, rng: np.random.Generator) -> tuple[str, ...]:
@@ -311,12 +314,12 @@ def ends_of(done: list[dict[str, Any]]) -> str:
 
 
 def write(
-    runs: Sequence[tuple[str, argparse.Namespace]], rows: dict[str, list[dict[str, Any]]], full: bool, path: Path | None
+    tables: Any,
+    runs: Sequence[tuple[str, argparse.Namespace]],
+    rows: dict[str, list[dict[str, Any]]],
+    path: Path | None,
 ) -> None:
     """The results file: the conditions' outcomes, then how each condition's trials got there."""
-    from tables import Tables
-
-    tables = Tables("push", "make bench-push" if full else "python bench/push.py " + " ".join(sys.argv[1:]))
     outcome, course = [], []
     for label, opts in runs:
         mine = rows[label]
