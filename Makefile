@@ -88,9 +88,8 @@ $(PEER):
 	$(PEER) -m pip install --quiet gym-pusht
 
 # BEFORE=REV also times the code of a git revision (a worktree), e.g. BEFORE=db8b9e3: before the Fast core issue.
-bench: $(DEV) $(PEER)  ## Start-up, model throughput, real-time factors side by side with the Push-T peer (BEFORE=REV)
-	$(BIN)/python bench/run.py
-	$(BIN)/python bench/side.py --peer $(PEER) $(if $(BEFORE),--before $(BEFORE))
+bench: $(DEV) $(PEER)  ## Start-up, model throughput, real-time factors side by side with the Push-T peer (BEFORE=REV); bench/results/speed.md
+	$(BIN)/python bench/side.py --peer $(PEER) --startup $(if $(BEFORE),--before $(BEFORE))
 
 explore: $(RUNTIME)  ## Explore the three paper objects; logs and estimate files in logs/explore/
 	@mkdir -p logs/explore

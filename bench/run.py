@@ -1,10 +1,13 @@
 """Benchmarks: command start-up times and model throughput. Prints figures; asserts nothing.
 
-Run with ``make bench``. The bar for ``pushcli --help`` is 0.5 s (issue: CLI skeleton).
+Run with ``make bench``, which runs these first and then bench/side.py's ratios into the same file
+(bench/results/speed.md); alone, ``python bench/run.py`` prints them and writes them only with
+``--results PATH``. The bar for ``pushcli --help`` is 0.5 s (issue: CLI skeleton).
 """
 
 from __future__ import annotations
 
+import argparse
 import statistics
 import subprocess
 import sys
@@ -12,6 +15,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from tables import Tables
 
 ROOT = Path(__file__).resolve().parents[1]
 PUSHCLI = str(Path(sys.executable).with_name("pushcli"))
@@ -40,7 +44,7 @@ def _timed(fn) -> float:  # type: ignore[no-untyped-def]
     return time.perf_counter() - start
 
 
-def realtime() -> None:
+def realtime(tables: Tables) -> None:
     """Real-time factor of the default scripted push: the run itself, and the whole process."""
     import tempfile
 
@@ -67,13 +71,16 @@ def realtime() -> None:
         process = time.perf_counter() - start
     sim = best["sim_time_s"]
     nx, ny = trial.sim.support_grid
-    print(f"simulate {trial.name} ({sim:.1f} s simulated, {trial.sim.rate:g} Hz, {nx}x{ny} support)")
-    best_x, median_x = sim / elapsed, sim / median
-    print(f"  run (sim + sensors + log)    {best_x:6.1f}x real time best, {median_x:.1f}x median of 5  (bar: >= 50x)")
-    print(f"  whole process with start-up {sim / process:6.1f}x real time")
+    rows = [
+        ["the run (sim, sensors, log): best of 5", f"{sim / elapsed:.1f}x", ">= 50x"],
+        ["the run: median of 5", f"{sim / median:.1f}x", ""],
+        ["the whole process, start-up included", f"{sim / process:.1f}x", ""],
+    ]
+    title = f"`pushcli simulate` of {trial.name} ({sim:.1f} s simulated, {trial.sim.rate:g} Hz, {nx}x{ny} support):"
+    tables.table(("", "real-time factor", "bar"), rows, title)
 
 
-def logging_cost() -> None:
+def logging_cost(tables: Tables) -> None:
     """Share of a scripted run's wall time spent on its log, and reading a 60 s log back."""
     import tempfile
 
@@ -111,7 +118,7 @@ def logging_cost() -> None:
     finally:
         for name, method in saved.items():
             setattr(log_writer.LogWriter, name, method)
-    print(f"  log writing share of the run   {100 * (1 - without / with_log):5.1f} %  (bar: <= 15 %)")
+    share = 100 * (1 - without / with_log)
     long_trial = load_trial(
         ROOT / "configs" / "trials" / "predict-icetea.yaml",
         [parse_override("time_limit=60"), parse_override("finger_path=[{to: [0.449, -0.199], speed: 0.0015}]")],
@@ -125,11 +132,16 @@ def logging_cost() -> None:
         start = time.perf_counter()
         read_log(log)
         read_s = time.perf_counter() - start
-    print(f"  analyze a 60 s log             {analyze_s:5.2f} s  (bar: < 2 s; reading alone {read_s:.2f} s)")
+    rows = [
+        ["the log's share of a scripted run's wall time (best of 5 with and without it)", f"{share:.1f} %", "<= 15 %"],
+        ["`pushcli analyze` of a 60 s log (reading alone)", f"{analyze_s:.2f} s ({read_s:.2f} s)", "< 2 s"],
+    ]
+    tables.table(("", "measured", "bar"), rows, "The log's cost:")
 
 
-def main() -> None:
-    print("start-up (wall time, median / worst of 10 runs)")
+def startup(tables: Tables) -> None:
+    """Wall time of short commands, process start-up included."""
+    rows = []
     for label, argv in [
         ("pushcli --help", [PUSHCLI, "--help"]),
         ("pushcli --version", [PUSHCLI, "--version"]),
@@ -140,12 +152,12 @@ def main() -> None:
         ),
     ]:
         median, worst = wall(argv, 10)
-        flag = "  (bar: < 0.5 s)" if label == "pushcli --help" else ""
-        print(f"  {label:28s} {median:6.3f} s / {worst:6.3f} s{flag}")
+        rows.append([f"`{label}`", f"{median:.3f} s", f"{worst:.3f} s", "< 0.5 s" if label == "pushcli --help" else ""])
+    tables.table(("command", "median of 10", "worst", "bar"), rows, "Start-up (wall time of the whole command):")
 
-    realtime()
-    logging_cost()
 
+def throughput(tables: Tables) -> None:
+    """The model's batched numpy functions: results per second, best of 5."""
     from pushcli.model.contact import finger_contact
     from pushcli.model.kinematics import object_twist
     from pushcli.model.limit_surface import polygon_mean_distance
@@ -155,12 +167,34 @@ def main() -> None:
     c = np.stack([np.full(n, -0.045), rng.uniform(-0.04, 0.04, n)], axis=-1)
     v = np.stack([rng.uniform(0.001, 0.03, n), rng.uniform(-0.03, 0.03, n)], axis=-1)
     normal = np.broadcast_to([-1.0, 0.0], (n, 2))
-    print("model throughput (batched numpy, best of 5)")
-    print(f"  object_twist (eq. 16)        {rate(lambda: object_twist(c, v, 0.0344), n) / 1e6:6.2f} M/s")
-    contact_rate = rate(lambda: finger_contact(c, normal, v, 0.0344, 0.693, 0.567), n)
-    print(f"  finger_contact (eqs. 19-20)  {contact_rate / 1e6:6.2f} M/s")
     hexagon = 0.0605 * np.stack([np.cos(np.arange(6) * np.pi / 3), np.sin(np.arange(6) * np.pi / 3)], axis=-1)
-    print(f"  polygon m_max (hexagon)      {rate(lambda: polygon_mean_distance(hexagon), 1, 50) / 1e3:6.2f} k/s")
+    rows = [
+        ["`object_twist` (eq. 16)", f"{rate(lambda: object_twist(c, v, 0.0344), n) / 1e6:.2f} M/s"],
+        [
+            "`finger_contact` (eqs. 19-20)",
+            f"{rate(lambda: finger_contact(c, normal, v, 0.0344, 0.693, 0.567), n) / 1e6:.2f} M/s",
+        ],
+        ["polygon `m_max` (hexagon)", f"{rate(lambda: polygon_mean_distance(hexagon), 1, 50) / 1e3:.2f} k/s"],
+    ]
+    tables.table(("function", "results per second"), rows, "Model throughput (batched numpy, best of 5):")
+
+
+def measure(tables: Tables) -> None:
+    """Every figure of this file into ``tables``."""
+    startup(tables)
+    realtime(tables)
+    logging_cost(tables)
+    throughput(tables)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--results", type=Path, default=None, help="write the tables here (make bench: speed.md)")
+    args = parser.parse_args()
+    tables = Tables("speed", "python bench/run.py " + " ".join(sys.argv[1:]))
+    measure(tables)
+    if args.results is not None:
+        tables.write(args.results)
 
 
 if __name__ == "__main__":

@@ -16,6 +16,10 @@ Then where a push's wall time goes, in microseconds per fingertip sample: the fu
 controller and push program, the world's steps, the sensors and the log; a sweep's fixed cost per
 trial and its speed-up on 2 workers; the log's volume per simulated minute. With ``--before REV``
 (``make bench BEFORE=REV``) the same runs with the code of a git revision, interleaved, as ratios.
+
+``make bench`` (``--startup``: bench/run.py's start-up, real-time and throughput figures first, 3 rounds)
+writes bench/results/speed.md, with the machine's load average before and after: speed measured
+while other processes load the machine is not the code's. A smaller run writes only with ``--results``.
 """
 
 from __future__ import annotations
@@ -29,6 +33,8 @@ import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
+
+from tables import Tables
 
 ROOT = Path(__file__).resolve().parents[1]
 TRIALS = ROOT / "configs" / "trials"
@@ -60,7 +66,7 @@ def ours() -> dict[str, Callable[[Path], dict[str, Any]]]:
     }
 
 
-def breakdown() -> None:
+def breakdown(tables: Tables) -> None:
     """Where a push's wall time goes, per fingertip sample: each part timed around its calls in one
     run of the demo push (timers patched onto the classes, removed after; they add a little)."""
     import time
@@ -105,11 +111,12 @@ def breakdown() -> None:
         for cls, attr, method in saved:
             setattr(cls, attr, method)
     samples = summary["sim_time_s"] * trial.robot.sensors.fingertip.rate
-    print(
-        f"where a push's time goes (the demo, {summary['sim_time_s']:.1f} s simulated, {summary['wall_time_s']:.2f} s)"
+    rows = [[name, f"{1e6 * seconds / samples:.0f}", f"{seconds:.2f}"] for name, seconds in spent.items()]
+    title = (
+        f"Where a push's time goes (the demo, {summary['sim_time_s']:.1f} s simulated in "
+        f"{summary['wall_time_s']:.2f} s; each part timed around its calls):"
     )
-    for name, seconds in spent.items():
-        print(f"  {name:32s} {1e6 * seconds / samples:7.0f} us per fingertip sample  ({seconds:.2f} s)")
+    tables.table(("part", "us per fingertip sample", "s"), rows, title)
 
 
 def before(tree: Path, name: str, out: Path) -> dict[str, Any]:
@@ -136,7 +143,7 @@ def checkout(revision: str, folder: Path) -> Path:
     return tree
 
 
-def sweep_overhead(folder: Path, rounds: int) -> None:
+def sweep_overhead(tables: Tables, folder: Path, rounds: int) -> None:
     """12 short predict trials as a sweep on 1 worker and on 2 (best of interleaved rounds): the
     speed-up, and the fixed cost per trial (the sweep's wall time less the trials' own)."""
     import csv
@@ -161,24 +168,89 @@ def sweep_overhead(folder: Path, rounds: int) -> None:
             if workers not in best or summary["wall_time_s"] < best[workers][0]:
                 best[workers] = (summary["wall_time_s"], own)
     (one, own), (two, _) = best[1], best[2]
-    print(f"sweep of 12 predict trials of 8 s simulated (best of {rounds} interleaved rounds)")
-    print(f"  1 worker {one:5.2f} s, 2 workers {two:5.2f} s: {one / two:.2f}x (bar 1.7x)")
     fixed = (one - own) / 12 * 1000
-    print(f"  fixed cost per trial on 1 worker: {fixed:.0f} ms (the sweep's time less the trials' own)")
+    tables.text(
+        f"A sweep of 12 predict trials of 8 s simulated (best of {rounds} interleaved rounds): 1 worker "
+        f"{one:.2f} s, 2 workers {two:.2f} s: {one / two:.2f}x (bar 1.7x); the fixed cost per trial on 1 worker "
+        f"(the sweep's time less the trials' own) {fixed:.0f} ms."
+    )
 
 
-def log_volume(folder: Path) -> None:
+def log_volume(tables: Tables, folder: Path) -> None:
     """MB of log per simulated minute of the demo push, for each choice of what a log keeps."""
     from pushcli.config import load_trial
     from pushcli.runner.push import push
 
     trial = load_trial(TRIALS / "push-icetea.yaml")
-    print("log volume of the demo push (lz4)")
+    rows = []
     for keep in ("full", "lean", "summary"):
         out = folder / f"volume-{keep}.mcap"
         summary = push(trial, out, trial.seed, keep=keep)  # type: ignore[arg-type]
-        per_minute = out.stat().st_size / 1e6 / (summary["sim_time_s"] / 60.0)
-        print(f"  {keep:8s} {per_minute:6.2f} MB per simulated minute")
+        rows.append([f"`{keep}`", f"{out.stat().st_size / 1e6 / (summary['sim_time_s'] / 60.0):.2f}"])
+    tables.table(("log keeps", "MB per simulated minute"), rows, "The log's volume, the demo push (lz4):")
+
+
+def side_by_side(tables: Tables, p: dict[str, Any], best: dict[str, dict[str, Any]], rounds: int) -> None:
+    """pushcli's runs beside the peer's: real-time factors and physics steps per second, as ratios."""
+    rows = [
+        [
+            "peer: gym-pusht PushT-v0 (no table friction, sensors or log)",
+            f"{p['realtime_factor']:.1f}x",
+            f"{p['physics_steps_per_s'] / 1e3:.1f}k",
+            "",
+        ]
+    ]
+    for run_name, s in best.items():
+        factor = s["sim_time_s"] / s["wall_time_s"]
+        steps = s["sim_time_s"] * s["rate"] / s["wall_time_s"]
+        if run_name.startswith("push"):
+            against = f"{factor / p['realtime_factor']:.3f}x its real-time factor (bar 0.12x, goal 0.25x)"
+        else:
+            against = f"{steps / p['physics_steps_per_s']:.2f}x its physics steps/s (bar 2.3x, goal 3x)"
+        rows.append([run_name, f"{factor:.1f}x", f"{steps / 1e3:.1f}k", against])
+    title = f"Side by side with the Push-T peer (best of {rounds} interleaved rounds):"
+    tables.table(("run", "real-time factor", "physics steps/s", "against the peer"), rows, title)
+
+
+def against_before(tables: Tables, revision: str, old: dict[str, dict[str, Any]], best: dict[str, Any]) -> None:
+    rows = []
+    for run_name, s in old.items():
+        then = s["sim_time_s"] / s["wall_time_s"]
+        now = best[run_name]["sim_time_s"] / best[run_name]["wall_time_s"]
+        rows.append([run_name, f"{then:.1f}x", f"{now / then:.2f}x"])
+    title = f"Against the code of {revision} (the same rounds, interleaved):"
+    tables.table(("run", "real-time factor then", "faster now"), rows, title)
+
+
+def rounds_of(args: argparse.Namespace, folder: Path) -> tuple[dict[str, Any], dict[str, Any], dict[str, Any]]:
+    """The interleaved rounds: the peer, pushcli's runs, and (``--before``) the revision's; the best of each."""
+    runs = ours()
+    best: dict[str, dict[str, Any]] = {}
+    old: dict[str, dict[str, Any]] = {}
+
+    def keep(table: dict[str, dict[str, Any]], name: str, summary: dict[str, Any]) -> None:
+        if name not in table or summary["wall_time_s"] < table[name]["wall_time_s"]:
+            table[name] = summary
+
+    tree = checkout(args.before, folder) if args.before else None
+    try:
+        for r in range(args.rounds):
+            found = peer(args.peer, args.peer_steps)
+            if "peer" not in best or found["wall_s"] < best["peer"]["wall_s"]:
+                best["peer"] = found
+            for run_name, run in runs.items():
+                keep(best, run_name, run(folder / f"{r}.mcap"))
+                if tree is not None:
+                    keep(old, run_name, before(tree, run_name, folder / f"before-{r}.mcap"))
+            print(f"round {r + 1} of {args.rounds} done", file=sys.stderr)
+    finally:
+        if tree is not None:
+            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)], check=False)
+    return best.pop("peer"), best, old
+
+
+def load() -> str:
+    return ", ".join(f"{x:.2f}" for x in os.getloadavg())
 
 
 def main() -> None:
@@ -189,6 +261,8 @@ def main() -> None:
     parser.add_argument(
         "--before", metavar="REV", help="also time this git revision's code (a worktree), interleaved, as ratios"
     )
+    parser.add_argument("--startup", action="store_true", help="bench/run.py's figures first (make bench)")
+    parser.add_argument("--results", type=Path, default=None, help="results file (default bench/results/speed.md)")
     parser.add_argument("--one", help=argparse.SUPPRESS)  # one run, its summary as JSON (for --before)
     parser.add_argument("--out", type=Path, help=argparse.SUPPRESS)
     args = parser.parse_args()
@@ -197,52 +271,29 @@ def main() -> None:
         return
     if not Path(args.peer).exists():
         sys.exit(f"no peer at {args.peer}: make bench creates it (.venv-pusht with gym-pusht)")
-    runs = ours()
-    best: dict[str, dict[str, Any]] = {}
-    old: dict[str, dict[str, Any]] = {}
+    full = args.startup and args.rounds >= 3 and args.peer_steps >= 1000
+    command = "make bench" + (f" BEFORE={args.before}" if args.before else "")
+    tables = Tables("speed", command if full else "python bench/side.py " + " ".join(sys.argv[1:]))
+    loaded = load()
+    if args.startup:
+        from run import measure
 
-    def keep(table: dict[str, dict[str, Any]], name: str, summary: dict[str, Any]) -> None:
-        if name not in table or summary["wall_time_s"] < table[name]["wall_time_s"]:
-            table[name] = summary
-
+        measure(tables)
     with tempfile.TemporaryDirectory() as name:
         folder = Path(name)
-        tree = checkout(args.before, folder) if args.before else None
-        for r in range(args.rounds):
-            found = peer(args.peer, args.peer_steps)
-            if "peer" not in best or found["wall_s"] < best["peer"]["wall_s"]:
-                best["peer"] = found
-            for run_name, run in runs.items():
-                keep(best, run_name, run(folder / f"{r}.mcap"))
-                if tree is not None:
-                    keep(old, run_name, before(tree, run_name, folder / f"before-{r}.mcap"))
-            print(f"round {r + 1} of {args.rounds} done", file=sys.stderr)
-        p = best.pop("peer")
-        print(f"side by side with the Push-T peer (best of {args.rounds} interleaved rounds)")
-        print(
-            f"  {'peer: gym-pusht PushT-v0':28s} {p['realtime_factor']:7.1f}x real time, "
-            f"{p['physics_steps_per_s'] / 1e3:6.1f}k physics steps/s (no table friction, sensors or log)"
-        )
-        for run_name, s in best.items():
-            factor = s["sim_time_s"] / s["wall_time_s"]
-            steps = s["sim_time_s"] * s["rate"] / s["wall_time_s"]
-            line = f"  {run_name:28s} {factor:7.1f}x real time, {steps / 1e3:6.1f}k physics steps/s"
-            if run_name.startswith("push"):
-                line += f"  = {factor / p['realtime_factor']:.3f}x the peer's real-time factor (bar 0.12x, goal 0.25x)"
-            else:
-                line += f"  = {steps / p['physics_steps_per_s']:.2f}x the peer's physics steps/s (bar 2.3x, goal 3x)"
-            print(line)
+        p, best, old = rounds_of(args, folder)
+        side_by_side(tables, p, best, args.rounds)
         if old:
-            print(f"against the code of {args.before} (same rounds): wall time before / now")
-            for run_name, s in old.items():
-                then = s["sim_time_s"] / s["wall_time_s"]
-                now = best[run_name]["sim_time_s"] / best[run_name]["wall_time_s"]
-                print(f"  {run_name:28s} {then:7.1f}x real time before, {now / then:5.2f}x faster now")
-        breakdown()
-        sweep_overhead(folder, 2)
-        log_volume(folder)
-        if tree is not None:
-            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)], check=False)
+            against_before(tables, args.before, old, best)
+        breakdown(tables)
+        sweep_overhead(tables, folder, 2)
+        log_volume(tables, folder)
+    tables.text(
+        f"The machine's load average (1, 5, 15 min) was {loaded} at the start and {load()} at the end "
+        f"({os.cpu_count()} cores): figures measured while other processes load it are not the code's own."
+    )
+    if full or args.results is not None:
+        tables.write(args.results)
 
 
 if __name__ == "__main__":
