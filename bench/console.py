@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -41,6 +42,10 @@ friction:
   finger: {static: 0.6, kinetic: 0.5}
 """
 
+# A sweep's progress lines (one per finished trial without a terminal, and the bar): a terminal
+# shows them in place, so the example leaves them out.
+PROGRESS = re.compile(r"^sweep (\d+/\d+, \d+ failed, |━)")
+
 EXAMPLES: dict[str, list[str]] = {
     "model": ["pushcli model configs/objects/icetea.yaml --contact -0.045 0.01 --push 0.02 0 --force 1.3 0"],
     "explore": ["pushcli explore configs/trials/explore-icetea.yaml -o logs/explore-icetea.mcap"],
@@ -67,7 +72,7 @@ def run(commands: list[str], work: Path) -> str:
         done = subprocess.run(
             command.replace("pushcli ", f"{exe} ", 1), shell=True, cwd=work, env=env, capture_output=True, text=True
         )
-        out = (done.stdout + done.stderr).rstrip().splitlines()
+        out = [line for line in (done.stdout + done.stderr).rstrip().splitlines() if not PROGRESS.match(line)]
         lines += [f"$ {command}", *(line.rstrip().replace(f"{work}/", "") for line in out)]
         if done.returncode != 0:
             lines.append(f"(exit {done.returncode})")
