@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from pushcli.model.se2 import wrap_angle
+from pushcli.model.se2 import to_frame, wrap_angle
 
 Array = np.ndarray
 
@@ -174,9 +174,7 @@ CONTACT_GAP = 1e-3
 
 def _finger_in_object(truth: np.ndarray, finger: np.ndarray) -> np.ndarray:
     """Finger centres (t, x, y rows, table frame) in the object frame of the truth rows at the same index."""
-    c, s = np.cos(truth[:, 3]), np.sin(truth[:, 3])
-    dx, dy = finger[:, 1] - truth[:, 1], finger[:, 2] - truth[:, 2]
-    return np.stack([c * dx + s * dy, -s * dx + c * dy], axis=-1)
+    return to_frame(truth[:, 1:4], finger[:, 1:3])
 
 
 def closest_gap(
