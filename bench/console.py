@@ -63,16 +63,24 @@ EXAMPLES: dict[str, list[str]] = {
 }
 
 
-def run(commands: list[str], work: Path) -> str:
-    """The commands' transcript, as a console block."""
+def run(commands: list[str], work: Path, env: dict[str, str] | None = None, shorten: tuple[str, ...] = ()) -> str:
+    """The commands' transcript, as a console block. ``env``: variables beside the environment's;
+    a command that starts with one of ``shorten`` shows its first and last lines only."""
     exe = Path(sys.executable).parent / "pushcli"
-    env = {**os.environ, "COLUMNS": "100", "TERM": "dumb"}
+    variables = {**os.environ, "COLUMNS": "100", "TERM": "dumb", **(env or {})}
     lines = []
     for command in commands:
         done = subprocess.run(
-            command.replace("pushcli ", f"{exe} ", 1), shell=True, cwd=work, env=env, capture_output=True, text=True
+            command.replace("pushcli ", f"{exe} ", 1),
+            shell=True,
+            cwd=work,
+            env=variables,
+            capture_output=True,
+            text=True,
         )
         out = [line for line in (done.stdout + done.stderr).rstrip().splitlines() if not PROGRESS.match(line)]
+        if command.startswith(shorten) and len(out) > 3:
+            out = [out[0], "...", out[-1]]
         lines += [f"$ {command}", *(line.rstrip().replace(f"{work}/", "") for line in out)]
         if done.returncode != 0:
             lines.append(f"(exit {done.returncode})")

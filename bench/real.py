@@ -20,15 +20,14 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 from typing import Any
 
+import console
 import numpy as np
 from tables import Tables
 
@@ -365,19 +364,7 @@ def transcript(data: Path, folder: Path) -> str:
     work = folder / "console"
     (work / "configs" / "objects").mkdir(parents=True)
     (work / obj).write_text((ROOT / obj).read_text())
-    env = {**os.environ, "DATA": str(data.resolve()), "COLUMNS": "100"}
-    lines = []
-    for command in commands:
-        run = subprocess.run(
-            command.replace("pushcli ", f"{exe} ", 1), shell=True, cwd=work, env=env, capture_output=True, text=True
-        )
-        out = (run.stdout + run.stderr).rstrip().splitlines()
-        if command.startswith("pushcli import") and len(out) > 3:
-            out = [out[0], "...", out[-1]]
-        lines += [f"$ {command}", *(line.replace(str(work) + "/", "") for line in out)]
-        if run.returncode != 0:
-            lines.append(f"(exit {run.returncode})")
-    return "```console\n" + "\n".join(lines) + "\n```"
+    return console.run(commands, work, {"DATA": str(data.resolve())}, shorten=("pushcli import",))
 
 
 def main() -> None:
