@@ -74,7 +74,7 @@ def breakdown(tables: Tables) -> None:
     from pushcli.config import load_trial
     from pushcli.log.writer import LogWriter
     from pushcli.robot.predict.fused import FusedPredictor
-    from pushcli.robot.tasks.program import ArmProgram
+    from pushcli.robot.programs.program import ArmProgram
     from pushcli.runner.push import push
     from pushcli.sim.sensors import Camera, FingertipSensor
     from pushcli.sim.world import World

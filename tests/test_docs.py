@@ -225,7 +225,7 @@ def constants_assigned(path: Path, attribute: str) -> set[str]:
 
 
 def test_the_phases_are_the_push_program_s() -> None:
-    phases = constants_assigned(ROOT / "pushcli" / "robot" / "tasks" / "push.py", "phase")
+    phases = constants_assigned(ROOT / "pushcli" / "robot" / "programs" / "push.py", "phase")
     assert {code(r[0]) for r in tables(LOG)["Phases"]} == phases
 
 

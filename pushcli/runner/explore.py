@@ -12,9 +12,9 @@ from pushcli.log.writer import Keep
 from pushcli.model.params import Estimate
 from pushcli.paths import portable
 from pushcli.robot.estimators import SYSTEMATIC, combine
-from pushcli.robot.tasks.explore import Explorer
-from pushcli.robot.tasks.explore_record import PARAMETERS, ExploreRecord
-from pushcli.runner.task import Task, run_task
+from pushcli.robot.programs.explore import Explorer
+from pushcli.robot.programs.explore_record import PARAMETERS, ExploreRecord
+from pushcli.runner.job import Job, run_job
 from pushcli.runner.trial import RunStats
 
 
@@ -120,7 +120,7 @@ def explore(
         return keys
 
     opening = f"exploration: {trial.repetitions} repetitions of touch, push, speed-up, finger slide"
-    summary = run_task(trial, out, seed, Task("explore", robot, opening, result), keep)
+    summary = run_job(trial, out, seed, Job("explore", robot, opening, result), keep)
     if summary["success"]:  # once the log it names is finished
         found = estimates_of(robot.record)
         source: dict[str, str | int | float] = {"trial": trial.name, "log": portable(out), "seed": seed}

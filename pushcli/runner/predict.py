@@ -14,9 +14,9 @@ from pushcli.errors import InputError
 from pushcli.log.writer import Keep
 from pushcli.robot.predict.fused import FusedPredictor
 from pushcli.robot.predict.paper import PaperPredictor
-from pushcli.robot.tasks.predict import Predicting
-from pushcli.robot.tasks.script import ScriptedPath
-from pushcli.runner.task import Task, run_task
+from pushcli.robot.programs.predict import Predicting
+from pushcli.robot.programs.script import ScriptedPath
+from pushcli.runner.job import Job, run_job
 from pushcli.runner.trial import RunStats
 
 
@@ -87,4 +87,4 @@ def predict(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict
         return {**keys, "warnings": warnings} if warnings else keys
 
     opening = f"prediction: the {kind} predictor, belief {trial.belief.kind}"
-    return run_task(trial, out, seed, Task("predict", robot, opening, result, {"predictor": kind}), keep)
+    return run_job(trial, out, seed, Job("predict", robot, opening, result, {"predictor": kind}), keep)

@@ -11,9 +11,9 @@ from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.log.writer import Keep
 from pushcli.robot.control.law import Gains
-from pushcli.robot.tasks.push import Pusher, Tolerance
+from pushcli.robot.programs.push import Pusher, Tolerance
+from pushcli.runner.job import Job, run_job
 from pushcli.runner.predict import gap_function, predictor_for
-from pushcli.runner.task import Task, run_task
 from pushcli.runner.trial import RunStats
 
 #: The trial counts as a success when the object ends this close to the goal (m, rad): Control issue.
@@ -90,4 +90,4 @@ def push(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict[st
     opening = (
         f"push: goal ({goal[0]:.3f}, {goal[1]:.3f}) m, {math.degrees(goal[2]):.1f} deg; belief {trial.belief.kind}"
     )
-    return run_task(trial, out, seed, Task("push", pusher, opening, result), keep)
+    return run_job(trial, out, seed, Job("push", pusher, opening, result), keep)

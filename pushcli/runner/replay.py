@@ -1,7 +1,7 @@
 """``pushcli replay``: run a predictor again on a log's recorded sensor streams, into a new log.
 
 The recording is played back (:mod:`pushcli.runner.playback`) to the predictor as the run fed it,
-on the one task runner, so replaying a log with the predictor and the beliefs it was recorded with
+on the one job runner, so replaying a log with the predictor and the beliefs it was recorded with
 reproduces its prediction exactly. Many logs (:func:`replay_many`) are replayed one after the
 other, each into its own new log; one that cannot be is reported and the others still run; the
 metrics' median and 90th percentile over them are :func:`aggregate`'s.
@@ -22,11 +22,11 @@ from pushcli.config import load_estimates, make_override
 from pushcli.errors import InputError, PushcliError
 from pushcli.log.reader import read_log
 from pushcli.paths import portable
-from pushcli.robot.tasks.predict import Predicting
+from pushcli.robot.programs.predict import Predicting
+from pushcli.runner.job import Job, run_job
 from pushcli.runner.offline import has_streams, trial_of
 from pushcli.runner.playback import Playback, arrivals, thin
 from pushcli.runner.predict import predictor_for
-from pushcli.runner.task import Task, run_task
 from pushcli.runner.trial import RunStats
 
 
@@ -80,9 +80,9 @@ def replay(
         metrics = run_metrics("replay", stats.recorded())
         return {"success": None, "metrics": metrics, "camera_poses": len(camera)}
 
-    task = Task("replay", Predicting(None, predictor_for(trial)), None, result, header)
+    job = Job("replay", Predicting(None, predictor_for(trial)), None, result, header)
     seed = int(data.metadata.get("seed", 0))
-    return run_task(trial, out, seed, task, world=lambda robot, writer: Playback(robot, events, writer))
+    return run_job(trial, out, seed, job, source=lambda robot, writer: Playback(robot, events, writer))
 
 
 def check_rate(camera_rate: float | None) -> None:

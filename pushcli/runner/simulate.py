@@ -10,8 +10,8 @@ from pushcli.analysis.metrics import run_metrics
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.model.arm import fingertip
-from pushcli.robot.tasks.script import ScriptedPath
-from pushcli.runner.task import Task, run_task
+from pushcli.robot.programs.script import ScriptedPath
+from pushcli.runner.job import Job, run_job
 from pushcli.runner.trial import RunStats
 
 
@@ -48,4 +48,4 @@ def simulate(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
         return {"success": None, "metrics": metrics, "stop_reason": stats.stop_reason}
 
     opening = f"finger path from the home fingertip ({home[0]:.3f}, {home[1]:.3f}) m"
-    return run_task(trial, out, seed, Task("simulate", robot, opening, result))
+    return run_job(trial, out, seed, Job("simulate", robot, opening, result))

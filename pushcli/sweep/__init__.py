@@ -3,10 +3,9 @@
 - :mod:`~pushcli.sweep.plan`: the trials a sweep config stands for (its draws, checked);
 - :mod:`~pushcli.sweep.run`: ``pushcli sweep``, planning, running and recording them (resumable);
 - :mod:`~pushcli.sweep.executors`: where they run (a process pool, or Dask);
-- :mod:`~pushcli.sweep.tasks`: one trial as a worker runs it (a worker imports only this);
+- :mod:`~pushcli.sweep.worker`: one trial as a worker runs it (a worker imports only this);
 - :mod:`~pushcli.sweep.results`: the sweep's folder, its ``results.csv`` and ``sweep.json``;
-- :mod:`~pushcli.sweep.progress`: the progress bar;
 - :mod:`~pushcli.sweep.report`: ``pushcli report``, success rates and error quantiles per varied value.
 
-A sweep runs trials through :mod:`pushcli.runner`'s task runners; nothing below it imports this package.
+A sweep runs trials through :mod:`pushcli.runner`'s commands; nothing below it imports this package.
 """

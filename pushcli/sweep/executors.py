@@ -85,8 +85,8 @@ def _pool_execute(run: TrialFunction, job: Job) -> Outcome:
 
 
 def _warm_up() -> None:
-    """A worker's first call: import what its trials will run (the task runners)."""
-    importlib.import_module("pushcli.sweep.tasks")
+    """A worker's first call: import what its trials will run (the commands of their tasks)."""
+    importlib.import_module("pushcli.sweep.worker")
 
 
 def _watch(stop: Any, parent: int) -> None:

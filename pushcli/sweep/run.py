@@ -35,7 +35,7 @@ from pushcli.sweep.results import (
     read_sweep_info,
     write_sweep_info,
 )
-from pushcli.sweep.tasks import run_trial
+from pushcli.sweep.worker import run_trial
 
 LOGS = "logs"
 

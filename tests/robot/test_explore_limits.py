@@ -12,7 +12,7 @@ import pytest
 
 from pushcli.config import load_estimates, load_trial, parse_override
 from pushcli.model.shapes import Rectangle
-from pushcli.robot.tasks.explore_record import faces_to_push
+from pushcli.robot.programs.explore_record import faces_to_push
 from pushcli.runner.explore import explore
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"

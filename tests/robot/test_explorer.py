@@ -17,7 +17,7 @@ from typer.testing import CliRunner
 from pushcli.cli import app
 from pushcli.config import load_estimates, load_trial, parse_override
 from pushcli.model.shapes import Polygon, Rectangle
-from pushcli.robot.tasks.explore_record import faces_to_push
+from pushcli.robot.programs.explore_record import faces_to_push
 from pushcli.runner.explore import explore
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"

@@ -23,8 +23,8 @@ from pushcli.config.types import TrialSpec
 from pushcli.log.reader import read_log
 from pushcli.log.writer import LogWriter
 from pushcli.robot.predict.paper import PaperPredictor
-from pushcli.robot.tasks.predict import Predicting
-from pushcli.robot.tasks.script import ScriptedPath
+from pushcli.robot.programs.predict import Predicting
+from pushcli.robot.programs.script import ScriptedPath
 from pushcli.runner.predict import predict
 from pushcli.runner.trial import TrialLoop
 from pushcli.streams import NS, Pose2D

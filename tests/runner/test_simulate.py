@@ -93,7 +93,7 @@ def test_dropout_fraction(idle: tuple[dict, Path]) -> None:  # type: ignore[type
 def test_camera_latency_is_honoured(tmp_path: Path) -> None:
     """The robot receives a camera pose `latency` after its capture (at the next simulator step)."""
     from pushcli.log.writer import LogWriter
-    from pushcli.robot.tasks.script import ScriptedPath
+    from pushcli.robot.programs.script import ScriptedPath
     from pushcli.runner.trial import TrialLoop
     from pushcli.streams import Pose2D
 
@@ -249,7 +249,7 @@ def test_an_unreachable_centre_of_pressure_is_bad_input(tmp_path: Path) -> None:
 
 def test_writing_in_process_gives_the_same_log(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """The background writer process and the in-process writer (daemonic workers) agree exactly."""
-    import pushcli.runner.task as task_module
+    import pushcli.runner.job as task_module
     from pushcli.log.writer import LogWriter
 
     _, background = run(tmp_path, ["time_limit=2.0"], name="bg.mcap")

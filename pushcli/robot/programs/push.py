@@ -39,7 +39,7 @@ from pushcli.robot.control.law import CONE_SHARE, Command, Gains, push_command
 from pushcli.robot.control.pushing_point import corner_limits, pushing_point
 from pushcli.robot.predict.fused import FusedPredictor
 from pushcli.robot.predict.paper import PaperPredictor
-from pushcli.robot.tasks.program import CLEARANCE, CONTACT_SIGMAS, Action, ActionError, ArmProgram, Velocity
+from pushcli.robot.programs.program import CLEARANCE, CONTACT_SIGMAS, Action, ActionError, ArmProgram, Velocity
 from pushcli.streams import FingerCommand, Fingertip, Output, Pose2D
 
 Array = NDArray[np.float64]

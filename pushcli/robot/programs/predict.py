@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from pushcli.robot.predict.fused import FusedPredictor
 from pushcli.robot.predict.paper import PaperPredictor
-from pushcli.robot.tasks.script import ScriptedPath
+from pushcli.robot.programs.script import ScriptedPath
 from pushcli.streams import NS, FingerCommand, Fingertip, JointState, Output, Pose2D
 
 

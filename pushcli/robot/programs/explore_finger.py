@@ -5,7 +5,7 @@ The press is planned so that the object stays put (eq. 8 with the break-away for
 the finger friction seen so far), the finger is stopped if the force ratio passes what the press
 was made safe for, and the press is checked to have been held (a finger too soft for it makes the
 force into the face swing). The camera checks that the object did not move. Part of
-:class:`~pushcli.robot.tasks.explore.Explorer`.
+:class:`~pushcli.robot.programs.explore.Explorer`.
 """
 
 from __future__ import annotations
@@ -19,8 +19,8 @@ from numpy.typing import NDArray
 from pushcli.errors import EstimationError
 from pushcli.model.se2 import rotate
 from pushcli.robot.estimators import finger_friction, force_ratio, resting_motion, travel
-from pushcli.robot.tasks.explore_record import ExploreRecord, Face, Repetition
-from pushcli.robot.tasks.program import CONTACT_SIGMAS, ActionError, ArmProgram, Velocity
+from pushcli.robot.programs.explore_record import ExploreRecord, Face, Repetition
+from pushcli.robot.programs.program import CONTACT_SIGMAS, ActionError, ArmProgram, Velocity
 
 Array = NDArray[np.float64]
 

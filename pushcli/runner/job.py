@@ -1,10 +1,11 @@
-"""One run of a task, the same for every command that runs one: the log opened, the world (the
-simulator, or a recorded run played back) run with the task's robot stack, the summary made and
-written.
+"""One command's run of a trial, the same for every command that runs one: the log opened, the
+source of the robot's streams (the simulator, or a recorded run played back) run with the job's
+robot stack, the summary made and written.
 
-Each command says what differs in a :class:`Task`: its robot stack, its first event, the keys of
+Each command says what differs in a :class:`Job`: its robot stack, its first event, the keys of
 its summary (docs/summaries.md#keys-of-every-run). The commands' own modules (``simulate``, ``predict``, ``push``,
-``explore``, ``replay``) build their task and call :func:`run_task`.
+``explore``, ``replay``) build their job and call :func:`run_job`. ("Task" is only ever a trial's
+``task:``, explore, predict or push.)
 """
 
 from __future__ import annotations
@@ -22,9 +23,9 @@ from pushcli.runner.trial import RunStats, TrialLoop
 from pushcli.streams import NS
 
 
-class World(Protocol):
-    """What a task runs in: :class:`~pushcli.runner.trial.TrialLoop` (the simulator) or
-    :class:`~pushcli.runner.playback.Playback` (a recording)."""
+class Source(Protocol):
+    """What a job runs in, the source of the robot's streams: :class:`~pushcli.runner.trial.TrialLoop`
+    (the simulator) or :class:`~pushcli.runner.playback.Playback` (a recording)."""
 
     def event(self, t: int, message: str) -> None:
         """Record a message about the run."""
@@ -35,7 +36,7 @@ class World(Protocol):
 
 
 @dataclass
-class Task:
+class Job:
     """What one command runs.
 
     Parameters
@@ -60,16 +61,16 @@ class Task:
     header: dict[str, Any] = field(default_factory=dict)
 
 
-def run_task(
+def run_job(
     trial: TrialSpec,
     out: Path,
     seed: int,
-    task: Task,
+    job: Job,
     keep: Keep = "full",
-    world: Callable[[RobotStack, LogWriter], World] | None = None,
+    source: Callable[[RobotStack, LogWriter], Source] | None = None,
 ) -> dict[str, Any]:
-    """Run ``task`` on ``trial``: the log at ``out`` (keeping what ``keep`` says), in the simulator
-    with the sensors' noise from ``seed`` unless ``world(robot, log)`` makes another world; return the
+    """Run ``job`` on ``trial``: the log at ``out`` (keeping what ``keep`` says), in the simulator
+    with the sensors' noise from ``seed`` unless ``source(robot, log)`` makes another source; return the
     summary (also the log's ``/summary``).
 
     Raises
@@ -78,15 +79,15 @@ def run_task(
         When the simulation diverges; the log is finished first, with the error as an event and
         the summary so far.
     """
-    summary: dict[str, Any] = {"command": task.command, "trial": trial.name, "seed": seed, "log": portable(out)}
-    summary.update(task.header)
-    with LogWriter(out, task.command, seed, trial.resolved_yaml, keep=keep) as log:
-        loop = TrialLoop(trial, task.robot, log, seed) if world is None else world(task.robot, log)
-        if task.opening is not None:
-            loop.event(0, task.opening)
+    summary: dict[str, Any] = {"command": job.command, "trial": trial.name, "seed": seed, "log": portable(out)}
+    summary.update(job.header)
+    with LogWriter(out, job.command, seed, trial.resolved_yaml, keep=keep) as log:
+        loop = TrialLoop(trial, job.robot, log, seed) if source is None else source(job.robot, log)
+        if job.opening is not None:
+            loop.event(0, job.opening)
         stats = loop.run_recorded(summary)
         t = stats.end
         summary.update(sim_time_s=t / NS, wall_time_s=stats.wall_time)
-        summary.update(task.result(stats))
+        summary.update(job.result(stats))
         log.write("/summary", t, summary)
     return summary

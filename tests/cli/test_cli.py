@@ -13,7 +13,7 @@ from typer.testing import CliRunner
 from pushcli import __version__
 from pushcli.cli import app
 
-CONFIGS = Path(__file__).resolve().parents[1] / "configs"
+CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 ICETEA = CONFIGS / "objects" / "icetea.yaml"
 HEX = CONFIGS / "objects" / "mcube-hex.yaml"
 G = 9.80665  # standard gravity, ISO 80000-3

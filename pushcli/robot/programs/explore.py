@@ -14,7 +14,7 @@ towards where it was first seen (re-centring):
 4. **finger friction** (Fig. 5): press the face with a force that eq. 8, with the break-away force
    just measured and the finger friction seen so far, keeps well inside the static limit surface,
    and move the finger along the face: ``mu_s`` where it slips, ``mu_k`` while it slides. The
-   camera checks that the object stayed put (:mod:`pushcli.robot.tasks.explore_finger`);
+   camera checks that the object stayed put (:mod:`pushcli.robot.programs.explore_finger`);
 5. back off.
 
 The actions adapt to what they measure. A measurement that fails for want of signal (the force
@@ -49,9 +49,9 @@ from pushcli.robot.estimators import (
     mass_window,
     travel,
 )
-from pushcli.robot.tasks.explore_finger import FingerFriction, scaled
-from pushcli.robot.tasks.explore_record import ExploreRecord, Face, Failure, PushTrace, Repetition, faces_to_push
-from pushcli.robot.tasks.program import (
+from pushcli.robot.programs.explore_finger import FingerFriction, scaled
+from pushcli.robot.programs.explore_record import ExploreRecord, Face, Failure, PushTrace, Repetition, faces_to_push
+from pushcli.robot.programs.program import (
     CLEARANCE,
     CONTACT_SIGMAS,
     TOUCH_SPEED,

@@ -1,6 +1,6 @@
 """What exploration finds out: the faces it pushes on, and what each repetition measured.
 
-The record of :class:`~pushcli.robot.tasks.explore.Explorer`, which the runner turns into the
+The record of :class:`~pushcli.robot.programs.explore.Explorer`, which the runner turns into the
 summary and the estimates file.
 """
 
