@@ -3,27 +3,20 @@
 They are what a real robot sees: fingertip position and force, camera poses, joint state; and
 what it sends: a fingertip velocity, and what it publishes about itself (its prediction, its
 controller's view of a command) for the log. Times are integer nanoseconds since the trial start
-(docs/log.md#time-frames-and-encoding). Plain frozen dataclasses, so the simulator, the robot stack, the log writer and
-readers share them without depending on each other.
+(docs/log.md#time-frames-and-encoding). Plain frozen dataclasses, so the simulator, the robot stack,
+the log writer and readers share them without depending on each other. What a stack publishes (an
+:data:`Output`) is one record per kind, each knowing its topic.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any, NamedTuple
+from typing import ClassVar, TypeAlias
+
+from pushcli import topics
 
 NS = 1_000_000_000
-
-
-class Output(NamedTuple):
-    """A message a robot stack publishes for the log: its topic (``/predict/object``,
-    ``/predict/covariance``, ``/control/command``; docs/log.md#topics), time (ns) and its fields in the
-    topic's order."""
-
-    topic: str
-    t: int
-    fields: tuple[Any, ...]
 
 
 @dataclass(frozen=True)
@@ -63,6 +56,46 @@ class FingerCommand:
     t: int
     vx: float
     vy: float
+
+
+@dataclass(frozen=True)
+class PredictedPose:
+    """A predictor's pose of the object in the table frame, ``x``, ``y`` (m), ``theta`` (rad), at ``t`` (ns)."""
+
+    topic: ClassVar[str] = topics.PREDICTION
+    t: int
+    x: float
+    y: float
+    theta: float
+
+
+@dataclass(frozen=True)
+class PoseCovariance:
+    """The covariance of a predicted pose (x, y, theta): 9 numbers, the 3 x 3 matrix row by row
+    (m², m rad, rad²)."""
+
+    topic: ClassVar[str] = topics.COVARIANCE
+    t: int
+    covariance: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class ControlCommand:
+    """A push program's command as its controller saw it: the fingertip velocity ``vx``, ``vy``
+    (table frame), the push law's ``v_for`` and ``v_lat`` (pushing frame, 0 outside phase
+    ``push``; all m/s) and the program's ``phase`` (docs/log.md#phases)."""
+
+    topic: ClassVar[str] = topics.COMMAND
+    t: int
+    vx: float
+    vy: float
+    v_for: float
+    v_lat: float
+    phase: str
+
+
+#: A message a robot stack publishes for the log (docs/log.md#topics).
+Output: TypeAlias = PredictedPose | PoseCovariance | ControlCommand
 
 
 class Clock:

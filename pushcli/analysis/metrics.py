@@ -12,44 +12,15 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from pushcli.analysis.recorded import Recorded
 from pushcli.model.se2 import to_frame, wrap_angle
 
 Array = np.ndarray
-
-
-@dataclass(frozen=True)
-class Recorded:
-    """A run's streams as its metrics read them: rows in time order, each with its time (s) first."""
-
-    truth: Array  # /truth/object: t, x, y, theta
-    finger: Array  # /truth/finger: t, x, y
-    force: Array  # /sensors/fingertip: t, fx, fy
-    camera: Array  # /sensors/camera: capture time, x, y, theta
-    prediction: Array  # /predict/object: t, x, y, theta
-    phases: list[tuple[float, str]]  # /control/command: t, the program's phase
-
-    @classmethod
-    def of(
-        cls,
-        truth: ArrayLike,
-        finger: ArrayLike,
-        force: ArrayLike,
-        camera: ArrayLike,
-        prediction: ArrayLike,
-        phases: list[tuple[float, str]],
-    ) -> Recorded:
-        """From rows of any array-like kind (an empty stream has no rows)."""
-
-        def rows(values: ArrayLike, width: int) -> Array:
-            return np.asarray(values, dtype=float).reshape(-1, width)
-
-        return cls(rows(truth, 4), rows(finger, 3), rows(force, 3), rows(camera, 4), rows(prediction, 4), phases)
 
 
 def run_metrics(

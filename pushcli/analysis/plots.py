@@ -30,6 +30,7 @@ from matplotlib.path import Path as DrawnPath
 from matplotlib.transforms import Bbox
 from numpy.typing import NDArray
 
+from pushcli.analysis.recorded import Recorded
 from pushcli.model.se2 import transform_points
 
 Array = NDArray[np.float64]
@@ -52,19 +53,6 @@ class Scene:
     outcome: str = ""  # how the run went, the title's second line
 
 
-@dataclass(frozen=True)
-class Streams:
-    """Recorded streams, each with its times (s) first: t, x, y, theta (or t, fx, fy)."""
-
-    truth: Array  # (n, 4)
-    camera: Array  # (m, 4)
-    finger: Array  # (k, 3): t, x, y
-    force: Array  # (k, 3): t, fx, fy
-    prediction: Array | None = None  # (p, 4)
-    slips: tuple[tuple[float, float], ...] = ()  # (start, end) s of the finger slipping on the object
-    finger_measured: bool = False  # the finger's path is the fingertip sensor's (no truth: real data)
-
-
 def outline_interval(duration: float) -> float:
     """A round interval (s) that puts about :data:`OUTLINES` outlines along a run of ``duration`` s."""
     if not duration > 0:
@@ -74,15 +62,16 @@ def outline_interval(duration: float) -> float:
     return next(step * decade for step in (1.0, 2.0, 5.0, 10.0) if step * decade >= raw * 0.999)
 
 
-def draw_run(scene: Scene, streams: Streams, outlines_every: float | None = None) -> Figure:
+def draw_run(scene: Scene, streams: Recorded, outlines_every: float | None = None) -> Figure:
     """Draw the run: the top-down view on the left, force, position and angle over time on the right.
 
     Parameters
     ----------
     scene : Scene
         The fixed world, and the title's two lines.
-    streams : Streams
-        The recorded streams (times in seconds).
+    streams : Recorded
+        The recorded streams (times in seconds; the finger's path is its truth, or the fingertip
+        sensor's where there is none).
     outlines_every : float, optional
         Seconds between object outlines in the top-down view (default :func:`outline_interval`).
     """
@@ -96,7 +85,7 @@ def draw_run(scene: Scene, streams: Streams, outlines_every: float | None = None
     return fig
 
 
-def plot_run(scene: Scene, streams: Streams, out: Path, outlines_every: float | None = None) -> Path:
+def plot_run(scene: Scene, streams: Recorded, out: Path, outlines_every: float | None = None) -> Path:
     """Draw the run (:func:`draw_run`) and write a PNG to ``out``."""
     fig = draw_run(scene, streams, outlines_every)
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -122,7 +111,7 @@ def _outlines(ax: Axes, corners: Array, poses: Array, every: float, color: str, 
     return np.asarray(poses[picks, 1:])
 
 
-def _top_down(top: Axes, scene: Scene, streams: Streams, outlines_every: float | None) -> None:
+def _top_down(top: Axes, scene: Scene, streams: Recorded, outlines_every: float | None) -> None:
     """The table from above: the object's outlines along its path (truth, prediction), camera, finger, goal."""
     lo, hi = np.asarray(scene.table_min), np.asarray(scene.table_max)
     top.add_patch(Rectangle(tuple(lo), *(hi - lo), facecolor="0.96", edgecolor="0.6", label="table edge"))
@@ -130,28 +119,29 @@ def _top_down(top: Axes, scene: Scene, streams: Streams, outlines_every: float |
         Circle(scene.arm_base, scene.arm_reach, fill=False, linestyle=":", edgecolor="0.5", label="arm reach")
     )
     top.plot(*scene.arm_base, marker="s", color="0.3", linestyle="none", label="arm base")
-    timed = [s for s in (streams.truth, streams.prediction) if s is not None and len(s)]
+    timed = [s for s in (streams.truth, streams.prediction) if len(s)]
     span = max((s[-1, 0] - s[0, 0] for s in timed), default=0.0)
     every = outlines_every or outline_interval(span)
     drawn: list[Array] = []
     if len(streams.truth):
         drawn.append(_outlines(top, scene.corners, streams.truth, every, TRUTH, "object (truth)"))
-    if streams.prediction is not None and len(streams.prediction):
+    if len(streams.prediction):
         predicted = _outlines(
             top, scene.corners, streams.prediction, every, PREDICTION, "object (prediction)", linestyle="--"
         )
         drawn.append(predicted)
     if len(streams.camera):
         top.plot(*streams.camera[:, 1:3].T, ".", color=CAMERA, markersize=3, zorder=1.5, label="camera")
-    if len(streams.finger):
+    finger = streams.finger_path
+    if len(finger):
         label = "finger path (measured)" if streams.finger_measured else "finger path"
-        top.plot(streams.finger[:, 1], streams.finger[:, 2], color=FINGER, linewidth=1.0, label=label)
+        top.plot(finger[:, 1], finger[:, 2], color=FINGER, linewidth=1.0, label=label)
     if scene.goal is not None:
         goal = np.asarray(scene.goal, dtype=float)
         _outline(top, scene.corners, goal, edgecolor=CAMERA, linestyle="--", linewidth=1.5, label="goal")
         drawn.append(goal[None, :])
     points = [transform_points(pose, scene.corners) for poses in drawn for pose in poses]
-    points += [streams.finger[:, 1:3]] if len(streams.finger) else []
+    points += [finger[:, 1:3]] if len(finger) else []
     if points:
         stacked = np.vstack(points)
         low, high = stacked.min(axis=0), stacked.max(axis=0)
@@ -194,9 +184,9 @@ def _legend(ax: Axes, **where: Any) -> None:
 BESIDE = {"loc": "upper left", "bbox_to_anchor": (1.01, 1.0), "borderaxespad": 0.0}
 
 
-def _force(force: Axes, streams: Streams) -> None:
+def _force(force: Axes, streams: Recorded) -> None:
     """The fingertip force over time, with the spans where the finger slips."""
-    if len(streams.force):
+    if len(streams.fingertip):
         t, fx, fy = streams.force.T
         force.plot(t, np.hypot(fx, fy), color="k", linewidth=1.0, label="|F|")
         force.plot(t, fx, color="tab:red", linewidth=0.7, label="Fx")
@@ -207,12 +197,12 @@ def _force(force: Axes, streams: Streams) -> None:
     _legend(force, **BESIDE)
 
 
-def _pose(position: Axes, angle: Axes, streams: Streams) -> None:
+def _pose(position: Axes, angle: Axes, streams: Recorded) -> None:
     """The object's position (mm from its first pose) and angle (deg) over time: truth, camera, prediction."""
-    sources = [s for s in (streams.truth, streams.camera, streams.prediction) if s is not None and len(s)]
+    sources = [s for s in (streams.truth, streams.camera, streams.prediction) if len(s)]
     start = sources[0][0, 1:3] if sources else np.zeros(2)
     for name, rows, color in (("truth", streams.truth, "k"), ("prediction", streams.prediction, PREDICTION)):
-        if rows is not None and len(rows):
+        if len(rows):
             moved = 1000.0 * (rows[:, 1:3] - start)
             position.plot(rows[:, 0], moved[:, 0], color=color, linewidth=1.2, label=f"x, {name}")
             position.plot(rows[:, 0], moved[:, 1], color=color, linewidth=1.2, linestyle="--", label=f"y, {name}")

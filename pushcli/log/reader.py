@@ -7,6 +7,7 @@ Records are read in file order with the stream reader, so a finished file, an un
 from __future__ import annotations
 
 import json
+import math
 from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,8 +18,9 @@ from mcap.reader import make_reader
 from mcap.records import Channel, Footer, Message, Metadata
 from mcap.stream_reader import StreamReader
 
+from pushcli import topics
 from pushcli.errors import InputError
-from pushcli.log.schemas import LOG_FORMAT
+from pushcli.log.schemas import LOG_FORMAT, PUSHCLI_SCHEMAS, TOPICS
 from pushcli.streams import NS
 
 MAGIC = b"\x89MCAP0\r\n"
@@ -174,10 +176,86 @@ class LogData:
             wanted = ", ".join(fields)
             raise LogReadError(f"{self.path}: a {topic} message without numbers {wanted} (a damaged log)") from None
 
+    def table(self, topic: str) -> np.ndarray:
+        """A topic's messages as a table: a numpy structured array, one row per message in time
+        order, named columns, time first (docs/log.md#tables).
+
+        ``t`` is the message's time in integer ns (``int64``; on ``/events`` its ``timestamp``), then
+        the message's fields in the schema's order: numbers as ``float64``, lists as sub-arrays
+        (``q`` and ``qd`` of ``/arm/joints``, ``covariance``'s 9), text as a string column
+        (``phase`` of ``/control/command``; ``level`` and ``message`` of ``/events``). A number a
+        message leaves out (an optional field) is NaN, a text "".
+
+        Raises
+        ------
+        LogReadError
+            For a topic that is not a table (``/tf``, ``/scene``, ``/summary``), one that is not a
+            pushcli topic, or a message without a number in one of its fields (a damaged log).
+        """
+        messages = self.messages.get(topic, [])
+        if topic == topics.EVENTS:
+            return self._events_table(messages)
+        name = TOPICS.get(topic)
+        if name is None or name not in PUSHCLI_SCHEMAS or name == "pushcli.Summary":
+            tables = ", ".join(t for t, n in TOPICS.items() if n in PUSHCLI_SCHEMAS and n != "pushcli.Summary")
+            raise LogReadError(f"{topic} is not a table; these are: {tables}, {topics.EVENTS}")
+        properties = PUSHCLI_SCHEMAS[name]["properties"]
+        columns: list[tuple[Any, ...]] = []
+        for field_name, prop in properties.items():
+            kind = prop["type"]
+            if field_name == "t":
+                columns.append(("t", np.int64))
+            elif kind == "number":
+                columns.append((field_name, np.float64))
+            elif kind == "string":
+                longest = max((len(str(m.get(field_name, ""))) for m in messages), default=0)
+                columns.append((field_name, f"U{max(longest, 1)}"))
+            else:  # a list of numbers: as long as the schema says, or as the messages have it
+                size = prop.get("minItems") or (len(messages[0].get(field_name, [])) if messages else 0)
+                columns.append((field_name, np.float64, (size,)))
+        dtype = np.dtype(columns)
+        try:
+            rows = [tuple(_cell(m, c) for c in columns) for m in messages]
+            return np.array(rows, dtype=dtype)
+        except (KeyError, TypeError, ValueError):
+            raise LogReadError(
+                f"{self.path}: a {topic} message without numbers in its fields (a damaged log)"
+            ) from None
+
+    def _events_table(self, messages: list[dict[str, Any]]) -> np.ndarray:
+        longest = max((len(str(m.get("message", ""))) for m in messages), default=0)
+        dtype = np.dtype([("t", np.int64), ("level", np.int64), ("message", f"U{max(longest, 1)}")])
+        try:
+            rows = [
+                (m["timestamp"]["sec"] * NS + m["timestamp"]["nsec"], m.get("level", 0), m.get("message", ""))
+                for m in messages
+            ]
+            return np.array(rows, dtype=dtype)
+        except (KeyError, TypeError, ValueError):
+            raise LogReadError(
+                f"{self.path}: an {topics.EVENTS} message without its timestamp (a damaged log)"
+            ) from None
+
     def summary(self) -> dict[str, Any] | None:
         """The run's ``/summary``, if it got that far."""
-        found = self.messages.get("/summary")
+        found = self.messages.get(topics.SUMMARY)
         return found[-1] if found else None
+
+
+def _cell(message: dict[str, Any], column: tuple[Any, ...]) -> Any:
+    """A message's value for a table's column (a field it leaves out: NaN, or "" for text)."""
+    name, kind = column[0], column[1]
+    if name == "t":
+        return message["t"]
+    value = message.get(name)
+    listed = len(column) == 3
+    if value is None:
+        if listed:
+            raise KeyError(name)
+        return "" if isinstance(kind, str) else math.nan
+    if listed and len(value) != column[2][0]:
+        raise ValueError(name)
+    return value
 
 
 def read_log(path: Path) -> LogData:

@@ -7,6 +7,8 @@ from functools import cache
 from importlib import resources
 from typing import Any
 
+from pushcli import topics
+
 #: Version of the log layout; readers refuse logs with a newer one. 2: the resolved config holds the
 #: belief's estimates inline (format 1 named an estimates file by its absolute path).
 LOG_FORMAT = 2
@@ -86,18 +88,18 @@ PUSHCLI_SCHEMAS: dict[str, dict[str, Any]] = {
 }
 
 TOPICS: dict[str, str] = {
-    "/truth/object": "pushcli.Pose2D",
-    "/truth/finger": "pushcli.Pose2D",
-    "/sensors/fingertip": "pushcli.Fingertip",
-    "/sensors/camera": "pushcli.Pose2D",
-    "/arm/joints": "pushcli.JointState",
-    "/predict/object": "pushcli.Pose2D",
-    "/predict/covariance": "pushcli.PoseCovariance2D",
-    "/control/command": "pushcli.FingerCommand",
-    "/events": "foxglove.Log",
-    "/tf": "foxglove.FrameTransforms",
-    "/scene": "foxglove.SceneUpdate",
-    "/summary": "pushcli.Summary",
+    topics.TRUTH_OBJECT: "pushcli.Pose2D",
+    topics.TRUTH_FINGER: "pushcli.Pose2D",
+    topics.FINGERTIP: "pushcli.Fingertip",
+    topics.CAMERA: "pushcli.Pose2D",
+    topics.JOINTS: "pushcli.JointState",
+    topics.PREDICTION: "pushcli.Pose2D",
+    topics.COVARIANCE: "pushcli.PoseCovariance2D",
+    topics.COMMAND: "pushcli.FingerCommand",
+    topics.EVENTS: "foxglove.Log",
+    topics.TF: "foxglove.FrameTransforms",
+    topics.SCENE: "foxglove.SceneUpdate",
+    topics.SUMMARY: "pushcli.Summary",
 }
 
 

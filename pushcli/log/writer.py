@@ -17,6 +17,7 @@ import contextlib
 import json
 import multiprocessing
 import signal
+from collections.abc import Sequence
 from multiprocessing.connection import Connection
 from pathlib import Path
 from types import TracebackType
@@ -24,11 +25,11 @@ from typing import Any, Literal
 
 from mcap.writer import CompressionType, Writer
 
-from pushcli import __version__
+from pushcli import __version__, topics
 from pushcli.errors import LogWriteError
 from pushcli.log import encode, scene
 from pushcli.log.schemas import LOG_FORMAT, PROFILE, TOPICS, schema
-from pushcli.streams import NS, Output
+from pushcli.streams import NS, ControlCommand, Output, PoseCovariance, PredictedPose
 
 Keep = Literal["full", "lean", "summary"]
 #: What a log leaves out, by what it keeps: ``full`` everything; ``lean`` all but the visualisation
@@ -36,8 +37,8 @@ Keep = Literal["full", "lean", "summary"]
 #: ``summary`` all but ``/summary``.
 KEEPS: dict[Keep, frozenset[str]] = {
     "full": frozenset(),
-    "lean": frozenset({"/scene", "/tf"}),
-    "summary": frozenset(TOPICS) - {"/summary"},
+    "lean": frozenset({topics.SCENE, topics.TF}),
+    "summary": frozenset(TOPICS) - {topics.SUMMARY},
 }
 
 
@@ -79,8 +80,6 @@ class _McapFile:
 # A batch item: (encoder, channel index, time, payload): payload is the JSON bytes for RAW, or
 # the numbers of a fixed-layout message that the writer process encodes itself.
 RAW, POSE, FINGERTIP, JOINTS, TF, SCENE, COMMAND, COVARIANCE = 0, 1, 2, 3, 4, 5, 6, 7
-#: The topics a robot stack publishes on, and how each is encoded.
-OUTPUTS = {"/predict/object": POSE, "/predict/covariance": COVARIANCE, "/control/command": COMMAND}
 Batch = list[tuple[int, int, int, Any]]
 
 
@@ -245,13 +244,18 @@ class LogWriter:
         self.write_json(topic, t, json.dumps(message, separators=(",", ":"), allow_nan=False))
 
     def write_output(self, output: Output) -> None:
-        """Add a message a robot stack published: ``/predict/object`` (x, y, theta),
-        ``/predict/covariance`` (3 x 3, row by row) or ``/control/command`` (vx, vy, v_for, v_lat,
-        phase)."""
-        kind = OUTPUTS.get(output.topic)
-        if kind is None:
-            raise LogWriteError(f"a robot stack published on {output.topic}, which is not a robot's topic")
-        self._add(kind, output.topic, output.t, output.fields)
+        """Add a message a robot stack published, on its topic: a :class:`~pushcli.streams.PredictedPose`
+        (``pushcli.Pose2D``), a :class:`~pushcli.streams.PoseCovariance` or a
+        :class:`~pushcli.streams.ControlCommand`."""
+        if isinstance(output, PredictedPose):
+            self._add(POSE, output.topic, output.t, (output.x, output.y, output.theta))
+        elif isinstance(output, PoseCovariance):
+            self._add(COVARIANCE, output.topic, output.t, output.covariance)
+        elif isinstance(output, ControlCommand):
+            o = output
+            self._add(COMMAND, o.topic, o.t, (o.vx, o.vy, o.v_for, o.v_lat, o.phase))
+        else:
+            raise LogWriteError(f"a robot stack published a {type(output).__name__}, which is not a robot's output")
 
     def write_json(self, topic: str, t: int, text: str) -> None:
         """Add a message already encoded as JSON text (see :func:`write`)."""
@@ -263,11 +267,11 @@ class LogWriter:
 
     def write_fingertip(self, t: int, x: float, y: float, fx: float, fy: float) -> None:
         """Add a ``pushcli.Fingertip`` message on ``/sensors/fingertip``."""
-        self._add(FINGERTIP, "/sensors/fingertip", t, (x, y, fx, fy))
+        self._add(FINGERTIP, topics.FINGERTIP, t, (x, y, fx, fy))
 
-    def write_joints(self, t: int, q: list[float], qd: list[float]) -> None:
+    def write_joints(self, t: int, q: Sequence[float], qd: Sequence[float]) -> None:
         """Add a ``pushcli.JointState`` message on ``/arm/joints``."""
-        self._add(JOINTS, "/arm/joints", t, (q, qd))
+        self._add(JOINTS, topics.JOINTS, t, (q, qd))
 
     def set_scene(self, renderer: scene.SceneRenderer) -> None:
         """Say how ``/scene`` is drawn (see :meth:`write_scene`)."""
@@ -277,7 +281,7 @@ class LogWriter:
 
     def write_transforms(self, t: int, frames: dict[str, tuple[float, float, float]]) -> None:
         """Add a ``foxglove.FrameTransforms`` on ``/tf``: the table frame to each planar pose."""
-        self._add(TF, "/tf", t, frames)
+        self._add(TF, topics.TF, t, frames)
 
     def write_scene(
         self,
@@ -288,7 +292,7 @@ class LogWriter:
         arm_points: list[tuple[float, float]],
     ) -> None:
         """Add a ``foxglove.SceneUpdate`` on ``/scene``, drawn by the renderer of :meth:`set_scene`."""
-        self._add(SCENE, "/scene", t, (pose, finger, force, arm_points))
+        self._add(SCENE, topics.SCENE, t, (pose, finger, force, arm_points))
 
     def keeps(self, topic: str) -> bool:
         """Whether this log records ``topic`` (a sweep may keep less than everything)."""

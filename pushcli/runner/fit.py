@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from pushcli import topics
 from pushcli.config import load_object
 from pushcli.config.estimates import estimates_text
 from pushcli.config.types import ObjectSpec
@@ -41,8 +42,8 @@ def push_from_log(path: Path) -> RecordedPush:
     """A recorded push from a pushcli log: its fingertip stream and its object poses (the truth
     where the log has it, else the camera's)."""
     data = read_log(path)
-    tips = data.messages.get("/sensors/fingertip", [])
-    poses = data.messages.get("/truth/object") or data.messages.get("/sensors/camera", [])
+    tips = data.messages.get(topics.FINGERTIP, [])
+    poses = data.messages.get(topics.TRUTH_OBJECT) or data.messages.get(topics.CAMERA, [])
     if len(tips) < 2 or len(poses) < 2:
         raise InputError(f"{path}: a push to fit needs a fingertip stream and object poses; this log has neither")
     tip = np.array([[m["t"] / NS, m["x"], m["y"], m["fx"], m["fy"]] for m in tips])

@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from pushcli import topics
 from pushcli.config import load_object, load_trial_text, make_override
 from pushcli.config.types import TrialSpec
 from pushcli.data import (
@@ -159,7 +160,7 @@ def _write(push: Push, out: Path, config_text: str, summary: dict[str, Any], cam
                 log.write_fingertip(t, *(float(v) for v in tips[i, 1:]))
             else:
                 pose = (float(obj[i, 1]), float(obj[i, 2]), float(obj[i, 3]))
-                log.write_pose("/truth/object" if kind == "truth" else "/sensors/camera", t, *pose)
+                log.write_pose(topics.TRUTH_OBJECT if kind == "truth" else topics.CAMERA, t, *pose)
         end = events[-1][0]
         summary.update(
             sim_time_s=end / NS,
@@ -169,7 +170,7 @@ def _write(push: Push, out: Path, config_text: str, summary: dict[str, Any], cam
             object_poses=len(obj_t),
             camera_poses=len(camera),
         )
-        log.write("/summary", end, summary)
+        log.write(topics.SUMMARY, end, summary)
 
 
 def import_push(

@@ -1,6 +1,6 @@
-"""One command's run of a trial, the same for every command that runs one: the log opened, the
+"""One command's run of a trial, the same for every command that runs one: the log opened (if any), the
 source of the robot's streams (the simulator, or a recorded run played back) run with the job's
-robot stack, the summary made and written.
+robot stack and its record (:mod:`pushcli.runner.record`), the summary made and written.
 
 Each command says what differs in a :class:`Job`: its robot stack, its first event, the keys of
 its summary (docs/summaries.md#keys-of-every-run). The commands' own modules (``simulate``, ``predict``, ``push``,
@@ -10,6 +10,7 @@ its summary (docs/summaries.md#keys-of-every-run). The commands' own modules (``
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,6 +20,7 @@ from pushcli.config.types import TrialSpec
 from pushcli.log.writer import Keep, LogWriter
 from pushcli.paths import portable
 from pushcli.robot.base import RobotStack
+from pushcli.runner.record import Recorder
 from pushcli.runner.trial import RunStats, TrialLoop
 from pushcli.streams import NS
 
@@ -63,15 +65,17 @@ class Job:
 
 def run_job(
     trial: TrialSpec,
-    out: Path,
+    out: Path | None,
     seed: int,
     job: Job,
     keep: Keep = "full",
-    source: Callable[[RobotStack, LogWriter], Source] | None = None,
+    source: Callable[[RobotStack, Recorder], Source] | None = None,
 ) -> dict[str, Any]:
-    """Run ``job`` on ``trial``: the log at ``out`` (keeping what ``keep`` says), in the simulator
-    with the sensors' noise from ``seed`` unless ``source(robot, log)`` makes another source; return the
-    summary (also the log's ``/summary``).
+    """Run ``job`` on ``trial``: the log at ``out`` (keeping what ``keep`` says; with ``out`` None,
+    no log: the record is kept in memory only and the summary's ``log`` is None), in the simulator
+    with the sensors' noise from ``seed`` unless ``source(robot, record)`` makes another source;
+    return the summary (also the log's ``/summary``). With or without a log the run is the same
+    to the last bit.
 
     Raises
     ------
@@ -79,15 +83,18 @@ def run_job(
         When the simulation diverges; the log is finished first, with the error as an event and
         the summary so far.
     """
-    summary: dict[str, Any] = {"command": job.command, "trial": trial.name, "seed": seed, "log": portable(out)}
+    log_path = portable(out) if out is not None else None
+    summary: dict[str, Any] = {"command": job.command, "trial": trial.name, "seed": seed, "log": log_path}
     summary.update(job.header)
-    with LogWriter(out, job.command, seed, trial.resolved_yaml, keep=keep) as log:
-        loop = TrialLoop(trial, job.robot, log, seed) if source is None else source(job.robot, log)
+    writer = LogWriter(out, job.command, seed, trial.resolved_yaml, keep=keep) if out is not None else None
+    with writer if writer is not None else contextlib.nullcontext():
+        record = Recorder(writer)
+        loop = TrialLoop(trial, job.robot, record, seed) if source is None else source(job.robot, record)
         if job.opening is not None:
             loop.event(0, job.opening)
         stats = loop.run_recorded(summary)
         t = stats.end
         summary.update(sim_time_s=t / NS, wall_time_s=stats.wall_time)
         summary.update(job.result(stats))
-        log.write("/summary", t, summary)
+        record.summary(t, summary)
     return summary

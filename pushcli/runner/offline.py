@@ -10,7 +10,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from pushcli.analysis.metrics import Recorded, closest_gap, run_metrics
+from pushcli import topics
+from pushcli.analysis.metrics import closest_gap, run_metrics
+from pushcli.analysis.recorded import Recorded
 from pushcli.config.loader import load_trial_text
 from pushcli.config.overrides import Override, make_override
 from pushcli.config.types import TrialSpec
@@ -19,7 +21,7 @@ from pushcli.log.reader import LogData, read_log
 from pushcli.streams import NS
 
 if TYPE_CHECKING:
-    from pushcli.analysis.plots import Scene, Streams
+    from pushcli.analysis.plots import Scene
 
 
 @dataclass(frozen=True)
@@ -77,7 +79,7 @@ def _analysis(log: Path, data: LogData) -> Analysis:
 
         streams = recorded(data)
         try:
-            gap = closest_gap(streams.truth, _finger(data, streams), gap_function(trial_of(log, data)))
+            gap = closest_gap(streams.truth, streams.finger_path, gap_function(trial_of(log, data)))
         except ConfigError:  # the metrics need no config: a log whose config will not load is still scored
             gap = None
         return Analysis(data, command, run_metrics(command, streams), warnings=tuple(contact_warnings(gap)))
@@ -95,15 +97,6 @@ def _analysis(log: Path, data: LogData) -> Analysis:
     )
 
 
-def _finger(data: LogData, streams: Recorded) -> np.ndarray:
-    """The finger's path: its truth, or (imported real data has none) the fingertip sensor's position."""
-    if len(streams.finger):
-        return streams.finger
-    values = data.column("/sensors/fingertip", "t", "x", "y")
-    values[:, 0] /= NS
-    return values
-
-
 def _explore_estimates(log: Path, data: LogData) -> dict[str, Any]:
     """An exploration's estimates again: the recorded streams fed to a new exploration program as the
     run fed them (it is deterministic, so it takes the same decisions and measures the same samples);
@@ -113,9 +106,9 @@ def _explore_estimates(log: Path, data: LogData) -> dict[str, Any]:
 
     trial = trial_of(log, data, nominal=False)  # exploring again reads what the run believed
     streams = {
-        "joints": data.messages.get("/arm/joints", []),
-        "tip": data.messages.get("/sensors/fingertip", []),
-        "camera": data.messages.get("/sensors/camera", []),
+        "joints": data.messages.get(topics.JOINTS, []),
+        "tip": data.messages.get(topics.FINGERTIP, []),
+        "camera": data.messages.get(topics.CAMERA, []),
     }
     if not streams["tip"] or not streams["joints"]:
         raise InputError(f"{log}: no fingertip or joint stream to explore from")
@@ -125,38 +118,25 @@ def _explore_estimates(log: Path, data: LogData) -> dict[str, Any]:
 
 
 def recorded(data: LogData) -> Recorded:
-    """A log's streams as the metrics read them: the rows the run itself kept (``RunStats``)."""
+    """A log's streams as the metrics and the figure read them: what the run's
+    :class:`~pushcli.runner.record.Recorder` kept, times exactly as it divided them (integer ns /
+    10^9)."""
 
     def rows(topic: str, *fields: str) -> np.ndarray:
-        values = data.column(topic, "t", *fields)
-        if len(values):  # times exactly as the run divided them: integer ns / 10^9
-            values[:, 0] = [m["t"] / NS for m in data.messages.get(topic, [])]
-        return values
+        table = data.table(topic)
+        return np.column_stack([table["t"] / NS, *(table[f] for f in fields)]).reshape(-1, 1 + len(fields))
 
-    phases = [(m["t"] / NS, str(m.get("phase", ""))) for m in data.messages.get("/control/command", [])]
+    commands = data.table(topics.COMMAND)
+    events = data.table(topics.EVENTS)
     return Recorded.of(
-        rows("/truth/object", "x", "y", "theta"),
-        rows("/truth/finger", "x", "y"),
-        rows("/sensors/fingertip", "fx", "fy"),
-        rows("/sensors/camera", "x", "y", "theta"),
-        rows("/predict/object", "x", "y", "theta"),
-        phases,
+        rows(topics.TRUTH_OBJECT, "x", "y", "theta"),
+        rows(topics.TRUTH_FINGER, "x", "y"),
+        rows(topics.FINGERTIP, "x", "y", "fx", "fy"),
+        rows(topics.CAMERA, "x", "y", "theta"),
+        rows(topics.PREDICTION, "x", "y", "theta"),
+        [(t / NS, str(phase)) for t, phase in zip(commands["t"].tolist(), commands["phase"].tolist(), strict=True)],
+        [(t / NS, str(text)) for t, text in zip(events["t"].tolist(), events["message"].tolist(), strict=True)],
     )
-
-
-def _slips(data: LogData) -> tuple[tuple[float, float], ...]:
-    """Intervals (s) between "finger slips" and "finger sticks" events."""
-    spans, began = [], None
-    for event in data.messages.get("/events", []):
-        when = event["timestamp"]["sec"] + event["timestamp"]["nsec"] / 1e9
-        if event["message"] == "finger slips":
-            began = when
-        elif event["message"] == "finger sticks" and began is not None:
-            spans.append((began, when))
-            began = None
-    if began is not None and data.messages.get("/truth/object"):
-        spans.append((began, data.messages["/truth/object"][-1]["t"] / 1e9))
-    return tuple(spans)
 
 
 def _outcome(log: Path, data: LogData, command: str) -> str:
@@ -178,7 +158,7 @@ def _outcome(log: Path, data: LogData, command: str) -> str:
     else:  # no verdict on a run cut short: where it got to, when
         recomputed = {"metrics": found.metrics, "warnings": list(found.warnings)}
         recomputed["sim_time_s"] = (
-            data.messages["/truth/object"][-1]["t"] / NS if "/truth/object" in data.messages else None
+            data.messages[topics.TRUTH_OBJECT][-1]["t"] / NS if topics.TRUTH_OBJECT in data.messages else None
         )
     return outcome(command, recomputed) + " (recomputed: the log has no summary)"
 
@@ -192,7 +172,7 @@ def plot_log(log: Path, out: Path | None = None) -> tuple[Path, LogData]:
     return plot_run(scene, streams, target), data
 
 
-def figure_inputs(log: Path) -> tuple[Scene, Streams, LogData]:
+def figure_inputs(log: Path) -> tuple[Scene, Recorded, LogData]:
     """What a log's figure shows: its world and title (with the run's outcome) and its streams.
 
     Raises
@@ -200,7 +180,7 @@ def figure_inputs(log: Path) -> tuple[Scene, Streams, LogData]:
     InputError
         For a log that is not a pushcli log, or that keeps only its summary.
     """
-    from pushcli.analysis.plots import Scene, Streams
+    from pushcli.analysis.plots import Scene
 
     data = read_log(log)
     has_streams(log, data, "draw")
@@ -218,21 +198,4 @@ def figure_inputs(log: Path) -> tuple[Scene, Streams, LogData]:
         outcome=_outcome(log, data, command),
     )
 
-    def timed(topic: str, *fields: str) -> np.ndarray:
-        values = data.column(topic, "t", *fields)
-        values[:, 0] /= 1e9
-        return values
-
-    finger = timed("/truth/finger", "x", "y")
-    measured = not len(finger)  # imported real data: the probe as the fingertip sensor measured it
-    finger = timed("/sensors/fingertip", "x", "y") if measured else finger
-    streams = Streams(
-        truth=timed("/truth/object", "x", "y", "theta"),
-        camera=timed("/sensors/camera", "x", "y", "theta"),
-        finger=finger,
-        force=timed("/sensors/fingertip", "fx", "fy"),
-        prediction=timed("/predict/object", "x", "y", "theta") if "/predict/object" in data.messages else None,
-        slips=_slips(data),
-        finger_measured=measured,
-    )
-    return scene, streams, data
+    return scene, recorded(data), data

@@ -12,9 +12,8 @@ import time
 from typing import Any
 
 from pushcli.config.types import TrialSpec
-from pushcli.log import scene
-from pushcli.log.writer import LogWriter
 from pushcli.robot.base import RobotStack
+from pushcli.runner.record import Recorder
 from pushcli.runner.trial import RunStats
 from pushcli.streams import NS, Clock, Fingertip, JointState, Pose2D
 
@@ -57,9 +56,9 @@ class Playback:
     """Recorded messages (from :func:`arrivals`) fed to a robot stack, in place of the simulator.
 
     The stack's command is asked for after each fingertip sample and goes nowhere: the recording
-    holds what the finger did. With a ``log``, the messages fed and what the stack publishes are
-    recorded (as :class:`~pushcli.runner.trial.TrialLoop` records them); the stack's events are kept
-    in the stats only, the recorded run's ``/events`` being that run's.
+    holds what the finger did. The messages fed and what the stack publishes go to ``record`` (as
+    :class:`~pushcli.runner.trial.TrialLoop` hands them on); the stack's events are kept in memory
+    only, the recorded run's ``/events`` being that run's.
 
     Parameters
     ----------
@@ -67,50 +66,45 @@ class Playback:
         The robot side; it sees the recorded sensor messages only.
     events : list
         The recording, as :func:`arrivals` orders it.
-    log : LogWriter or None
-        Where the run is recorded, if anywhere.
+    record : Recorder, optional
+        Where the run is recorded (by default in memory only, without a log).
     """
 
-    def __init__(self, robot: RobotStack, events: list[Arrival], log: LogWriter | None = None) -> None:
-        self.robot, self.events, self.log = robot, events, log
-        self.stats = RunStats()
+    def __init__(self, robot: RobotStack, events: list[Arrival], record: Recorder | None = None) -> None:
+        self.robot, self.events = robot, events
+        self.record = record if record is not None else Recorder()
+        self.stats = RunStats(self.record)
 
     def event(self, t: int, message: str) -> None:
-        """Keep a message about the run."""
-        self.stats.events.append(message)
+        """Keep a message about the run (in memory only)."""
+        self.record.event(t, message, logged=False)
 
     def run(self) -> RunStats:
         """Feed every recorded message; return the stats (which end at the last message's time)."""
-        robot, log, stats = self.robot, self.log, self.stats
+        robot, record, stats = self.robot, self.record, self.stats
         started = time.perf_counter()
         try:
             for t, kind, m in self.events:
                 stats.end = t
                 if kind == "tip":
-                    if log is not None:
-                        log.write_fingertip(t, m["x"], m["y"], m["fx"], m["fy"])
-                    stats.force.append((t / NS, m["fx"], m["fy"]))
-                    robot.on_fingertip(Fingertip(t, m["x"], m["y"], m["fx"], m["fy"]))
+                    tip = Fingertip(t, m["x"], m["y"], m["fx"], m["fy"])
+                    record.fingertip(tip)
+                    robot.on_fingertip(tip)
                     robot.command(t)
                     for output in robot.pop_outputs():
-                        if log is not None:
-                            log.write_output(output)
-                        stats.keep(output)
+                        record.output(output)
                     for _, text in robot.pop_events():
                         self.event(t, text)
                 elif kind == "joints":
-                    if log is not None:
-                        log.write_joints(t, m["q"], m["qd"])
-                    robot.on_joints(JointState(t, tuple(m["q"]), tuple(m["qd"])))
+                    joints = JointState(t, tuple(m["q"]), tuple(m["qd"]))
+                    record.joints(joints)
+                    robot.on_joints(joints)
                 elif kind == "camera":
-                    if log is not None:
-                        log.write_pose("/sensors/camera", m["t"], m["x"], m["y"], m["theta"])
-                    stats.camera.append((m["t"] / NS, m["x"], m["y"], m["theta"]))
-                    robot.on_camera(Pose2D(m["t"], m["x"], m["y"], m["theta"]))
+                    pose = Pose2D(m["t"], m["x"], m["y"], m["theta"])
+                    record.camera(pose)
+                    robot.on_camera(pose)
                 else:
-                    if log is not None:
-                        log.write_pose("/truth/object", t, m["x"], m["y"], m["theta"])
-                    stats.truth.append((t / NS, m["x"], m["y"], m["theta"]))
+                    record.truth_object(Pose2D(t, m["x"], m["y"], m["theta"]))
         finally:
             stats.wall_time = time.perf_counter() - started
         stats.stop_reason = "the recording ends"
@@ -122,9 +116,5 @@ class Playback:
         try:
             return self.run()
         except BaseException as exc:
-            if self.log is not None:
-                t = self.stats.end
-                self.log.write("/events", t, scene.event(t, f"run stopped: {exc or type(exc).__name__}", scene.ERROR))
-                summary.update(sim_time_s=t / NS, wall_time_s=self.stats.wall_time, success=None, error=str(exc))
-                self.log.write("/summary", t, summary)
+            self.record.stopped(self.stats.end, self.stats.wall_time, exc, summary)
             raise

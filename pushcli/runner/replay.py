@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from pushcli import topics
 from pushcli.analysis.metrics import run_metrics
 from pushcli.config import load_estimates, make_override
 from pushcli.errors import InputError, PushcliError
@@ -59,7 +60,7 @@ def replay(
     if belief is not None:
         overrides.append(make_override("belief", str(belief.resolve()), f"--belief {belief}", Path.cwd()))
     trial = trial_of(log, data, nominal=False, overrides=overrides)
-    tips, camera = data.messages.get("/sensors/fingertip", []), data.messages.get("/sensors/camera", [])
+    tips, camera = data.messages.get(topics.FINGERTIP, []), data.messages.get(topics.CAMERA, [])
     if not tips or not camera:
         raise InputError(f"{log}: no fingertip or camera stream to predict from")
     if camera_rate is not None:
@@ -67,7 +68,7 @@ def replay(
         camera = thin(camera, camera_rate)
     if open_loop:
         camera = camera[:1]
-    events = arrivals(trial, {"tip": tips, "camera": camera, "truth": data.messages.get("/truth/object", [])})
+    events = arrivals(trial, {"tip": tips, "camera": camera, "truth": data.messages.get(topics.TRUTH_OBJECT, [])})
     header = {
         "source": portable(log),
         "predictor": trial.predictor.type,
@@ -82,7 +83,7 @@ def replay(
 
     job = Job("replay", Predicting(None, predictor_for(trial)), None, result, header)
     seed = int(data.metadata.get("seed", 0))
-    return run_job(trial, out, seed, job, source=lambda robot, writer: Playback(robot, events, writer))
+    return run_job(trial, out, seed, job, source=lambda robot, record: Playback(robot, events, record))
 
 
 def check_rate(camera_rate: float | None) -> None:

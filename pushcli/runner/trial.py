@@ -2,32 +2,34 @@
 
 One loop serves every task: the robot stack (a scripted path for ``simulate``; explorer,
 predictor, controller for the other tasks) sees only the sensor messages, at their rates, and
-answers with fingertip velocities. The loop records truth, sensors, joints, events, the Foxglove
-scene and a summary, and stops the run with :class:`~pushcli.errors.SimulationError` when the
-simulation diverges (the log is still finished).
+answers with fingertip velocities. The loop hands truth, sensors, joints, what the robot publishes
+and events to a :class:`~pushcli.runner.record.Recorder` (the log, if the run has one, and the
+record in memory), draws the Foxglove scene where the log keeps it, and stops the run with
+:class:`~pushcli.errors.SimulationError` when the simulation diverges (the log is still finished).
 """
 
 from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from pushcli.analysis.metrics import Recorded
+from pushcli import topics
+from pushcli.analysis.recorded import Recorded
 from pushcli.config.types import TrialSpec
 from pushcli.errors import SimulationError
 from pushcli.log import scene
-from pushcli.log.writer import LogWriter
 from pushcli.model.arm import link_angles, link_points
 from pushcli.model.se2 import to_frame
 from pushcli.model.shapes import Rectangle
 from pushcli.robot.base import RobotStack
+from pushcli.runner.record import Recorder
 from pushcli.sim.sensors import Camera, FingertipSensor
 from pushcli.sim.world import World
-from pushcli.streams import NS, Clock, JointState, Output, Schedule
+from pushcli.streams import NS, Clock, JointState, Pose2D, Schedule
 
 TRUTH_RATE = 120.0  # Hz, /truth/* (docs/log.md#topics)
 SCENE_RATE = 30.0  # Hz, /tf and /scene
@@ -36,35 +38,19 @@ PENETRATION_EVERY = 12  # truth samples between checks of the finger's depth in 
 
 @dataclass
 class RunStats:
-    """What a run measured of the truth, for the summary metrics."""
+    """How a run went, and its record (the streams the metrics read)."""
 
+    record: Recorder
     steps: int = 0
     end: int = 0  # ns: the run's last time
     stop_reason: str = ""
     wall_time: float = 0.0
     camera_captured: int = 0
     camera_dropped: int = 0
-    events: list[str] = field(default_factory=list)
-    # What the log records of the streams the metrics read, as analysis.metrics.Recorded's rows
-    # (pushcli analyze reads the same rows from the log): time (s) first.
-    truth: list[tuple[float, float, float, float]] = field(default_factory=list)  # /truth/object
-    finger: list[tuple[float, float, float]] = field(default_factory=list)  # /truth/finger
-    force: list[tuple[float, float, float]] = field(default_factory=list)  # /sensors/fingertip fx, fy
-    camera: list[tuple[float, float, float, float]] = field(default_factory=list)  # capture time
-    predictions: list[tuple[float, float, float, float]] = field(default_factory=list)  # /predict/object
-    phases: list[tuple[float, str]] = field(default_factory=list)  # /control/command's phase
 
     def recorded(self) -> Recorded:
-        """The streams as the metrics read them."""
-        return Recorded.of(self.truth, self.finger, self.force, self.camera, self.predictions, self.phases)
-
-    def keep(self, output: Output) -> None:
-        """Keep what the metrics use of a message the robot stack published."""
-        if output.topic == "/predict/object":
-            x, y, theta = output.fields
-            self.predictions.append((output.t / NS, float(x), float(y), float(theta)))
-        elif output.topic == "/control/command":
-            self.phases.append((output.t / NS, output.fields[4]))
+        """The streams as the metrics read them (:meth:`Recorder.recorded`)."""
+        return self.record.recorded()
 
 
 def sensor_generators(seed: int) -> tuple[np.random.Generator, np.random.Generator]:
@@ -74,7 +60,7 @@ def sensor_generators(seed: int) -> tuple[np.random.Generator, np.random.Generat
 
 
 class TrialLoop:
-    """The simulated world of a trial, its sensors, a robot stack and a log, stepped together.
+    """The simulated world of a trial, its sensors, a robot stack and its record, stepped together.
 
     Parameters
     ----------
@@ -82,14 +68,14 @@ class TrialLoop:
         The trial (truth for the world, settings for sensors and the run).
     robot : RobotStack
         The robot side; it sees sensor messages only.
-    log : LogWriter
-        Where everything is recorded.
+    record : Recorder
+        Where everything is recorded (the log, if any, and the record in memory).
     seed : int
         Seed of the sensor noise.
     """
 
-    def __init__(self, trial: TrialSpec, robot: RobotStack, log: LogWriter, seed: int) -> None:
-        self.trial, self.robot, self.log = trial, robot, log
+    def __init__(self, trial: TrialSpec, robot: RobotStack, record: Recorder, seed: int) -> None:
+        self.trial, self.robot, self.record = trial, robot, record
         self.world = World(trial)
         sim_rate = trial.sim.rate
         self.clock = Clock(sim_rate)
@@ -112,13 +98,14 @@ class TrialLoop:
         shape = trial.object.shape
         corners = [(float(x), float(y)) for x, y in shape.vertices]
         box = shape.size if isinstance(shape, Rectangle) else None
-        log.set_scene(scene.SceneRenderer(corners, trial.object.height, box, trial.robot.finger.radius, trial.goal))
-        self.stats = RunStats()
+        if record.log is not None:
+            renderer = scene.SceneRenderer(corners, trial.object.height, box, trial.robot.finger.radius, trial.goal)
+            record.log.set_scene(renderer)
+        self.stats = RunStats(record)
 
     def event(self, t: int, message: str, level: int = scene.INFO) -> None:
         """Record an event on ``/events``."""
-        self.stats.events.append(message)
-        self.log.write("/events", t, scene.event(t, message, level))
+        self.record.event(t, message, level)
 
     def run(self) -> RunStats:
         """Step until the robot is done and the object rests, or the time limit; return the stats."""
@@ -165,14 +152,11 @@ class TrialLoop:
         try:
             return self.run()
         except BaseException as exc:
-            t = self.stats.end
-            self.event(t, f"run stopped: {exc or type(exc).__name__}", scene.ERROR)
-            summary.update(sim_time_s=t / NS, wall_time_s=self.stats.wall_time, success=None, error=str(exc))
-            self.log.write("/summary", t, summary)
+            self.record.stopped(self.stats.end, self.stats.wall_time, exc, summary)
             raise
 
     def _sense(self, step: int, t: int) -> None:
-        world, log = self.world, self.log
+        world, record = self.world, self.record
         if self._truth_due.due(step):
             self._record_truth(t)
         if self._tip_due.due(step):
@@ -180,15 +164,13 @@ class TrialLoop:
             world.arm.sync()
             q, qd = world.arm.q.tolist(), world.arm.qd.tolist()
             joints = JointState(t, tuple(q), tuple(qd))
-            log.write_fingertip(t, tip.x, tip.y, tip.fx, tip.fy)
-            self.stats.force.append((t / NS, tip.fx, tip.fy))
-            log.write_joints(t, q, qd)
+            record.fingertip(tip)
+            record.joints(joints)
             self.robot.on_joints(joints)
             self.robot.on_fingertip(tip)
             command = self.robot.command(t)
             for output in self.robot.pop_outputs():
-                log.write_output(output)
-                self.stats.keep(output)
+                record.output(output)
             for when, text in self.robot.pop_events():
                 self.event(when, text)
             world.arm.command((command.vx, command.vy), self._period)
@@ -203,15 +185,15 @@ class TrialLoop:
         if self._camera_due.due(step):
             self.camera.capture(t, world.object_pose)
         for seen in self.camera.deliveries(t):
-            log.write_pose("/sensors/camera", seen.t, seen.x, seen.y, seen.theta)
-            self.stats.camera.append((seen.t / NS, seen.x, seen.y, seen.theta))
+            record.camera(seen)
             self.robot.on_camera(seen)
         if self._scene_due.due(step):
-            if self.log.keeps("/scene"):
+            if record.keeps(topics.SCENE):
                 self._record_scene(t)
             else:
-                # The scene brings the arm's joint angles up to date; a log that keeps no scene
-                # does the same, so that its run is the full log's to the last bit.
+                # The scene brings the arm's joint angles up to date; a run whose log keeps no
+                # scene (or that has no log) does the same, so that it is the full log's run to
+                # the last bit.
                 self.world.arm.sync()
         schedules = (self._truth_due, self._tip_due, self._camera_due, self._scene_due)
         self._next_sense = min(s.next for s in schedules)
@@ -224,10 +206,8 @@ class TrialLoop:
         x, y, theta = world.object_pose
         fx, fy = world.finger_position
         self._check(t, (x, y, theta), (fx, fy))
-        self.log.write_pose("/truth/object", t, x, y, theta)
-        self.stats.truth.append((t / NS, x, y, theta))
-        self.log.write_pose("/truth/finger", t, fx, fy, 0.0)
-        self.stats.finger.append((t / NS, fx, fy))
+        self.record.truth_object(Pose2D(t, x, y, theta))
+        self.record.truth_finger(t, fx, fy)
         contact = world.contact
         if contact.touching != self._touching:
             self._touching = contact.touching
@@ -270,5 +250,7 @@ class TrialLoop:
         angles = link_angles(world.arm.geometry, world.arm.q).tolist()
         for i, (px, py) in enumerate(arm[:-1]):
             frames[f"arm_link_{i}"] = (px, py, angles[i])  # link i starts at joint i
-        self.log.write_transforms(t, frames)
-        self.log.write_scene(t, pose, finger, world.contact.force, arm)
+        log = self.record.log
+        assert log is not None  # a scene is drawn only for a log that keeps it
+        log.write_transforms(t, frames)
+        log.write_scene(t, pose, finger, world.contact.force, arm)

@@ -13,7 +13,8 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from pushcli.analysis.outcome import outcome
-from pushcli.analysis.plots import Scene, Streams, draw_run, outline_interval
+from pushcli.analysis.plots import Scene, draw_run, outline_interval
+from pushcli.analysis.recorded import Recorded
 
 BOX = np.array([[-0.045, -0.045], [0.045, -0.045], [0.045, 0.045], [-0.045, 0.045]])  # icetea.yaml: 9 x 9 cm
 TRAVEL = 0.02  # m: the object's push in the synthetic run, the brief's "2 cm motion"
@@ -30,8 +31,9 @@ def synthetic(table_max: tuple[float, float] = (1.2, 0.6), outcome_text: str = "
     camera = truth[::8] + np.random.default_rng(0).normal(0.0, 0.002, (len(truth[::8]), 4)) * [0, 1, 1, 0]
     finger = np.column_stack([t, x - 0.045 - 0.008, np.zeros_like(t)])
     force = np.column_stack([t, np.where(t > 0.5, 1.0, 0.0) + 2.0 * np.exp(-(((t - 0.5) / 0.02) ** 2)), 0.0 * t])
+    fingertip = np.column_stack([finger, force[:, 1:]])
     scene = Scene("a run", BOX, (0.0, -0.6), table_max, (0.0, 0.0), 1.0, (0.57, 0.0, 0.0), outcome_text)
-    return draw_run(scene, Streams(truth, camera, finger, force, prediction))
+    return draw_run(scene, Recorded.of(truth, finger, fingertip, camera, prediction, []))
 
 
 def axes_of(fig: Figure) -> tuple[Axes, Axes, Axes, Axes]:

@@ -377,7 +377,7 @@ def test_a_real_push_replayed_shows_the_probe_and_the_predicted_outline(
     summary = replay(tmp_path / "push.mcap", tmp_path / "push.replay.mcap", open_loop=True)
     scene, streams, _ = figure_inputs(tmp_path / "push.replay.mcap")
     fingertip = read_log(tmp_path / "push.mcap").messages["/sensors/fingertip"]
-    assert streams.finger_measured and len(streams.finger) == len(fingertip)
+    assert streams.finger_measured and len(streams.finger_path) == len(fingertip)
     error = summary["metrics"]["final_position_error_m"]
     assert scene.outcome.startswith(f"prediction's final error {1000 * error:.1f} mm")
     fig = draw_run(scene, streams)

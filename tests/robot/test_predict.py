@@ -26,6 +26,7 @@ from pushcli.robot.predict.paper import PaperPredictor
 from pushcli.robot.programs.predict import Predicting
 from pushcli.robot.programs.script import ScriptedPath
 from pushcli.runner.predict import predict
+from pushcli.runner.record import Recorder
 from pushcli.runner.trial import TrialLoop
 from pushcli.streams import NS, Pose2D
 
@@ -55,7 +56,7 @@ def run(trial: TrialSpec, tmp_path: Path, stack: type[Predicting] = Predicting) 
     path = ScriptedPath([(w.to[0], w.to[1], w.speed) for w in trial.finger_path], trial.robot.arm.geometry, 1 / 120)
     with LogWriter(tmp_path / "run.mcap", "predict", 0, trial.resolved_yaml) as log:
         robot = stack(path, PaperPredictor(trial.belief.model(trial.object), trial.robot.finger.radius))
-        loop = TrialLoop(trial, robot, log, 0)
+        loop = TrialLoop(trial, robot, Recorder(log), 0)
         stats = loop.run()
     return robot, run_metrics("predict", stats.recorded())
 

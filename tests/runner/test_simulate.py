@@ -94,6 +94,7 @@ def test_camera_latency_is_honoured(tmp_path: Path) -> None:
     """The robot receives a camera pose `latency` after its capture (at the next simulator step)."""
     from pushcli.log.writer import LogWriter
     from pushcli.robot.programs.script import ScriptedPath
+    from pushcli.runner.record import Recorder
     from pushcli.runner.trial import TrialLoop
     from pushcli.streams import Pose2D
 
@@ -106,7 +107,7 @@ def test_camera_latency_is_honoured(tmp_path: Path) -> None:
 
     robot = Watch([(0.449, -0.199, 0.01)], trial.robot.arm.geometry, 1 / 120)
     with LogWriter(tmp_path / "l.mcap", "test", 0, "") as log:
-        loop = TrialLoop(trial, robot, log, 0)
+        loop = TrialLoop(trial, robot, Recorder(log), 0)
         loop.run()
     assert len(delays) > 50
     assert min(delays) >= 0.05 and max(delays) < 0.05 + 1 / 600  # latency 0.05 s, steps of 1/600 s

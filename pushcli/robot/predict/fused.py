@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 from pushcli.model.params import ObjectModel
 from pushcli.model.se2 import wrap, wrap_angle
 from pushcli.robot.predict.paper import SMOOTHING, Contact, ModelStep, Tip, finger_motion
-from pushcli.streams import NS, Fingertip, Output, Pose2D
+from pushcli.streams import NS, Fingertip, Output, Pose2D, PoseCovariance, PredictedPose
 
 Array = NDArray[np.float64]
 
@@ -276,7 +276,7 @@ class FusedPredictor:
         if estimate is None:
             return []
         covariance = tuple(self.pose_covariance.ravel().tolist())
-        return [Output("/predict/object", t, estimate), Output("/predict/covariance", t, covariance)]
+        return [PredictedPose(t, *estimate), PoseCovariance(t, covariance)]
 
     @property
     def rho_scale(self) -> float:

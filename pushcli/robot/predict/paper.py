@@ -31,7 +31,7 @@ from pushcli.model.limit_surface import ratio_at
 from pushcli.model.params import ObjectModel
 from pushcli.model.se2 import integrate_twist, rotate_xy
 from pushcli.model.shapes import FaceRow, Shape, closest_face, loaded_face
-from pushcli.streams import NS, Fingertip, Output, Pose2D
+from pushcli.streams import NS, Fingertip, Pose2D, PredictedPose
 
 Array = NDArray[np.float64]
 
@@ -292,7 +292,7 @@ class PaperPredictor:
         """The estimate's position uncertainty (m): none reported, 0."""
         return 0.0
 
-    def outputs(self, t: int) -> list[Output]:
+    def outputs(self, t: int) -> list[PredictedPose]:
         """What the predictor publishes at time ``t`` (ns): its pose, once it has one."""
         estimate = self.estimate
-        return [] if estimate is None else [Output("/predict/object", t, estimate)]
+        return [] if estimate is None else [PredictedPose(t, *estimate)]

@@ -40,7 +40,7 @@ from pushcli.robot.control.pushing_point import corner_limits, pushing_point
 from pushcli.robot.predict.fused import FusedPredictor
 from pushcli.robot.predict.paper import PaperPredictor
 from pushcli.robot.programs.program import CLEARANCE, CONTACT_SIGMAS, Action, ActionError, ArmProgram, Velocity
-from pushcli.streams import FingerCommand, Fingertip, Output, Pose2D
+from pushcli.streams import ControlCommand, FingerCommand, Fingertip, Pose2D
 
 Array = NDArray[np.float64]
 
@@ -144,7 +144,7 @@ class Pusher(ArmProgram):
         command = super().command(t)
         last = self.last if self.phase == "push" else None
         v_for, v_lat = (last.v_for, last.v_lat) if last is not None else (0.0, 0.0)
-        self.outputs.append(Output("/control/command", t, (command.vx, command.vy, v_for, v_lat, self.phase)))
+        self.outputs.append(ControlCommand(t, command.vx, command.vy, v_for, v_lat, self.phase))
         return command
 
     def on_camera(self, msg: Pose2D) -> None:
