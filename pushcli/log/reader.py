@@ -194,7 +194,7 @@ class LogData:
         """
         messages = self.messages.get(topic, [])
         if topic == topics.EVENTS:
-            return self._events_table(messages)
+            return self._events_table()
         name = TOPICS.get(topic)
         if name is None or name not in PUSHCLI_SCHEMAS or name == "pushcli.Summary":
             tables = ", ".join(t for t, n in TOPICS.items() if n in PUSHCLI_SCHEMAS and n != "pushcli.Summary")
@@ -222,7 +222,8 @@ class LogData:
                 f"{self.path}: a {topic} message without numbers in its fields (a damaged log)"
             ) from None
 
-    def _events_table(self, messages: list[dict[str, Any]]) -> np.ndarray:
+    def _events_table(self) -> np.ndarray:
+        messages = self.messages.get(topics.EVENTS, [])
         longest = max((len(str(m.get("message", ""))) for m in messages), default=0)
         dtype = np.dtype([("t", np.int64), ("level", np.int64), ("message", f"U{max(longest, 1)}")])
         try:
