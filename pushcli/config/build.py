@@ -12,7 +12,7 @@ import types
 import typing
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Literal, TypeVar
+from typing import Any, TypeVar
 
 from pydantic import BaseModel
 
@@ -124,9 +124,7 @@ def trial_spec(
 ) -> t.TrialSpec:
     """Build a :class:`~pushcli.config.types.TrialSpec` (with the belief's estimates, if a file)."""
     # A push runs on the fused filter's state unless the trial says otherwise (Control issue).
-    kind: Literal["paper", "fused"] = (
-        c.predictor.type if "predictor" in c.model_fields_set or c.task != "push" else "fused"
-    )
+    kind: str = c.predictor.type if "predictor" in c.model_fields_set or c.task != "push" else "fused"
     return built(
         t.TrialSpec,
         c,

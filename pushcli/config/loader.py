@@ -19,7 +19,7 @@ from typing import Any, Literal, TypeVar
 
 from pydantic import BaseModel, ValidationError
 
-from pushcli.config import build
+from pushcli.config import build, plugins
 from pushcli.config.checks import Problems, check_estimates, check_object, check_robot, check_trial
 from pushcli.config.document import Document, Key, Origin, display_path, dump_yaml, parse_yaml, read_yaml
 from pushcli.config.overrides import Override, apply_override
@@ -280,12 +280,18 @@ def validate_document(
     else:
         assert kind == "trial", f"a {kind} is validated by its own module"
         spec = build.trial_spec(config, source, "")
-        problems, doubts = check_trial(spec), plausible_trial(spec)
+        problems, doubts = check_trial(spec) + plugins.check_names(spec), plausible_trial(spec)
     if warn:
         _warn(doc, doubts, problems)
     if issues or problems:
         raise ConfigError([*issues, *(doc.issue(key, message) for key, message in problems)])
     if isinstance(spec, TrialSpec):
+        spec = dataclasses.replace(spec, plugins=plugins.plugins_of(spec, doc))
+        # A user's file imports its plug-ins now; a log's config (warn False) when a stack is built
+        # from it: replaying or scoring a log needs no program that ran in it.
+        found = plugins.check_imports(spec) if warn else []
+        if found:
+            raise ConfigError(found)
         spec = _as_recorded(spec, config, doc)
     return spec
 

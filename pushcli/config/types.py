@@ -261,6 +261,7 @@ class ControllerSpec:
     max_slip_speed: NonNegative = 0.002  # m/s, finger slip along the face allowed beyond the friction cone
     reapproaches: Annotated[int, Ge(0)] = 4  # approaches after the first, when a push ends off the goal
     tolerance: tuple[Positive, Positive] = (0.004, 0.0436)  # at the goal by the robot's estimate: m, rad
+    law: Name = "paper"  # the pushing phase's feedback law: paper (eq. 23) or package.module:Class
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -271,10 +272,39 @@ class WaypointSpec:
 
 @dataclass(frozen=True, kw_only=True)
 class PredictorSpec:
-    type: Literal["paper", "fused"] = "paper"
+    type: Name = "paper"  # paper | fused | package.module:Class (a plug-in)
     # When the finger pushes: "force" (touching a face with a force that moves the object, eq. 8) or
     # "geometry" (touching a face and moving into it; for data whose force is not trusted).
     contact: Literal["force", "geometry"] = "force"
+
+
+#: The built-in predictors (``predictor.type``) and push laws (``controller.law``); any other value
+#: names a plug-in as ``package.module:Class`` (docs/plugins.md).
+PREDICTORS = ("paper", "fused")
+LAWS = ("paper",)
+
+
+@dataclass(frozen=True)
+class PluginSpec:
+    """A plug-in a trial names (``program``, ``controller.law``, ``predictor.type``): the loader's.
+
+    Parameters
+    ----------
+    key : str
+        The key that names it, as its file writes it (``controller.law``).
+    ref : str
+        ``package.module:Class``.
+    where : str
+        ``file:line:col`` of the value (or the ``--set`` text), for the messages.
+    folder : Path
+        The folder of the config file that names it: tried on ``sys.path`` when the module is not
+        importable as it is (a user's module beside their trial).
+    """
+
+    key: str
+    ref: str
+    where: str
+    folder: Path
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -283,6 +313,7 @@ class TrialSpec:
 
     name: Name
     task: Literal["explore", "predict", "push"]
+    program: Name | None = None  # package.module:Class, a whole robot stack (task predict or push)
     object: ObjectSpec  # a path to an object config, or the mapping inline
     robot: RobotSpec  # a path to a robot config, or the mapping inline
     belief: BeliefSpec = BeliefSpec()
@@ -298,6 +329,8 @@ class TrialSpec:
     predictor: PredictorSpec = PredictorSpec()  # a push's default is "fused"
     repetitions: Count = 10  # task: explore
     source: Path | None = field(default=None, metadata=DERIVED)  # the trial file, if it came from one
+    # The plug-ins the trial names, where it names them (the loader's).
+    plugins: tuple[PluginSpec, ...] = field(default=(), metadata=DERIVED)
     # The whole config as a log records it: object, robot and the belief's estimates inline, no path.
     resolved_yaml: str = field(default="", metadata=DERIVED)
 

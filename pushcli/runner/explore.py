@@ -12,24 +12,10 @@ from pushcli.log.writer import Keep
 from pushcli.model.params import Estimate
 from pushcli.paths import portable
 from pushcli.robot.estimators import SYSTEMATIC, combine
-from pushcli.robot.programs.explore import Explorer
 from pushcli.robot.programs.explore_record import PARAMETERS, ExploreRecord
 from pushcli.runner.job import Job, run_job
+from pushcli.runner.stacks import explorer_for
 from pushcli.runner.trial import RunStats
-
-
-def explorer_for(trial: TrialSpec) -> Explorer:
-    """The exploration program for a trial's object and robot (what the robot knows, no truth)."""
-    robot = trial.robot
-    return Explorer(
-        trial.object.shape,
-        robot.arm.geometry,
-        robot.finger.radius,
-        robot.finger.stiffness,
-        robot.finger.force_limit,
-        1.0 / robot.sensors.fingertip.rate,
-        trial.repetitions,
-    )
 
 
 def estimates_of(record: ExploreRecord) -> dict[str, Estimate]:

@@ -108,8 +108,9 @@ def _explore_estimates(log: Path, data: LogData) -> dict[str, Any]:
     """An exploration's estimates again: the recorded streams fed to a new exploration program as the
     run fed them (it is deterministic, so it takes the same decisions and measures the same samples);
     ``{name: {value, std, n}}`` for the parameters measured, as in the run's summary."""
-    from pushcli.runner.explore import estimate_fields, estimates_of, explorer_for
+    from pushcli.runner.explore import estimate_fields, estimates_of
     from pushcli.runner.playback import Playback, arrivals
+    from pushcli.runner.stacks import explorer_for
 
     trial = trial_of(log, data, nominal=False)  # exploring again reads what the run believed
     streams = {

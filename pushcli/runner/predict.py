@@ -12,22 +12,9 @@ from pushcli.analysis.metrics import CONTACT_GAP, closest_gap, run_metrics
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.log.writer import Keep
-from pushcli.robot.predict.fused import FusedPredictor
-from pushcli.robot.predict.paper import PaperPredictor
-from pushcli.robot.programs.predict import Predicting
-from pushcli.robot.programs.script import ScriptedPath
 from pushcli.runner.job import Job, run_job
+from pushcli.runner.stacks import stack_for
 from pushcli.runner.trial import RunStats
-
-
-def predictor_for(trial: TrialSpec) -> PaperPredictor | FusedPredictor:
-    """The trial's predictor, with its belief about the object (and the camera's specification)."""
-    model, radius = trial.belief.model(trial.object), trial.belief.finger_radius(trial.robot.finger.radius)
-    contact = trial.predictor.contact
-    if trial.predictor.type == "fused":
-        camera = trial.robot.sensors.camera
-        return FusedPredictor(model, radius, (camera.position_noise, camera.angle_noise), contact)
-    return PaperPredictor(model, radius, contact)
 
 
 def gap_function(trial: TrialSpec) -> Callable[[np.ndarray], np.ndarray]:
@@ -74,10 +61,7 @@ def predict(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict
     if not trial.finger_path:
         raise InputError(f"{trial.name}: predict needs a finger_path (a list of {{to: [x, y], speed}})")
     kind = trial.predictor.type
-    arm = trial.robot.arm.geometry
-    waypoints = [(w.to[0], w.to[1], w.speed) for w in trial.finger_path]
-    path = ScriptedPath(waypoints, arm, 1.0 / trial.robot.sensors.fingertip.rate)
-    robot = Predicting(path, predictor_for(trial))
+    robot = stack_for(trial, "predict")  # the predictor on the finger path, or the trial's program:
 
     def result(stats: RunStats) -> dict[str, Any]:
         recorded = stats.recorded()

@@ -10,10 +10,10 @@ from pushcli.analysis.metrics import run_metrics
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.log.writer import Keep
-from pushcli.robot.control.law import Gains
-from pushcli.robot.programs.push import Pusher, Tolerance
+from pushcli.robot.programs.push import Pusher, PushRecord
 from pushcli.runner.job import Job, run_job
-from pushcli.runner.predict import gap_function, predictor_for
+from pushcli.runner.predict import gap_function
+from pushcli.runner.stacks import stack_for
 from pushcli.runner.trial import RunStats
 
 #: The trial counts as a success when the object ends this close to the goal (m, rad): Control issue.
@@ -24,32 +24,6 @@ def push_success(metrics: dict[str, Any]) -> bool:
     """Whether a push's metrics (:func:`~pushcli.analysis.metrics.push_metrics`) are within ``SUCCESS``."""
     position, angle = metrics["final_position_error_m"], metrics["final_angle_error_rad"]
     return bool(position is not None and position <= SUCCESS[0] and angle <= SUCCESS[1])
-
-
-def gains_for(trial: TrialSpec) -> Gains:
-    """The trial's ``controller:`` settings as the push law takes them."""
-    c = trial.controller
-    return Gains(c.s1, c.s2, c.b, c.speed, c.d_extra, c.stop_distance, c.max_slip_speed)
-
-
-def pusher_for(trial: TrialSpec) -> Pusher:
-    """The pushing program for a trial: its belief, predictor, arm, goal and controller settings."""
-    assert trial.goal is not None
-    c = trial.controller
-    gains = gains_for(trial)
-    robot = trial.robot
-    return Pusher(
-        trial.belief.model(trial.object),
-        predictor_for(trial),
-        robot.arm.geometry,
-        trial.belief.finger_radius(robot.finger.radius),  # the radius its predictor believes too
-        robot.finger.force_limit,
-        1.0 / robot.sensors.fingertip.rate,
-        (trial.goal[0], trial.goal[1], trial.goal[2]),
-        gains,
-        c.reapproaches,
-        Tolerance(*c.tolerance),
-    )
 
 
 def push(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict[str, Any]:
@@ -74,11 +48,11 @@ def push(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict[st
         where = f"{trial.source}: goal" if trial.source is not None else "goal"
         raise InputError(f"{where}: a push trial needs a goal pose [x, y, theta]")
     goal = trial.goal
-    pusher = pusher_for(trial)
+    pusher = stack_for(trial, "push")  # the pushing program, or the trial's program:
 
     def result(stats: RunStats) -> dict[str, Any]:
         metrics = run_metrics("push", stats.recorded(), goal, gap_function(trial))
-        record = pusher.record
+        record = pusher.record if isinstance(pusher, Pusher) else PushRecord()  # a program: its own
         return {
             "success": push_success(metrics),
             "metrics": metrics,

@@ -22,11 +22,10 @@ from pushcli.config import load_estimates, make_override
 from pushcli.errors import InputError, PushcliError
 from pushcli.log.reader import read_log
 from pushcli.paths import portable
-from pushcli.robot.programs.predict import Predicting
 from pushcli.runner.job import Job, run_job
 from pushcli.runner.offline import has_streams, trial_of
 from pushcli.runner.playback import Playback, arrivals, thin
-from pushcli.runner.predict import predictor_for
+from pushcli.runner.stacks import replaying_for
 from pushcli.runner.trial import RunStats
 
 
@@ -80,7 +79,7 @@ def replay(
         metrics = run_metrics("replay", stats.recorded())
         return {"success": None, "metrics": metrics, "camera_poses": len(camera)}
 
-    job = Job("replay", Predicting(None, predictor_for(trial)), None, result, header)
+    job = Job("replay", replaying_for(trial), None, result, header)
     seed = int(data.metadata.get("seed", 0))
     return run_job(trial, out, seed, job, source=lambda robot, writer: Playback(robot, events, writer))
 

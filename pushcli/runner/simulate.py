@@ -10,8 +10,8 @@ from pushcli.analysis.metrics import run_metrics
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.model.arm import fingertip
-from pushcli.robot.programs.script import ScriptedPath
 from pushcli.runner.job import Job, run_job
+from pushcli.runner.stacks import scripted_for
 from pushcli.runner.trial import RunStats
 
 
@@ -40,8 +40,7 @@ def simulate(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
         raise InputError(f"{trial.name}: simulate needs a finger_path (a list of {{to: [x, y], speed}})")
     arm = trial.robot.arm.geometry
     home = fingertip(arm, trial.robot.arm.home)
-    waypoints = [(w.to[0], w.to[1], w.speed) for w in trial.finger_path]
-    robot = ScriptedPath(waypoints, arm, 1.0 / trial.robot.sensors.fingertip.rate)
+    robot = scripted_for(trial)
 
     def result(stats: RunStats) -> dict[str, Any]:
         metrics = run_metrics("simulate", stats.recorded())

@@ -18,7 +18,8 @@ from pushcli.model.kinematics import object_twist
 from pushcli.model.shapes import Polygon, Rectangle
 from pushcli.robot.control.law import push_command, slow_down
 from pushcli.robot.control.pushing_point import corner_limits, pushing_point
-from pushcli.runner.push import gains_for, push
+from pushcli.runner.push import push
+from pushcli.runner.stacks import gains_for
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 TRIAL = CONFIGS / "trials" / "push-icetea.yaml"

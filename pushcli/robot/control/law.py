@@ -28,6 +28,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -36,6 +37,9 @@ from pushcli.model.contact import cone_edges
 from pushcli.model.kinematics import frame_gains
 from pushcli.model.params import ObjectModel
 from pushcli.model.se2 import rotate_xy, wrap
+from pushcli.robot.base import Gains, RobotSetup
+
+__all__ = ["Command", "Gains", "PaperLaw", "PushLaw", "lateral_limit", "push_command", "slow_down"]
 
 Array = NDArray[np.float64]
 
@@ -48,23 +52,14 @@ PHI_A_LIMIT = 0.9 * math.pi
 
 
 @dataclass(frozen=True)
-class Gains:
-    """The controller's settings: the trial's ``controller:`` (defaults, with their meaning, in the
-    config schema; the paper's s1 = 830, s2 = 45, b = 1.5, v_ref = 0.015 m/s)."""
-
-    s1: float
-    s2: float
-    b: float
-    speed: float  # v_ref, m/s
-    d_extra: float  # m: d is saturated to this in r_e
-    stop_distance: float  # m: the push ends this close to the goal
-    max_slip_speed: float  # m/s the finger may slip along the face beyond the cone
-    min_speed: float = 0.002  # m/s: the slowest forward push (the object must keep sliding)
-
-
-@dataclass(frozen=True)
 class Command:
-    """One output of the controller, and the quantities it came from."""
+    """One output of the controller, and the quantities it came from.
+
+    A law of one's own (:class:`PushLaw`) fills what it has: ``velocity`` is what the finger
+    follows, ``v_for`` / ``v_lat`` are published on ``/control/command``, ``stop`` ends the push
+    (the pushing program then backs off and looks again); ``d``, ``eta``, ``e``, ``phi`` are the
+    paper law's quantities (``nan`` where a law has none).
+    """
 
     v_for: float  # m/s, pushing frame
     v_lat: float
@@ -169,3 +164,48 @@ def lateral_limit(
         if forward > 1e-12 and side * v_lat > 0.0:
             limit = min(limit, abs(side) / forward * v_for + max_slip_speed)
     return min(max(v_lat, -limit), limit)
+
+
+def footprint_size(model: ObjectModel) -> tuple[float, float]:
+    """The footprint's extent along the object frame's x and y (m), for :func:`slow_down`."""
+    lo, hi = model.shape.vertices.min(axis=0), model.shape.vertices.max(axis=0)
+    return (float(hi[0] - lo[0]), float(hi[1] - lo[1]))
+
+
+class PushLaw(Protocol):
+    """The pushing phase's feedback law: one command per fingertip sample while the finger pushes.
+
+    A trial's ``controller: {law: package.module:Class}`` is constructed as ``Class(setup)`` (a
+    :class:`~pushcli.robot.base.RobotSetup`); the pushing program keeps its pushing point,
+    approach, start check and recovery, and calls ``command`` at every sample of the push.
+    """
+
+    def command(
+        self,
+        pose: tuple[float, float, float],
+        goal: tuple[float, float, float],
+        contact: tuple[float, float],
+        normal: tuple[float, float],
+    ) -> Command:
+        """The fingertip velocity (table frame) for the believed object ``pose`` and the ``goal``
+        (table frame), with the finger touching ``contact`` on the face of outward unit ``normal``
+        (both object frame); ``stop`` not None ends the push."""
+        ...
+
+
+class PaperLaw:
+    """Eq. 23 (:func:`push_command`) as a :class:`PushLaw`: the believed model, the trial's gains."""
+
+    def __init__(self, setup: RobotSetup) -> None:
+        self._model, self._gains = setup.model, setup.gains
+        self._size = footprint_size(setup.model)
+
+    def command(
+        self,
+        pose: tuple[float, float, float],
+        goal: tuple[float, float, float],
+        contact: tuple[float, float],
+        normal: tuple[float, float],
+    ) -> Command:
+        """:func:`push_command` with the believed model, the gains and the footprint's size."""
+        return push_command(self._model, pose, goal, contact, normal, self._gains, self._size)

@@ -7,8 +7,7 @@ once a camera pose has arrived; changes of what it believes the finger does beco
 
 from __future__ import annotations
 
-from pushcli.robot.predict.fused import FusedPredictor
-from pushcli.robot.predict.paper import PaperPredictor
+from pushcli.robot.base import Predictor
 from pushcli.robot.programs.script import ScriptedPath
 from pushcli.streams import NS, FingerCommand, Fingertip, JointState, Output, Pose2D
 
@@ -17,7 +16,7 @@ class Predicting:
     """A robot stack that runs a predictor on its messages and follows ``path`` (a scripted path; with
     ``None`` it commands nothing and is done: the finger's motion is a recording's)."""
 
-    def __init__(self, path: ScriptedPath | None, predictor: PaperPredictor | FusedPredictor) -> None:
+    def __init__(self, path: ScriptedPath | None, predictor: Predictor) -> None:
         self._path, self.predictor = path, predictor
         self.beliefs: list[tuple[float, bool, bool]] = []  # t s, the finger pushes, it slips
         self._events: list[tuple[int, str]] = []

@@ -8,9 +8,9 @@
    brings eq. 8's ratio (static coefficients, the believed object) near 1, the object starts to
    slide; a force far beyond what the belief predicts, with nothing moving, means the finger is not
    on the object it believes;
-4. **push**: the feedback law of eq. 23 (:mod:`~pushcli.robot.control.law`) at every fingertip
-   sample, on the state of the predictor (the fused filter: the camera and the model between), until
-   the goal is reached or falls behind the pushing face (Fig. 10a);
+4. **push**: the feedback law (eq. 23, :class:`~pushcli.robot.control.law.PaperLaw`, or a trial's
+   ``controller.law``) at every fingertip sample, on the state of the predictor (the fused filter:
+   the camera and the model between), until the goal is reached or falls behind the pushing face (Fig. 10a);
 5. **recovery**: when the push ends off the goal, contact is lost (a poke, a slip), or the contact
    has slid to a corner, back off and approach again from a new pushing point, at most
    ``reapproaches`` times.
@@ -35,10 +35,9 @@ from pushcli.model.limit_surface import start_stop_ratio
 from pushcli.model.params import ObjectModel
 from pushcli.model.se2 import rotate, rotate_xy, transform_points, wrap_angle
 from pushcli.model.shapes import Closest, closest_face
-from pushcli.robot.control.law import CONE_SHARE, Command, Gains, push_command
+from pushcli.robot.base import Gains, Predictor
+from pushcli.robot.control.law import CONE_SHARE, Command, PushLaw
 from pushcli.robot.control.pushing_point import corner_limits, pushing_point
-from pushcli.robot.predict.fused import FusedPredictor
-from pushcli.robot.predict.paper import PaperPredictor
 from pushcli.robot.programs.program import CLEARANCE, CONTACT_SIGMAS, Action, ActionError, ArmProgram, Velocity
 from pushcli.streams import FingerCommand, Fingertip, Output, Pose2D
 
@@ -85,7 +84,7 @@ class Pusher(ArmProgram):
     ----------
     model : ObjectModel
         The believed object (its footprint as the camera sees it; mass and friction believed).
-    predictor : FusedPredictor or PaperPredictor
+    predictor : Predictor
         The state estimator, fed by this program with every message.
     arm : ArmGeometry
         The robot's kinematics.
@@ -101,12 +100,14 @@ class Pusher(ArmProgram):
         How many times the program may approach again after the first push.
     tolerance : Tolerance
         When the object is at the goal, by the estimate.
+    law : PushLaw
+        The pushing phase's feedback law (:class:`~pushcli.robot.control.law.PaperLaw`: eq. 23).
     """
 
     def __init__(
         self,
         model: ObjectModel,
-        predictor: FusedPredictor | PaperPredictor,
+        predictor: Predictor,
         arm: ArmGeometry,
         radius: float,
         force_limit: float,
@@ -115,14 +116,14 @@ class Pusher(ArmProgram):
         gains: Gains,
         reapproaches: int,
         tolerance: Tolerance,
+        law: PushLaw,
     ) -> None:
         super().__init__(model.shape, arm, radius, period)
         self.model, self.predictor = model, predictor
         self._force_limit = force_limit
         self.goal = np.asarray(goal, dtype=float)
         self.gains, self._reapproaches, self._tolerance = gains, reapproaches, tolerance
-        lo, hi = model.shape.vertices.min(axis=0), model.shape.vertices.max(axis=0)
-        self._size = (float(hi[0] - lo[0]), float(hi[1] - lo[1]))
+        self.law = law
         self._cone = CONE_SHARE * model.finger.static  # the contacts pushed through the centre keep inside
         self._corners: dict[int, tuple[float, float]] = {}
         self.record = PushRecord()
@@ -335,7 +336,8 @@ class Pusher(ArmProgram):
                 self.last = None
                 return "the contact slid towards a corner"
             contact, normal = (where.x, where.y), (where.nx, where.ny)
-            command = push_command(self.model, pose, goal, contact, normal, self.gains, self._size)
+            x, y, theta = pose.tolist()
+            command = self.law.command((x, y, theta), (float(goal[0]), float(goal[1]), float(goal[2])), contact, normal)
             self.last = command
             if command.stop is not None:
                 self.last = None
