@@ -18,6 +18,8 @@ from pushcli.errors import InputError, PushcliError
 
 #: The folders of the shipped configs, each of one kind.
 FOLDERS = ("objects", "robots", "trials", "sweeps")
+#: The shipped files: configs, and the example plug-ins the trials name.
+SUFFIXES = (".yaml", ".py")
 
 
 def shipped() -> dict[str, Traversable]:
@@ -35,7 +37,8 @@ def shipped() -> dict[str, Traversable]:
         place = root / folder
         if not place.is_dir():
             raise PushcliError(f"this installation of pushcli has no shipped configs ({root}/{folder} is missing)")
-        found.update({f"{folder}/{f.name}": f for f in place.iterdir() if f.is_file() and f.name.endswith(".yaml")})
+        # A trial's plug-ins (docs/plugins.md) sit beside it as Python modules.
+        found.update({f"{folder}/{f.name}": f for f in place.iterdir() if f.is_file() and f.name.endswith(SUFFIXES)})
     return dict(sorted(found.items()))
 
 

@@ -39,7 +39,10 @@ def plugins_of(trial: TrialSpec, doc: Document) -> tuple[PluginSpec, ...]:
     specs = []
     for key, ref in named(trial):
         issue, origin = doc.issue(key, ""), doc.origin(key)
-        specs.append(PluginSpec(issue.key or format_key(key), ref, issue.where, origin.base_dir))
+        folders = [origin.base_dir]
+        if trial.source is not None and trial.source.parent not in folders:
+            folders.append(trial.source.parent)
+        specs.append(PluginSpec(issue.key or format_key(key), ref, issue.where, tuple(folders)))
     return tuple(specs)
 
 
@@ -75,7 +78,7 @@ def plugin(trial: TrialSpec, key: str, ref: str) -> PluginSpec:
         if spec.key == key and spec.ref == ref:
             return spec
     folder = trial.source.parent if trial.source is not None else Path.cwd()
-    return PluginSpec(key, ref, str(trial.source) if trial.source is not None else trial.name, folder)
+    return PluginSpec(key, ref, str(trial.source) if trial.source is not None else trial.name, (folder,))
 
 
 def load_class(spec: PluginSpec) -> type:
@@ -93,7 +96,7 @@ def load_class(spec: PluginSpec) -> type:
         return ConfigError([ConfigIssue(spec.where, spec.key, message)])
 
     try:
-        module = _import(module_name, spec.folder)
+        module = _import(module_name, spec.folders)
     except Exception as exc:  # the user's module may raise anything while it is imported
         text = " ".join(str(exc).split())
         raise fail(f"cannot import module '{module_name}' (named by {spec.key}:): {text}") from None
@@ -103,16 +106,23 @@ def load_class(spec: PluginSpec) -> type:
     return found
 
 
-def _import(name: str, folder: Path) -> object:
-    try:
-        return importlib.import_module(name)
-    except ModuleNotFoundError as exc:
-        top = name.split(".")[0]
-        if exc.name is None or exc.name.split(".")[0] != top or str(folder) in sys.path:
-            raise  # a module the user's module imports is missing, or the folder was tried
-    sys.path.append(str(folder))
-    importlib.invalidate_caches()
-    return importlib.import_module(name)
+def _import(name: str, folders: tuple[Path, ...]) -> object:
+    """``importlib.import_module(name)``, again with each of ``folders`` on ``sys.path`` in turn
+    while the module itself (not one it imports) is not found."""
+    top = name.split(".")[0]
+    for folder in (None, *folders):
+        if folder is not None:
+            if str(folder) in sys.path:
+                continue
+            sys.path.append(str(folder))  # kept: the module may import its neighbours later
+            importlib.invalidate_caches()
+        try:
+            return importlib.import_module(name)
+        except ModuleNotFoundError as exc:
+            if exc.name is None or exc.name.split(".")[0] != top:
+                raise  # a module the user's module imports is missing
+            missing = exc
+    raise missing
 
 
 def check_imports(trial: TrialSpec) -> list[ConfigIssue]:

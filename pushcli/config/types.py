@@ -296,15 +296,16 @@ class PluginSpec:
         ``package.module:Class``.
     where : str
         ``file:line:col`` of the value (or the ``--set`` text), for the messages.
-    folder : Path
-        The folder of the config file that names it: tried on ``sys.path`` when the module is not
-        importable as it is (a user's module beside their trial).
+    folders : tuple of Path
+        The folder of the config file that names it, then the trial file's (a sweep's value, a
+        ``--set``): tried on ``sys.path`` in turn when the module is not importable as it is (a
+        user's module beside their trial).
     """
 
     key: str
     ref: str
     where: str
-    folder: Path
+    folders: tuple[Path, ...]
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -84,12 +84,29 @@ def test_a_written_trial_validates_and_runs(tmp_path: Path) -> None:
     assert invoke("examples", folder)[0] == 0
     code, _, err = invoke("validate", folder)
     assert code == 0, err
-    assert f"{len(config_files())} of {len(config_files())} config files valid" in err
+    configs = len([name for name in config_files() if name.endswith(".yaml")])  # the plug-ins' .py are not configs
+    assert f"{configs} of {configs} config files valid" in err
     log = tmp_path / "push.mcap"
     short = ["--set", "time_limit=1.0"]  # 1 s of simulated time: the approach's start
     code, out, err = invoke("push", folder / "trials" / "push-icetea.yaml", *short, "-o", log, "--json")
     assert code == 0, err
     assert json.loads(out)["trial"] == "push-icetea" and log.exists()
+
+
+def test_a_written_plugin_trial_finds_its_module_beside_it(tmp_path: Path) -> None:
+    """The example law is copied beside its trial and found there by a fresh interpreter started
+    elsewhere (docs/plugins.md#where-a-module-is-found), not from this checkout."""
+    folder = tmp_path / "ex"
+    assert invoke("examples", folder)[0] == 0
+    assert (folder / "trials" / "proportional_law.py").is_file()
+    trial = folder / "trials" / "push-proportional.yaml"
+    code = (
+        "import sys; from pushcli.config import load_trial; from pushcli.runner.stacks import pusher_for; "
+        f"law = pusher_for(load_trial({str(trial)!r})).law; "
+        "print(type(law).__name__, sys.modules[type(law).__module__].__file__)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, check=True).stdout
+    assert out.split() == ["ProportionalLaw", str(folder / "trials" / "proportional_law.py")]
 
 
 def test_examples_refuses_to_overwrite_without_force(tmp_path: Path) -> None:
