@@ -25,7 +25,8 @@ def replay(
         ),
     ],
     predictor: Annotated[
-        str | None, typer.Option("--predictor", metavar="NAME", help="paper | fused (default: the log's).")
+        str | None,
+        typer.Option("--predictor", metavar="NAME", help="paper | fused | package.module:Class (default: the log's)."),
     ] = None,
     belief: Annotated[
         Path | None, typer.Option("--belief", metavar="FILE", help="An estimates YAML to believe instead.")

@@ -29,7 +29,7 @@ from pushcli.errors import PushcliError
 from pushcli.log.writer import LogWriter
 from pushcli.model._ops import ScalarOps
 from pushcli.model.shapes import closest_face
-from pushcli.robot.base import RobotSetup, RobotStack
+from pushcli.robot.base import RobotSetup
 from pushcli.robot.control.law import Command
 from pushcli.robot.programs.predict import Predicting
 from pushcli.runner.stacks import scripted_for, setup_for
@@ -60,7 +60,7 @@ Call = tuple[str, Any, Any]
 def shipped_trial(name: str = PUSH_TRIAL, seconds: float = SECONDS) -> TrialSpec:
     """A shipped trial (``trials/push-icetea.yaml``: package data) cut to ``seconds`` of simulated time."""
     with resources.as_file(resources.files("pushcli") / "examples" / name) as path:
-        trial = load_trial(Path(path))
+        trial: TrialSpec = load_trial(Path(path))
     return dataclasses.replace(trial, time_limit=seconds)
 
 
@@ -99,11 +99,13 @@ def _fields(output: Any) -> tuple[Any, ...]:
 def _same(a: Any, b: Any) -> bool:
     """Equal to the last bit, arrays and nested records included."""
     if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
-        return isinstance(a, np.ndarray) and isinstance(b, np.ndarray) and np.array_equal(a, b)
+        return isinstance(a, np.ndarray) and isinstance(b, np.ndarray) and np.array_equal(a, b, equal_nan=True)
     if isinstance(a, tuple | list) and isinstance(b, tuple | list):
         return type(a) is type(b) and len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
     if dataclasses.is_dataclass(a) and not isinstance(a, type) and type(a) is type(b):
         return all(_same(getattr(a, f.name), getattr(b, f.name)) for f in dataclasses.fields(a))
+    if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
+        return True  # a quantity a law does not have (``nan``), the same both times
     return bool(a == b)
 
 
@@ -183,7 +185,8 @@ class _Recorder:
             if t < self._last_output:
                 raise self._fail("outputs are in time order", t, f"{topic} after an output at {self._last_output} ns")
             if t > self.now:
-                raise self._fail("outputs are not from the future", t, f"{topic}; the latest message is at {self.now} ns")
+                latest = f"{topic}; the latest message is at {self.now} ns"
+                raise self._fail("outputs are not from the future", t, latest)
             self._last_output = t
         return outputs
 
@@ -191,9 +194,11 @@ class _Recorder:
 @contextmanager
 def _log() -> Iterator[LogWriter]:
     """A throwaway log (the loop records into one): only its summary kept, deleted afterwards."""
-    with tempfile.TemporaryDirectory(prefix="pushcli-check-") as folder:
-        with LogWriter(Path(folder) / "check.mcap", "check", 0, "", background=False, keep="summary") as log:
-            yield log
+    with (
+        tempfile.TemporaryDirectory(prefix="pushcli-check-") as folder,
+        LogWriter(Path(folder) / "check.mcap", "check", 0, "", background=False, keep="summary") as log,
+    ):
+        yield log
 
 
 def _replay(calls: list[Call], fresh: Any) -> None:
@@ -308,9 +313,7 @@ def check_law(law: type | Factory, trial: TrialSpec | None = None, *, seed: int 
         if velocity.shape != (2,) or not np.isfinite(velocity).all():
             raise StackContractError(f"the velocity is finite, shape (2,): at {where}, got {command.velocity!r}")
         if not (math.isfinite(command.v_for) and math.isfinite(command.v_lat)):
-            raise StackContractError(
-                f"v_for and v_lat are finite: at {where}, got {command.v_for}, {command.v_lat}"
-            )
+            raise StackContractError(f"v_for and v_lat are finite: at {where}, got {command.v_for}, {command.v_lat}")
         if command.stop is not None and not isinstance(command.stop, str):
             raise StackContractError(f"stop is None or text: at {where}, got {command.stop!r}")
         if not _same(second.command(*state), command):
