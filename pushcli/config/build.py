@@ -133,6 +133,7 @@ def trial_spec(
         belief=belief_spec(c.belief, estimates),
         predictor=t.PredictorSpec(type=kind, contact=c.predictor.contact),
         source=source,
+        plugins=(),  # where the plug-ins are named: the loader's, from the document
         resolved_yaml=resolved_yaml,
     )
 

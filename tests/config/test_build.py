@@ -26,7 +26,7 @@ PAIRS: list[tuple[type, type[BaseModel], set[str]]] = [
     (t.SensorsSpec, s.SensorsConfig, set()),
     (t.FingertipSensorSpec, s.FingertipSensorConfig, set()),
     (t.CameraSpec, s.CameraConfig, set()),
-    (t.TrialSpec, s.TrialConfig, {"object", "robot", "belief", "predictor", "source", "resolved_yaml"}),
+    (t.TrialSpec, s.TrialConfig, {"object", "robot", "belief", "predictor", "source", "plugins", "resolved_yaml"}),
     (t.TableSpec, s.TableConfig, set()),
     (t.SimSpec, s.SimConfig, set()),
     (t.ControllerSpec, s.ControllerConfig, set()),
