@@ -16,9 +16,9 @@ from pushcli.log.writer import LogWriter
 from pushcli.robot.programs.predict import Predicting
 from pushcli.runner.offline import recorded
 from pushcli.runner.playback import Playback, arrivals
-from pushcli.runner.predict import predictor_for
-from pushcli.runner.push import push, pusher_for
+from pushcli.runner.push import push
 from pushcli.runner.record import Recorder
+from pushcli.runner.stacks import predictor_for, pusher_for
 from pushcli.runner.trial import TrialLoop
 
 TRIALS = Path(__file__).resolve().parents[2] / "configs" / "trials"
