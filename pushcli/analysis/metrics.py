@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
@@ -52,12 +52,64 @@ class Recorded:
         return cls(rows(truth, 4), rows(finger, 3), rows(force, 3), rows(camera, 4), rows(prediction, 4), phases)
 
 
+@dataclass(frozen=True)
+class SimulateMetrics:
+    """What the truth did in a ``simulate`` run (docs/summaries.md#simulate)."""
+
+    object_travel_m: float  # straight distance from the first true position to the last
+    object_rotation_rad: float  # last true orientation minus the first (not wrapped)
+    max_finger_force_n: float  # largest measured fingertip force magnitude
+
+    def as_dict(self) -> dict[str, Any]:
+        """The summary's ``metrics`` object."""
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class PredictMetrics:
+    """A prediction against the truth, and the raw camera's, of a ``predict`` or ``replay`` run
+    (docs/summaries.md#predict): m and rad, None where a stream is empty."""
+
+    position_rmse_m: float | None = None
+    angle_rmse_rad: float | None = None
+    position_max_m: float | None = None
+    angle_max_rad: float | None = None
+    final_position_error_m: float | None = None
+    final_angle_error_rad: float | None = None
+    camera_position_rmse_m: float | None = None
+    camera_angle_rmse_rad: float | None = None
+
+    def as_dict(self) -> dict[str, Any]:
+        """The summary's ``metrics`` object."""
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class PushMetrics:
+    """The outcome of a ``push`` run, from the truth (docs/summaries.md#push); None where it could not be had."""
+
+    final_position_error_m: float | None = None
+    final_angle_error_rad: float | None = None
+    time_to_goal_s: float | None = None
+    path_length_m: float | None = None
+    max_slip_m: float | None = None
+    contact_losses: int | None = None
+
+    def as_dict(self) -> dict[str, Any]:
+        """The summary's ``metrics`` object."""
+        return asdict(self)
+
+
+#: Any command's metrics.
+Metrics = SimulateMetrics | PredictMetrics | PushMetrics
+
+
 def run_metrics(
     command: str,
     recorded: Recorded,
     goal: ArrayLike | None = None,
     boundary_gap: Callable[[np.ndarray], ArrayLike] | None = None,
-) -> dict[str, Any]:
+) -> Metrics:
     """The metrics of a ``simulate``, ``predict`` (or ``replay``) or ``push`` run (a push needs its
     goal and the footprint's :func:`push_metrics` gap)."""
     if command == "simulate":
@@ -70,7 +122,7 @@ def run_metrics(
     raise ValueError(f"no metrics for a '{command}' run")
 
 
-def simulate_metrics(truth_object: ArrayLike, fingertip_force: ArrayLike) -> dict[str, Any]:
+def simulate_metrics(truth_object: ArrayLike, fingertip_force: ArrayLike) -> SimulateMetrics:
     """The metrics of ``pushcli simulate``.
 
     Parameters
@@ -82,7 +134,7 @@ def simulate_metrics(truth_object: ArrayLike, fingertip_force: ArrayLike) -> dic
 
     Returns
     -------
-    dict
+    SimulateMetrics
         ``object_travel_m`` (straight distance from the first to the last pose),
         ``object_rotation_rad`` (last minus first orientation) and ``max_finger_force_n`` (the
         largest measured force magnitude).
@@ -96,7 +148,7 @@ def simulate_metrics(truth_object: ArrayLike, fingertip_force: ArrayLike) -> dic
         travel = math.hypot(float(last[0] - first[0]), float(last[1] - first[1]))
         rotation = float(last[2] - first[2])
     peak = float(np.max(np.hypot(forces[:, 0], forces[:, 1]))) if len(forces) else 0.0
-    return {"object_travel_m": travel, "object_rotation_rad": rotation, "max_finger_force_n": peak}
+    return SimulateMetrics(travel, rotation, peak)
 
 
 def _truth_at(truth: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -115,7 +167,7 @@ def _errors(truth: np.ndarray, poses: np.ndarray) -> tuple[np.ndarray, np.ndarra
     return position, angle
 
 
-def predict_metrics(truth_object: ArrayLike, prediction: ArrayLike, camera: ArrayLike) -> dict[str, Any]:
+def predict_metrics(truth_object: ArrayLike, prediction: ArrayLike, camera: ArrayLike) -> PredictMetrics:
     """The metrics of ``pushcli predict`` and ``replay`` (docs/summaries.md#predict).
 
     Parameters
@@ -129,7 +181,7 @@ def predict_metrics(truth_object: ArrayLike, prediction: ArrayLike, camera: Arra
 
     Returns
     -------
-    dict
+    PredictMetrics
         RMSE, largest and final position (m) and angle (rad) error of the prediction against the
         truth at its own times, and the RMSE of the raw camera poses against the truth at their
         capture times (None where a stream is empty).
@@ -137,18 +189,7 @@ def predict_metrics(truth_object: ArrayLike, prediction: ArrayLike, camera: Arra
     truth = np.asarray(truth_object, dtype=float).reshape(-1, 4)
     pred = np.asarray(prediction, dtype=float).reshape(-1, 4)
     cam = np.asarray(camera, dtype=float).reshape(-1, 4)
-    out: dict[str, Any] = dict.fromkeys(
-        (
-            "position_rmse_m",
-            "angle_rmse_rad",
-            "position_max_m",
-            "angle_max_rad",
-            "final_position_error_m",
-            "final_angle_error_rad",
-            "camera_position_rmse_m",
-            "camera_angle_rmse_rad",
-        ),
-    )
+    out: dict[str, float] = {}
     if len(truth) and len(pred):
         position, angle = _errors(truth, pred)
         out.update(
@@ -165,7 +206,7 @@ def predict_metrics(truth_object: ArrayLike, prediction: ArrayLike, camera: Arra
             camera_position_rmse_m=float(np.sqrt(np.mean(position**2))),
             camera_angle_rmse_rad=float(np.sqrt(np.mean(angle**2))),
         )
-    return out
+    return PredictMetrics(**out)
 
 
 #: The finger touches the object when its centre is this close to the footprint less its radius (m).
@@ -212,7 +253,7 @@ def push_metrics(
     phases: list[tuple[float, str]],
     goal: ArrayLike,
     boundary_gap: Callable[[np.ndarray], ArrayLike],
-) -> dict[str, Any]:
+) -> PushMetrics:
     """The metrics of ``pushcli push`` (docs/summaries.md#push).
 
     Parameters
@@ -231,7 +272,7 @@ def push_metrics(
 
     Returns
     -------
-    dict
+    PushMetrics
         ``final_position_error_m`` and ``final_angle_error_rad`` (the last true pose against the
         goal), ``time_to_goal_s`` (when the program believed the object at the goal and stopped;
         None if it never did), ``path_length_m`` (the true centre's path), ``max_slip_m`` (the
@@ -241,28 +282,17 @@ def push_metrics(
     truth = np.asarray(truth_object, dtype=float).reshape(-1, 4)
     finger = np.asarray(truth_finger, dtype=float).reshape(-1, 3)
     g = np.asarray(goal, dtype=float)
-    out: dict[str, Any] = dict.fromkeys(
-        (
-            "final_position_error_m",
-            "final_angle_error_rad",
-            "time_to_goal_s",
-            "path_length_m",
-            "max_slip_m",
-            "contact_losses",
-        )
-    )
     done = [t for t, phase in phases if phase == "done"]
-    out["time_to_goal_s"] = float(done[0]) if done else None
+    time_to_goal = float(done[0]) if done else None
     if not len(truth):
-        return out
+        return PushMetrics(time_to_goal_s=time_to_goal)
     last = truth[-1]
-    out["final_position_error_m"] = math.hypot(float(last[1] - g[0]), float(last[2] - g[1]))
-    out["final_angle_error_rad"] = abs(float(wrap_angle(last[3] - g[2])))
-    out["path_length_m"] = float(np.sum(np.hypot(np.diff(truth[:, 1]), np.diff(truth[:, 2]))))
+    position = math.hypot(float(last[1] - g[0]), float(last[2] - g[1]))
+    angle = abs(float(wrap_angle(last[3] - g[2])))
+    path = float(np.sum(np.hypot(np.diff(truth[:, 1]), np.diff(truth[:, 2]))))
     n = min(len(truth), len(finger))
     if n == 0:
-        out.update(max_slip_m=0.0, contact_losses=0)
-        return out
+        return PushMetrics(position, angle, time_to_goal, path, 0.0, 0)
     finger_O = _finger_in_object(truth[:n], finger[:n])
     touching = np.asarray(boundary_gap(finger_O)) <= CONTACT_GAP
     times = np.array([t for t, _ in phases])
@@ -278,5 +308,4 @@ def push_metrics(
             began = None
         if began is not None:
             slip = max(slip, float(np.hypot(*(finger_O[i] - finger_O[began]))))
-    out.update(max_slip_m=slip, contact_losses=losses)
-    return out
+    return PushMetrics(position, angle, time_to_goal, path, slip, losses)

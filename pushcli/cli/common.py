@@ -17,7 +17,7 @@ import warnings
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any, NoReturn
+from typing import TYPE_CHECKING, Annotated, Any, NoReturn, TypeVar
 
 import typer
 
@@ -26,6 +26,10 @@ from pushcli import __version__
 if TYPE_CHECKING:
     from pushcli.config.overrides import Override
     from pushcli.config.types import TrialSpec
+    from pushcli.summaries import RunSummary
+
+S = TypeVar("S", bound="RunSummary")
+
 
 PANEL_CONFIG = "Configs and the model"
 PANEL_RUN = "Run trials in the simulator"
@@ -187,8 +191,8 @@ def run_trial_file(
     set_: list[str] | None,
     out: Path | None,
     seed: int | None,
-    run: Callable[[TrialSpec, Path, int], dict[str, Any]],
-) -> tuple[TrialSpec, dict[str, Any]]:
+    run: Callable[[TrialSpec, Path, int], S],
+) -> tuple[TrialSpec, S]:
     """Load a trial (with --set), pick its log path (-o or the default) and seed (--seed or the
     trial's), and run it; return the trial and the run's summary."""
     from pushcli.config import load_trial

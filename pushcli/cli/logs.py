@@ -3,9 +3,10 @@
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Literal
 
 import typer
 
@@ -63,31 +64,32 @@ def replay(
     """
     with errors(run=True):
         from pushcli.runner import replay as run
+        from pushcli.summaries import Refused, ReplaySummary
 
         options = run.Options(predictor, belief, camera_rate, open_loop, contact)
         if len(logs) == 1 and not logs[0].is_dir():
             log = logs[0]
             summary = run.replay_with(log, out or log.with_name(run.replayed_name(log)), options)
             show_replay(summary)
-            emit_json(summary, json_out)
+            emit_json(summary.to_json(), json_out)
             return
         found = run.find_logs(logs)
         pairs = list(zip(found, run.targets(found, out), strict=True))
 
-        def progress(i: int, result: dict[str, Any]) -> None:
+        def progress(i: int, result: Refused | ReplaySummary) -> None:
             where = f"[{i + 1}/{len(pairs)}]"
-            if "error" in result:
-                say(f"{where} refused  {result['error']}")
+            if isinstance(result, Refused):
+                say(f"{where} refused  {result.error}")
             else:
-                say(f"{where} replayed {result['source']} -> {result['log']}")
+                say(f"{where} replayed {result.source} -> {result.log}")
 
         results = run.replay_many(pairs, options, progress)
         totals = run.aggregate(results)
         show_replays(results, totals)
-        emit_json_lines(results, totals, json_out)
-        failed = [r for r in results if "error" in r]
+        emit_json_lines([r.to_json() for r in results], totals.to_json(), json_out)
+        failed = [r for r in results if isinstance(r, Refused)]
         if failed:
-            raise typer.Exit(2 if any(r["bad_input"] for r in failed) else 1)
+            raise typer.Exit(2 if any(r.bad_input for r in failed) else 1)
 
 
 @import_app.command("mcube")
@@ -138,27 +140,29 @@ def import_mcube(
     with errors():
         from pushcli.runner.import_mcube import default_folder, single_file
         from pushcli.runner.import_mcube import import_mcube as run_import
+        from pushcli.summaries import ImportSummary
 
         single = single_file(paths)
         folder = None if single else (out or default_folder())
         results = run_import(paths, object_file, out if single else folder, probe_radius, camera_rate)
         for summary in results:
             show_import(summary)
-        refused = [r for r in results if "error" in r]
+        refused = [r for r in results if not isinstance(r, ImportSummary)]
         if single:
             s = results[0]
+            assert isinstance(s, ImportSummary)  # a single file refused raises
             say(
-                f"streams  {s['fingertip_samples']} fingertip samples, {s['object_poses']} object poses, "
-                f"{s['camera_poses']} camera poses over {s['sim_time_s']:.2f} s"
+                f"streams  {s.fingertip_samples} fingertip samples, {s.object_poses} object poses, "
+                f"{s.camera_poses} camera poses over {s.sim_time_s:.2f} s"
             )
         else:
             done = len(results) - len(refused)
             say(f"imported {done} of {len(results)} pushes into {folder}/, {len(refused)} refused")
         if single:
-            emit_json(results[0], json_out)
+            emit_json(results[0].to_json(), json_out)
         else:
             total = {"log": str(folder), "pushes": len(results), "imported": len(results) - len(refused)}
-            emit_json_lines(results, {**total, "refused": len(refused)}, json_out)
+            emit_json_lines([r.to_json() for r in results], {**total, "refused": len(refused)}, json_out)
         if refused:
             raise typer.Exit(2)
 
@@ -217,9 +221,9 @@ def fit(
         if out is not None:
             out.parent.mkdir(parents=True, exist_ok=True)
             out.write_text(belief_text(summary, obj, paths))
-            summary["belief"] = str(out)
+            summary = dataclasses.replace(summary, belief=str(out))
             say(f"wrote      {out} (belief: for a trial, or replay --belief)")
-        emit_json(summary, json_out)
+        emit_json(summary.to_json(), json_out)
 
 
 @app.command(rich_help_panel=PANEL_LOGS)
@@ -263,8 +267,12 @@ def analyze(
         found = analyze_log(log)
         show_analysis(log, found)
         if json_out:
+            from pushcli.summaries import estimate_json
+
+            m = found.metrics
+            metrics = {k: estimate_json(e) for k, e in m.items()} if isinstance(m, dict) else m.as_dict()
             payload = {"command": "analyze", "log": str(log), "run_command": found.command}
-            emit_json({**payload, "complete": found.data.complete, "metrics": found.metrics}, json_out)
+            emit_json({**payload, "complete": found.data.complete, "metrics": metrics}, json_out)
 
 
 @app.command(rich_help_panel=PANEL_LOGS)

@@ -1,7 +1,7 @@
 """How the commands show their results to a person: lines and rich tables on stderr.
 
-Each ``show_*`` takes what a command's run returned (its summary: docs/summaries.md#json-summaries; or the object a log
-command read) and prints it; nothing here runs anything. ``--json`` output is the summary itself.
+Each ``show_*`` takes what a command's run returned (its typed summary, :mod:`pushcli.summaries`; or the object a
+log command read) and prints it; nothing here runs anything. ``--json`` output is the summary's ``to_json()``.
 """
 
 from __future__ import annotations
@@ -14,10 +14,24 @@ from pushcli.cli.common import say
 from pushcli.cli.report_table import interval
 
 if TYPE_CHECKING:
+    from pushcli.analysis.metrics import PredictMetrics, PushMetrics, SimulateMetrics
     from pushcli.config.types import ObjectSpec
     from pushcli.log.reader import LogInfo
+    from pushcli.model.params import Estimate
     from pushcli.model.query import PushAnswer
     from pushcli.runner.offline import Analysis
+    from pushcli.summaries import (
+        ExploreSummary,
+        FitSummary,
+        ImportSummary,
+        PredictSummary,
+        PushSummary,
+        Refused,
+        ReplaySummary,
+        ReplayTotals,
+        SimulateSummary,
+        SweepSummary,
+    )
 
 #: An exploration's parameters: summary key -> (label, unit).
 PARAMETER_LABELS = {
@@ -42,26 +56,25 @@ def fmt(values: tuple[float, ...] | list[float], digits: int = 5) -> str:
     return "(" + ", ".join(f"{v + 0.0:.{digits}g}" for v in values) + ")"
 
 
-def show_prediction(metrics: dict[str, Any]) -> None:
+def show_prediction(metrics: PredictMetrics) -> None:
     """The prediction's errors beside the raw camera's (``predict``, ``replay``), "-" where missing."""
 
-    def mm(key: str) -> str:
-        value = metrics.get(key)
+    def mm(value: float | None) -> str:
         return "-" if value is None else f"{1000 * value:.2f} mm"
 
-    def deg(key: str) -> str:
-        value = metrics.get(key)
+    def deg(value: float | None) -> str:
         return "-" if value is None else f"{math.degrees(value):.2f} deg"
 
-    rmse, worst, final = mm("position_rmse_m"), mm("position_max_m"), mm("final_position_error_m")
+    m = metrics
+    rmse, worst, final = mm(m.position_rmse_m), mm(m.position_max_m), mm(m.final_position_error_m)
     say(f"prediction position RMSE {rmse}, max {worst}, final {final}")
-    rmse, worst, final = deg("angle_rmse_rad"), deg("angle_max_rad"), deg("final_angle_error_rad")
+    rmse, worst, final = deg(m.angle_rmse_rad), deg(m.angle_max_rad), deg(m.final_angle_error_rad)
     say(f"           angle RMSE {rmse}, max {worst}, final {final}")
-    camera = f"camera     position RMSE {mm('camera_position_rmse_m')}, angle RMSE {deg('camera_angle_rmse_rad')}"
+    camera = f"camera     position RMSE {mm(m.camera_position_rmse_m)}, angle RMSE {deg(m.camera_angle_rmse_rad)}"
     ratios = [
-        metrics[mine] / metrics[its]
-        for mine, its in (("position_rmse_m", "camera_position_rmse_m"), ("angle_rmse_rad", "camera_angle_rmse_rad"))
-        if metrics.get(mine) is not None and metrics.get(its)  # a camera without error (the truth thinned) has no ratio
+        mine / its
+        for mine, its in ((m.position_rmse_m, m.camera_position_rmse_m), (m.angle_rmse_rad, m.camera_angle_rmse_rad))
+        if mine is not None and its  # a camera without error (the truth thinned) has no ratio
     ]
     if len(ratios) == 2:
         camera += f"; the prediction's are {ratios[0]:.2f}x and {ratios[1]:.2f}x these"
@@ -139,67 +152,66 @@ def show_model(name: str, limits: dict[str, Any], answer: PushAnswer, to_stderr:
     console.print("[dim]* eq. 2a with the corrected denominator 12 l1 l2 (docs/model.md#eq-2a)[/dim]")
 
 
-def show_simulate(summary: dict[str, Any]) -> None:
+def show_simulate(summary: SimulateSummary) -> None:
     """``pushcli simulate``: where the log is, how fast it ran, what the object did."""
-    metrics = summary["metrics"]
-    factor = summary["sim_time_s"] / max(summary["wall_time_s"], 1e-9)
-    say(f"log      {summary['log']}")
-    sim, wall = summary["sim_time_s"], summary["wall_time_s"]
+    sim, wall = summary.sim_time_s, summary.wall_time_s
+    factor = sim / max(wall, 1e-9)
+    say(f"log      {summary.log}")
     say(f"ran      {sim:.2f} s simulated in {wall:.2f} s ({factor:.0f}x real time)")
-    say(f"stopped  {summary['stop_reason']}")
-    say(f"object   {_travel(metrics)}")
+    say(f"stopped  {summary.stop_reason}")
+    say(f"object   {_travel(summary.metrics)}")
 
 
-def _travel(metrics: dict[str, Any]) -> str:
+def _travel(metrics: SimulateMetrics) -> str:
     """A simulation's object motion and largest finger force (``simulate``, ``analyze``)."""
-    travel, turn = metrics["object_travel_m"] * 1000, math.degrees(metrics["object_rotation_rad"])
-    return f"moved {travel:.1f} mm, turned {turn:.1f} deg; largest finger force {metrics['max_finger_force_n']:.3f} N"
+    travel, turn = metrics.object_travel_m * 1000, math.degrees(metrics.object_rotation_rad)
+    return f"moved {travel:.1f} mm, turned {turn:.1f} deg; largest finger force {metrics.max_finger_force_n:.3f} N"
 
 
-def show_predict(summary: dict[str, Any]) -> None:
+def show_predict(summary: PredictSummary) -> None:
     """``pushcli predict``: the log, the run, the prediction's errors."""
-    sim, wall = summary["sim_time_s"], summary["wall_time_s"]
-    say(f"log        {summary['log']}")
-    say(f"ran        {sim:.2f} s simulated in {wall:.2f} s; predictor {summary['predictor']}")
-    show_prediction(summary["metrics"])
-    for warning in summary.get("warnings", []):
+    sim, wall = summary.sim_time_s, summary.wall_time_s
+    say(f"log        {summary.log}")
+    say(f"ran        {sim:.2f} s simulated in {wall:.2f} s; predictor {summary.predictor}")
+    show_prediction(summary.metrics)
+    for warning in summary.warnings:
         say(f"warning    {warning}")
 
 
-def show_push(summary: dict[str, Any]) -> None:
+def show_push(summary: PushSummary) -> None:
     """``pushcli push``: the log, the run, the program's account, where the object ended, the push."""
-    m = summary["metrics"]
-    sim, wall = summary["sim_time_s"], summary["wall_time_s"]
-    say(f"log        {summary['log']}")
+    sim, wall = summary.sim_time_s, summary.wall_time_s
+    say(f"log        {summary.log}")
     say(f"ran        {sim:.2f} s simulated in {wall:.2f} s ({sim / max(wall, 1e-9):.0f}x real time)")
-    say(f"program    {summary['stop_reason']}; {summary['approaches']} approach(es): " + "; ".join(summary["pushes"]))
-    _push_outcome(m, summary["success"])
+    say(f"program    {summary.stop_reason}; {summary.approaches} approach(es): " + "; ".join(summary.pushes))
+    _push_outcome(summary.metrics, summary.success)
 
 
-def _push_outcome(m: dict[str, Any], success: bool | None) -> None:
+def _push_outcome(m: PushMetrics, success: bool | None) -> None:
     """Where a push left the object, whether that is a success, and the push's path (``push``, ``analyze``)."""
-    if m["final_position_error_m"] is not None:
+    if m.final_position_error_m is not None and m.final_angle_error_rad is not None:
         verdict = "success" if success else "missed (1 cm, 5 deg)"
         say(
-            f"final      {1000 * m['final_position_error_m']:.1f} mm, "
-            f"{math.degrees(m['final_angle_error_rad']):.2f} deg from the goal (truth): {verdict}"
+            f"final      {1000 * m.final_position_error_m:.1f} mm, "
+            f"{math.degrees(m.final_angle_error_rad):.2f} deg from the goal (truth): {verdict}"
         )
-    to_goal = m["time_to_goal_s"]
+    to_goal = m.time_to_goal_s
     say(
-        f"push       path {1000 * (m['path_length_m'] or 0.0):.0f} mm, time to goal "
+        f"push       path {1000 * (m.path_length_m or 0.0):.0f} mm, time to goal "
         + ("-" if to_goal is None else f"{to_goal:.1f} s")
-        + f", slip at most {1000 * (m['max_slip_m'] or 0.0):.1f} mm, {m['contact_losses']} contact loss(es)"
+        + f", slip at most {1000 * (m.max_slip_m or 0.0):.1f} mm, {m.contact_losses} contact loss(es)"
     )
 
 
-def show_sweep(summary: dict[str, Any]) -> None:
+def show_sweep(summary: SweepSummary) -> None:
     """``pushcli sweep``: trials done and failed, success rate and metric quantiles with intervals."""
-    agg = summary["aggregates"]
+    s = summary
+    agg = s.aggregates  # a group's statistics: keyed as the results table's figures are
     say(
-        f"sweep      {summary['folder']}: {summary['trials']} trials, {summary['completed']} done, "
-        f"{summary['failed']} failed" + (f", {summary['pending']} not run" if summary["pending"] else "")
+        f"sweep      {s.folder}: {s.trials} trials, {s.completed} done, "
+        f"{s.failed} failed" + (f", {s.pending} not run" if s.pending else "")
     )
-    say(f"results    {summary['results']}")
+    say(f"results    {s.results}")
     if agg["rated"]:
         lo, hi = agg["success_interval"]
         percent = interval(100 * lo, 100 * hi, lambda v: f"{v:.1f}")
@@ -219,133 +231,141 @@ def show_sweep(summary: dict[str, Any]) -> None:
         lo, hi = q["median_interval"]
         median, p90 = text(q["median"]) + unit, text(q["p90"]) + unit
         say(f"{name}  median {median} (95 % interval {interval(lo, hi, text)}{unit}), 90th percentile {p90}")
-    say(f"ran        {summary['wall_time_s']:.1f} s, {summary['sim_time_s']:.0f} s simulated in all")
+    say(f"ran        {s.wall_time_s:.1f} s, {s.sim_time_s:.0f} s simulated in all")
 
 
-def show_replay(summary: dict[str, Any]) -> None:
+def show_replay(summary: ReplaySummary) -> None:
     """``pushcli replay``: the new log, the predictor run on it, its errors."""
-    say(f"log        {summary['log']} (from {summary['source']}; {summary['camera_poses']} camera poses)")
+    say(f"log        {summary.log} (from {summary.source}; {summary.camera_poses} camera poses)")
     _show_predictor(summary)
-    show_prediction(summary["metrics"])
+    show_prediction(summary.metrics)
 
 
-def _show_predictor(summary: dict[str, Any]) -> None:
-    loop = ", open loop (the first camera pose only)" if summary["open_loop"] else ""
-    say(f"predictor  {summary['predictor']}, contact from {summary['contact']}{loop}")
+def _show_predictor(summary: ReplaySummary) -> None:
+    loop = ", open loop (the first camera pose only)" if summary.open_loop else ""
+    say(f"predictor  {summary.predictor}, contact from {summary.contact}{loop}")
 
 
-def show_replays(results: list[dict[str, Any]], totals: dict[str, Any]) -> None:
+def show_replays(results: list[ReplaySummary | Refused], totals: ReplayTotals) -> None:
     """``pushcli replay`` of many logs: a row per replayed log, then each metric's median and 90th
     percentile over them (m as mm, rad as deg); then how many were replayed."""
     from rich.console import Console
     from rich.table import Table
 
     from pushcli.analysis.sweeps import metric_label, metric_scale
+    from pushcli.summaries import ReplaySummary
 
     def cell(name: str, value: float | None) -> str:
         return "-" if value is None or not math.isfinite(value) else f"{metric_scale(name)[0] * value:.2f}"
 
-    names = list(totals["metrics"])
-    table = Table(title=f"replay of {totals['logs']} logs", title_justify="left")
+    # The table's columns are the metrics by name, as the aggregate has them.
+    names = list(totals.metrics)
+    table = Table(title=f"replay of {totals.logs} logs", title_justify="left")
     table.add_column("log", justify="left")
     for name in names:
         table.add_column(metric_label(name).replace(" (", "\n("), justify="right")
-    done = [r for r in results if "error" not in r]
+    done = [r for r in results if isinstance(r, ReplaySummary)]
     for r in done:
-        table.add_row(Path(r["source"]).name.removesuffix(".mcap"), *(cell(n, r["metrics"].get(n)) for n in names))
+        values = r.metrics.as_dict()
+        table.add_row(Path(r.source).name.removesuffix(".mcap"), *(cell(n, values.get(n)) for n in names))
     table.add_section()
     for label, key in (("median", "median"), ("90th percentile", "p90")):
-        table.add_row(label, *(cell(name, totals["metrics"][name][key]) for name in names))
+        table.add_row(label, *(cell(name, totals.metrics[name][key]) for name in names))
     console = Console(stderr=True)
     if not console.is_terminal:
         console.width = max(console.width, 240)  # a log file keeps the whole table
     console.print(table)
     if done:
         _show_predictor(done[0])
-    say(f"replayed   {totals['replayed']} of {totals['logs']} logs, {totals['refused']} refused")
+    say(f"replayed   {totals.replayed} of {totals.logs} logs, {totals.refused} refused")
 
 
-def show_import(summary: dict[str, Any]) -> None:
+def show_import(summary: ImportSummary | Refused) -> None:
     """One line per imported push: its name, force convention, repairs, outline fit and log."""
-    name = Path(summary["source"]).name
-    if "error" in summary:
-        say(f"refused  {summary['error']}")
+    from pushcli.summaries import Refused
+
+    if isinstance(summary, Refused):
+        say(f"refused  {summary.error}")
         return
-    dropped = sum(summary["repairs"].values())
-    outline = summary["outline"]
-    median = outline["median_distance_m"]
+    name = Path(summary.source).name
+    dropped = sum(summary.repairs.values())
+    outline = summary.outline
+    median = outline.median_distance_m
     distance = "-" if median is None else f"{1000 * median:.1f} mm"
     say(
-        f"ok       {name}: force {summary['force']}, {dropped} samples dropped (out of order or repeated), "
-        f"probe {distance} from the outline (deepest {1000 * outline['deepest_depth_m']:+.1f} mm) -> {summary['log']}"
+        f"ok       {name}: force {summary.force}, {dropped} samples dropped (out of order or repeated), "
+        f"probe {distance} from the outline (deepest {1000 * outline.deepest_depth_m:+.1f} mm) -> {summary.log}"
     )
-    for note in summary["notes"]:
+    for note in summary.notes:
         say(f"         note: {note}")
 
 
-def show_explore(summary: dict[str, Any], object_name: str) -> None:
+def _estimate(found: Estimate, unit: str) -> str:
+    """``value +- std unit``."""
+    return f"{found.value:.4g} +- {found.std:.2g} {unit}".strip()
+
+
+def show_explore(summary: ExploreSummary, object_name: str) -> None:
     """``pushcli explore``: the run, each estimate beside the simulator's truth, what was written."""
     from rich.console import Console
     from rich.table import Table
 
-    sim, wall = summary["sim_time_s"], summary["wall_time_s"]
-    say(f"log      {summary['log']}")
-    say(f"ran      {sim:.2f} s simulated in {wall:.2f} s; {summary['repetitions']} repetitions")
+    sim, wall = summary.sim_time_s, summary.wall_time_s
+    say(f"log      {summary.log}")
+    say(f"ran      {sim:.2f} s simulated in {wall:.2f} s; {summary.repetitions} repetitions")
     table = Table(
         title=f"{object_name}: estimates (value +- standard error), the repetitions' spread, and the simulator's truth"
     )
     for column in ("parameter", "estimate", "spread", "n", "truth", "error"):
         table.add_column(column, justify="left" if column == "parameter" else "right")
     for name, (label, unit) in PARAMETER_LABELS.items():
-        truth = summary["truth"][name]
-        found = summary["estimates"].get(name)
+        truth = summary.truth[name]
+        found = summary.estimates.get(name)
         if found is None:
             table.add_row(label, "[red]not measured[/red]", "", "0", f"{truth:.4g} {unit}".strip(), "")
             continue
-        error = 100.0 * (found["value"] / truth - 1.0) if truth else math.nan
+        error = 100.0 * (found.value / truth - 1.0) if truth else math.nan
         table.add_row(
             label,
-            f"{found['value']:.4g} +- {found['std']:.2g} {unit}".strip(),
-            "" if found.get("spread") is None else f"{found['spread']:.2g}",
-            str(found["n"]),
+            _estimate(found, unit),
+            "" if found.spread is None else f"{found.spread:.2g}",
+            str(found.n),
             f"{truth:.4g} {unit}".strip(),
             f"{error:+.1f} %",
         )
     Console(stderr=True).print(table)
-    moved = summary.get("object_moved_max_m")
+    moved = summary.object_moved_max_m
     if moved is not None:
         say(f"object   moved at most {1000 * moved:.1f} mm during the finger slides (camera; its noise included)")
-    for again in summary.get("retried", []):
-        say(f"again    repetition {again['repetition']}, {again['action']}: {again['reason']}")
-    for warning in summary.get("warnings", []):
+    for again in summary.retried:
+        say(f"again    repetition {again.repetition}, {again.action}: {again.reason}")
+    for warning in summary.warnings:
         say(f"warning  {warning}")
-    if "estimates_file" in summary:
-        say(f"wrote    {summary['estimates_file']} (a trial's belief: may point here)")
+    if summary.estimates_file is not None:
+        say(f"wrote    {summary.estimates_file} (a trial's belief: may point here)")
 
 
-def show_fit(summary: dict[str, Any], obj: ObjectSpec) -> None:
+def show_fit(summary: FitSummary, obj: ObjectSpec) -> None:
     """``pushcli fit``: the pushes, each fitted value beside the object config's, the errors before and after."""
     from rich.console import Console
     from rich.table import Table
 
-    recorded, took = summary["sim_time_s"], summary["wall_time_s"]
-    say(f"pushes     {summary['pushes']} ({recorded:.1f} s recorded), fit in {took:.1f} s")
-    table = Table(title=f"{obj.name}: fitted to {summary['pushes']} pushes (value +- std)")
+    recorded, took = summary.sim_time_s, summary.wall_time_s
+    say(f"pushes     {summary.pushes} ({recorded:.1f} s recorded), fit in {took:.1f} s")
+    table = Table(title=f"{obj.name}: fitted to {summary.pushes} pushes (value +- std)")
     for column in ("parameter", "value", "n", "object config"):
         table.add_column(column, justify="left" if column == "parameter" else "right")
     nominal = {"m_max_scale": "1", "finger_static": f"{obj.finger.static:.4g}", "cof_x": "0", "cof_y": "0"}
     for key, (label, unit) in FIT_LABELS.items():
-        found = summary["estimates"].get(key)
+        found = summary.estimates.get(key)
         if found is not None:
-            value = f"{found['value']:.4g} +- {found['std']:.2g} {unit}".strip()
-            table.add_row(label, value, str(found["n"]), nominal.get(key, "-"))
+            table.add_row(label, _estimate(found, unit), str(found.n), nominal.get(key, "-"))
     Console(stderr=True).print(table)
-    for label, key in (("nominal", "nominal"), ("fitted", "fit")):
-        q = summary["final_error"][key]
+    for label, q in (("nominal", summary.final_error.nominal), ("fitted", summary.final_error.fit)):
         say(
-            f"{label:<10} open-loop final error median {1000 * q['position_median_m']:.2f} mm, "
-            f"{math.degrees(q['angle_median_rad']):.2f} deg; 90th percentile {1000 * q['position_p90_m']:.2f} mm, "
-            f"{math.degrees(q['angle_p90_rad']):.2f} deg (on the fitted pushes)"
+            f"{label:<10} open-loop final error median {1000 * q.position_median_m:.2f} mm, "
+            f"{math.degrees(q.angle_median_rad):.2f} deg; 90th percentile {1000 * q.position_p90_m:.2f} mm, "
+            f"{math.degrees(q.angle_p90_rad):.2f} deg (on the fitted pushes)"
         )
 
 
@@ -373,15 +393,19 @@ def show_analysis(log: Path, found: Analysis) -> None:
         say(f"warning: {log}: {found.data.problem}; analysed what could be read")
     seed = found.data.metadata.get("seed", "?")
     say(f"log        {log} ({found.command}, seed {seed}): recomputed from the log")
-    if found.command == "push":
-        _push_outcome(found.metrics, found.success)
-    elif found.command in ("predict", "replay"):
-        show_prediction(found.metrics)
-    elif found.command == "simulate":
-        say(f"object     {_travel(found.metrics)}")
-    for name, (label, unit) in PARAMETER_LABELS.items() if found.command == "explore" else ():
-        value = found.metrics.get(name)
-        text = "not measured" if value is None else f"{value['value']:.4g} +- {value['std']:.2g} {unit}".strip()
-        say(f"  {label:18s} {text}" + ("" if value is None else f" (n = {value['n']})"))
+    from pushcli.analysis.metrics import PredictMetrics, PushMetrics, SimulateMetrics
+
+    m = found.metrics
+    if isinstance(m, PushMetrics):
+        _push_outcome(m, found.success)
+    elif isinstance(m, PredictMetrics):
+        show_prediction(m)
+    elif isinstance(m, SimulateMetrics):
+        say(f"object     {_travel(m)}")
+    else:  # an exploration's estimates
+        for name, (label, unit) in PARAMETER_LABELS.items():
+            value = m.get(name)
+            text = "not measured" if value is None else _estimate(value, unit)
+            say(f"  {label:18s} {text}" + ("" if value is None else f" (n = {value.n})"))
     for warning in found.warnings:
         say(f"warning    {warning}")

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated
 
 import typer
 
@@ -37,7 +37,7 @@ def simulate(
 
         _, summary = run_trial_file(trial_file, set_, out, seed, run_simulate)
         show_simulate(summary)
-        emit_json(summary, json_out)
+        emit_json(summary.to_json(), json_out)
 
 
 @app.command(rich_help_panel=PANEL_RUN)
@@ -59,7 +59,7 @@ def predict(
 
         _, summary = run_trial_file(trial_file, set_, out, seed, run_predict)
         show_predict(summary)
-        emit_json(summary, json_out)
+        emit_json(summary.to_json(), json_out)
 
 
 @app.command(rich_help_panel=PANEL_RUN)
@@ -83,7 +83,7 @@ def push(
 
         _, summary = run_trial_file(trial_file, set_, out, seed, run_push)
         show_push(summary)
-        emit_json(summary, json_out)
+        emit_json(summary.to_json(), json_out)
 
 
 @app.command(rich_help_panel=PANEL_RUN)
@@ -134,7 +134,7 @@ def sweep(
         finally:
             progress.stop()
         show_sweep(summary)
-        emit_json(summary, json_out)
+        emit_json(summary.to_json(), json_out)
 
 
 @app.command(rich_help_panel=PANEL_RUN)
@@ -169,16 +169,17 @@ def explore(
         from pushcli.config.types import TrialSpec
         from pushcli.errors import InputError
         from pushcli.runner.explore import explore as run_explore
+        from pushcli.summaries import ExploreSummary
 
-        def run(trial: TrialSpec, path: Path, seed: int) -> dict[str, Any]:
+        def run(trial: TrialSpec, path: Path, seed: int) -> ExploreSummary:
             if estimates_out is not None and estimates_out.is_dir():
                 raise InputError(f"--estimates-out {estimates_out}: is a folder; give a file name")
             return run_explore(trial, path, seed, estimates_out)
 
         trial, summary = run_trial_file(trial_file, set_, out, seed, run)
         show_explore(summary, trial.object.name)
-        emit_json(summary, json_out)
-        failure = summary.get("failure")
+        emit_json(summary.to_json(), json_out)
+        failure = summary.failure
         if failure is not None:
-            where = f" (repetition {failure['repetition']})" if failure["repetition"] else ""
-            fail(f"exploration failed: {failure['action']}{where}: {failure['reason']}; no estimates file written", 1)
+            where = f" (repetition {failure.repetition})" if failure.repetition else ""
+            fail(f"exploration failed: {failure.action}{where}: {failure.reason}; no estimates file written", 1)

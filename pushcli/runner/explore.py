@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any
 
 from pushcli.config.types import TrialSpec
 from pushcli.errors import LogWriteError
@@ -16,6 +15,7 @@ from pushcli.robot.programs.explore import Explorer
 from pushcli.robot.programs.explore_record import PARAMETERS, ExploreRecord
 from pushcli.runner.job import Job, run_job
 from pushcli.runner.trial import RunStats
+from pushcli.summaries import ExploreSummary, FailedAction, Head
 
 
 def explorer_for(trial: TrialSpec) -> Explorer:
@@ -42,12 +42,6 @@ def estimates_of(record: ExploreRecord) -> dict[str, Estimate]:
     return {name: combine(found[name], systematic=SYSTEMATIC[name]) for name in PARAMETERS if found[name]}
 
 
-def estimate_fields(estimate: Estimate) -> dict[str, Any]:
-    """An estimate as the summary and the estimates file write it: value, std (its standard error),
-    spread (of the repetitions; null for one) and n."""
-    return {"value": estimate.value, "std": estimate.std, "spread": estimate.spread, "n": estimate.n}
-
-
 def truth_of(trial: TrialSpec) -> dict[str, float]:
     """The simulated object's true parameters (for evaluation only: the robot never sees them)."""
     obj = trial.object
@@ -68,12 +62,12 @@ def default_estimates_path(log: Path) -> Path:
 
 def explore(
     trial: TrialSpec, out: Path, seed: int, estimates_out: Path | None = None, keep: Keep = "full"
-) -> dict[str, Any]:
+) -> ExploreSummary:
     """Run exploration on the trial's object, write the log and (if every action worked) the estimates.
 
     Returns
     -------
-    dict
+    ExploreSummary
         The summary (docs/summaries.md#explore; also written to ``/summary``): ``estimates`` (only the
         parameters that were measured), ``truth``, ``success`` (every action gave its
         measurement), and on failure ``failure`` (which action, which repetition, why).
@@ -86,16 +80,15 @@ def explore(
     robot = explorer_for(trial)
     path = estimates_out or default_estimates_path(out)
 
-    def result(stats: RunStats) -> dict[str, Any]:
+    def result(stats: RunStats, head: Head) -> ExploreSummary:
         record = robot.record
         found = estimates_of(record)
-        keys: dict[str, Any] = {}
-        failure = record.failure
-        if failure is None and not robot.done:
+        failure = None
+        if record.failure is None and not robot.done:
             failure_text = f"the time limit ({trial.time_limit:g} s) ended exploration"
-            keys["failure"] = {"action": "time", "repetition": len(record.repetitions), "reason": failure_text}
-        elif failure is not None:
-            keys["failure"] = {"action": failure.action, "repetition": failure.repetition, "reason": failure.reason}
+            failure = FailedAction("time", len(record.repetitions), failure_text)
+        elif record.failure is not None:
+            failure = FailedAction(record.failure.action, record.failure.repetition, record.failure.reason)
         moved = [r.moved for r in record.repetitions if not math.isnan(r.moved)]
         warnings = list(record.warnings)
         if trial.task != "explore":
@@ -104,24 +97,25 @@ def explore(
                 f"the trial's task is {trial.task}: explored its object and robot from its start pose "
                 f"({trial.repetitions} repetitions); its {trial.task} settings are unused",
             )
-        keys.update(
-            success="failure" not in keys and len(found) == len(PARAMETERS),
-            estimates={name: estimate_fields(e) for name, e in found.items()},
+        success = failure is None and len(found) == len(PARAMETERS)
+        return ExploreSummary(
+            head=head,
+            success=success,
+            estimates=found,
             truth=truth_of(trial),
             repetitions=len(record.repetitions),
-            retried=[{"action": f.action, "repetition": f.repetition, "reason": f.reason} for f in record.retried],
-            warnings=warnings,
+            retried=tuple(FailedAction(f.action, f.repetition, f.reason) for f in record.retried),
+            warnings=tuple(warnings),
             force_noise_n=record.noise,
             object_moved_max_m=max(moved) if moved else None,
             stop_reason=stats.stop_reason,
+            failure=failure,
+            estimates_file=portable(path) if success else None,
         )
-        if keys["success"]:
-            keys["estimates_file"] = portable(path)
-        return keys
 
     opening = f"exploration: {trial.repetitions} repetitions of touch, push, speed-up, finger slide"
     summary = run_job(trial, out, seed, Job("explore", robot, opening, result), keep)
-    if summary["success"]:  # once the log it names is finished
+    if summary.success:  # once the log it names is finished
         found = estimates_of(robot.record)
         source: dict[str, str | int | float] = {"trial": trial.name, "log": portable(out), "seed": seed}
         from pushcli.config import estimates_text  # the loader (pydantic, yaml): only when writing

@@ -29,6 +29,7 @@ from pushcli.robot.fit import Batch, Fit, Parameters, RecordedPush, fit, require
 from pushcli.robot.predict.paper import Contact
 from pushcli.runner.offline import trial_of
 from pushcli.streams import NS
+from pushcli.summaries import ErrorQuantiles, FinalErrors, FitSummary, Head
 
 LOG_SUFFIXES = (".mcap", ".mcap.part")
 
@@ -147,7 +148,7 @@ def run_fit(
     probe_radius: float | None = None,
     contact: Contact = "geometry",
     progress: Callable[[int, float], None] | None = None,
-) -> tuple[dict[str, Any], Fit, ObjectSpec, list[RecordedPush]]:
+) -> tuple[FitSummary, Fit, ObjectSpec, list[RecordedPush]]:
     """Fit ``names`` to the pushes under ``paths``; return the summary, the fit, the object and the
     pushes. ``probe_radius`` None: measured from the data."""
     require_scipy()
@@ -168,26 +169,19 @@ def run_fit(
     before = final_errors(pushes, obj, nominal, contact)
     after = final_errors(pushes, obj, result.parameters, contact)
     estimates = _estimates(result, len(pushes), radius_std, radius_n)
-    summary: dict[str, Any] = {
-        "command": "fit",
-        "trial": obj.name,
-        "seed": 0,
-        "log": None,
-        "sim_time_s": float(sum(p.poses[-1, 0] - p.poses[0, 0] for p in pushes)),
-        "wall_time_s": time.perf_counter() - started,
-        "success": None,
-        "pushes": len(pushes),
-        "fitted": list(result.fitted),
-        "contact": contact,
-        "estimates": {k: {"value": e.value, "std": e.std, "n": e.n} for k, e in estimates.items()},
-        "rms_position_m": result.rms_position,
-        "rms_angle_rad": result.rms_angle,
-        "evaluations": result.iterations,
-        "final_error": {
-            "nominal": _quantiles(before),
-            "fit": _quantiles(after),
-        },
-    }
+    recorded = float(sum(p.poses[-1, 0] - p.poses[0, 0] for p in pushes))
+    summary = FitSummary(
+        head=Head("fit", obj.name, 0, None, recorded, time.perf_counter() - started),
+        success=None,
+        pushes=len(pushes),
+        fitted=tuple(result.fitted),
+        contact=contact,
+        estimates=estimates,
+        rms_position_m=result.rms_position,
+        rms_angle_rad=result.rms_angle,
+        evaluations=result.iterations,
+        final_error=FinalErrors(_quantiles(before), _quantiles(after)),
+    )
     return summary, result, obj, pushes
 
 
@@ -207,23 +201,23 @@ def _estimates(result: Fit, pushes: int, radius_std: float | None, radius_n: int
     return out
 
 
-def _quantiles(errors: np.ndarray) -> dict[str, float]:
-    return {
-        "position_median_m": float(np.median(errors[:, 0])),
-        "angle_median_rad": float(np.median(errors[:, 1])),
-        "position_p90_m": float(np.percentile(errors[:, 0], 90)),
-        "angle_p90_rad": float(np.percentile(errors[:, 1], 90)),
-    }
+def _quantiles(errors: np.ndarray) -> ErrorQuantiles:
+    return ErrorQuantiles(
+        float(np.median(errors[:, 0])),
+        float(np.median(errors[:, 1])),
+        float(np.percentile(errors[:, 0], 90)),
+        float(np.percentile(errors[:, 1], 90)),
+    )
 
 
-def belief_text(summary: dict[str, Any], obj: ObjectSpec, paths: Sequence[Path]) -> str:
+def belief_text(summary: FitSummary, obj: ObjectSpec, paths: Sequence[Path]) -> str:
     """The belief YAML of a fit's summary."""
-    values = {k: Estimate(v["value"], v["std"], v["n"]) for k, v in summary["estimates"].items()}
+    values = {k: Estimate(e.value, e.std, e.n) for k, e in summary.estimates.items()}
     source: dict[str, str | int | float] = {
         "command": "fit",
-        "pushes": summary["pushes"],
+        "pushes": summary.pushes,
         "from": ", ".join(str(p) for p in paths),
-        "fitted": ", ".join(summary["fitted"]),
-        "contact": summary["contact"],
+        "fitted": ", ".join(summary.fitted),
+        "contact": summary.contact,
     }
     return estimates_text(obj, values, source, by="fit")

@@ -19,6 +19,7 @@ import datetime
 import math
 import time
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -43,6 +44,7 @@ from pushcli.log.writer import LogWriter
 from pushcli.paths import portable
 from pushcli.runner.playback import thin
 from pushcli.streams import NS
+from pushcli.summaries import Head, ImportSummary, OutlineCheck, Refused
 
 #: The shipped arm (configs/robots/rosie.yaml), as data: no file of the source tree is read.
 ARM: dict[str, Any] = {
@@ -91,15 +93,18 @@ def _plain(value: float) -> float | None:
     return None if math.isnan(value) else value
 
 
-def _summary(push: Push, fit: OutlineFit, probe_radius: float, tolerance: float) -> dict[str, Any]:
-    outline = {
-        "deepest_depth_m": fit.deepest_depth,
-        "deepest_time_s": fit.deepest_time,
-        "median_distance_m": _plain(fit.median_distance),
-        "closest_gap_m": _plain(fit.closest_gap),
-        "poses": fit.poses,
-        "pushing_poses": fit.pushing_poses,
-    }
+def _summary(
+    head: Head, source: str, push: Push, fit: OutlineFit, probe_radius: float, tolerance: float
+) -> ImportSummary:
+    """The push's summary with its checks; its times and counts are :func:`_write`'s."""
+    outline = OutlineCheck(
+        fit.deepest_depth,
+        fit.deepest_time,
+        _plain(fit.median_distance),
+        _plain(fit.closest_gap),
+        fit.poses,
+        fit.pushing_poses,
+    )
     notes = []
     if not math.isnan(fit.median_distance) and abs(fit.median_distance - probe_radius) > tolerance:
         notes.append(
@@ -108,15 +113,17 @@ def _summary(push: Push, fit: OutlineFit, probe_radius: float, tolerance: float)
         )
     if push.force == "contradicts":
         notes.append("the force does not follow the push (flat, or not along or against the motion): not to be trusted")
-    return {
-        "source": str(push.source),
-        "meta": push.meta,
-        "repairs": push.repairs,
-        "force": push.force,
-        "force_check": {key: _plain(value) for key, value in push.force_check.items()},
-        "outline": outline,
-        "notes": notes,
-    }
+    return ImportSummary(
+        head=head,
+        success=None,
+        source=source,
+        meta=push.meta,
+        repairs=push.repairs,
+        force=push.force,
+        force_check={key: _plain(value) for key, value in push.force_check.items()},
+        outline=outline,
+        notes=tuple(notes),
+    )
 
 
 def _recorded_source(source: Source) -> str:
@@ -126,20 +133,21 @@ def _recorded_source(source: Source) -> str:
     return portable(source)
 
 
-def _config_text(trial: TrialSpec, summary: dict[str, Any]) -> str:
+def _config_text(trial: TrialSpec, summary: ImportSummary) -> str:
     """The resolved config, headed by comments on where it came from (the log's metadata)."""
-    meta = " ".join(f"{key}={value}" for key, value in summary["meta"].items()) or "none in its name"
+    meta = " ".join(f"{key}={value}" for key, value in summary.meta.items()) or "none in its name"
     lines = [
-        f"# pushcli import mcube of {summary['source']}",
+        f"# pushcli import mcube of {summary.source}",
         f"# conditions: {meta}",
-        f"# force: {summary['force']}; repairs: "
-        + (", ".join(f"{key} {n}" for key, n in summary["repairs"].items() if n) or "none"),
+        f"# force: {summary.force}; repairs: "
+        + (", ".join(f"{key} {n}" for key, n in summary.repairs.items() if n) or "none"),
     ]
     return "\n".join(lines) + "\n" + trial.resolved_yaml
 
 
-def _write(push: Push, out: Path, config_text: str, summary: dict[str, Any], camera_rate: float) -> None:
-    """Write the log: the streams in time order (times from the push's first sample), then ``/summary``."""
+def _write(push: Push, out: Path, config_text: str, summary: ImportSummary, camera_rate: float) -> ImportSummary:
+    """Write the log: the streams in time order (times from the push's first sample), then ``/summary``
+    (``summary`` with the times and the counts); return that summary."""
 
     def ns(t: np.ndarray) -> np.ndarray:
         t_ns: np.ndarray = np.round((t - push.start) * NS).astype(np.int64)
@@ -161,20 +169,20 @@ def _write(push: Push, out: Path, config_text: str, summary: dict[str, Any], cam
                 pose = (float(obj[i, 1]), float(obj[i, 2]), float(obj[i, 3]))
                 log.write_pose("/truth/object" if kind == "truth" else "/sensors/camera", t, *pose)
         end = events[-1][0]
-        summary.update(
-            sim_time_s=end / NS,
-            wall_time_s=time.perf_counter() - started,
-            success=None,
+        summary = replace(
+            summary,
+            head=replace(summary.head, sim_time_s=end / NS, wall_time_s=time.perf_counter() - started),
             fingertip_samples=len(tip_t),
             object_poses=len(obj_t),
             camera_poses=len(camera),
         )
-        log.write("/summary", end, summary)
+        log.write("/summary", end, summary.to_json())
+    return summary
 
 
 def import_push(
     source: Source, object_file: Path, out: Path, probe_radius: float = PROBE_RADIUS, camera_rate: float = 15.0
-) -> dict[str, Any]:
+) -> ImportSummary:
     """Convert one push to a pushcli log; return its summary with the checks' (docs/summaries.md#import-mcube-one-file).
 
     Raises
@@ -191,10 +199,9 @@ def import_push(
     except InputError as exc:
         raise InputError(f"{exc} ({spec.name}, {object_file})") from None
     trial = _trial(push, stem(source), object_file, probe_radius, camera_rate)
-    summary: dict[str, Any] = {"command": "import", "trial": trial.name, "seed": 0, "log": portable(out)}
-    summary.update(_summary(push, fit, probe_radius, TOLERANCE), source=_recorded_source(source))
-    _write(push, out, _config_text(trial, summary), summary, camera_rate)
-    return summary
+    head = Head("import", trial.name, 0, portable(out))
+    summary = _summary(head, _recorded_source(source), push, fit, probe_radius, TOLERANCE)
+    return _write(push, out, _config_text(trial, summary), summary, camera_rate)
 
 
 def default_folder() -> Path:
@@ -219,7 +226,7 @@ def import_mcube(
     out: Path | None = None,
     probe_radius: float = PROBE_RADIUS,
     camera_rate: float = 15.0,
-) -> list[dict[str, Any]]:
+) -> list[ImportSummary | Refused]:
     """Convert the pushes in files, folders and zip archives to pushcli logs.
 
     Parameters
@@ -238,8 +245,8 @@ def import_mcube(
 
     Returns
     -------
-    list of dict
-        Per push, in order: its summary, or ``{"command", "source", "error"}`` for a push refused
+    list of ImportSummary or Refused
+        Per push, in order: its summary, or :class:`~pushcli.summaries.Refused` for a push refused
         (a bad file, one of another shape, or an outline the probe enters); the others are
         converted all the same.
 
@@ -260,12 +267,12 @@ def import_mcube(
     folder = out or default_folder()
     if folder.suffix == ".mcap":
         raise InputError(f"-o {folder}: with several pushes -o is a folder, not a log file")
-    results: list[dict[str, Any]] = []
+    results: list[ImportSummary | Refused] = []
     for source, target in zip(sources, _targets(sources, folder), strict=True):
         try:
             results.append(import_push(source, object_file, target, probe_radius, camera_rate))
         except InputError as exc:
-            results.append({"command": "import", "source": label(source), "error": str(exc)})
+            results.append(Refused("import", label(source), str(exc)))
     return results
 
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any, Generic, Protocol, TypeVar
 
 from pushcli.config.types import TrialSpec
 from pushcli.log.writer import Keep, LogWriter
@@ -21,6 +21,9 @@ from pushcli.paths import portable
 from pushcli.robot.base import RobotStack
 from pushcli.runner.trial import RunStats, TrialLoop
 from pushcli.streams import NS
+from pushcli.summaries import Head, RunSummary
+
+S = TypeVar("S", bound=RunSummary)
 
 
 class Source(Protocol):
@@ -36,7 +39,7 @@ class Source(Protocol):
 
 
 @dataclass
-class Job:
+class Job(Generic[S]):
     """What one command runs.
 
     Parameters
@@ -48,16 +51,17 @@ class Job:
     opening : str or None
         The run's first event (none for a playback: the recorded run's events are its own).
     result : callable
-        ``result(stats) -> dict``: the summary's keys after its times (``success``, ``metrics``,
-        ``stop_reason`` and the command's own), from what the run recorded.
+        ``result(stats, head) -> summary``: the command's typed summary (:mod:`pushcli.summaries`)
+        with ``head``, from what the run recorded.
     header : dict
-        The command's own keys right after ``command``, ``trial``, ``seed`` and ``log``.
+        The command's own keys right after ``command``, ``trial``, ``seed`` and ``log``, as the
+        summary of a run that stops early records them.
     """
 
     command: str
     robot: RobotStack
     opening: str | None
-    result: Callable[[RunStats], dict[str, Any]]
+    result: Callable[[RunStats, Head], S]
     header: dict[str, Any] = field(default_factory=dict)
 
 
@@ -65,10 +69,10 @@ def run_job(
     trial: TrialSpec,
     out: Path,
     seed: int,
-    job: Job,
+    job: Job[S],
     keep: Keep = "full",
     source: Callable[[RobotStack, LogWriter], Source] | None = None,
-) -> dict[str, Any]:
+) -> S:
     """Run ``job`` on ``trial``: the log at ``out`` (keeping what ``keep`` says), in the simulator
     with the sensors' noise from ``seed`` unless ``source(robot, log)`` makes another source; return the
     summary (also the log's ``/summary``).
@@ -79,7 +83,9 @@ def run_job(
         When the simulation diverges; the log is finished first, with the error as an event and
         the summary so far.
     """
-    summary: dict[str, Any] = {"command": job.command, "trial": trial.name, "seed": seed, "log": portable(out)}
+    log_path = portable(out)
+    # What the summary holds before the run: a run that stops early records it with its error.
+    summary: dict[str, Any] = {"command": job.command, "trial": trial.name, "seed": seed, "log": log_path}
     summary.update(job.header)
     with LogWriter(out, job.command, seed, trial.resolved_yaml, keep=keep) as log:
         loop = TrialLoop(trial, job.robot, log, seed) if source is None else source(job.robot, log)
@@ -87,7 +93,6 @@ def run_job(
             loop.event(0, job.opening)
         stats = loop.run_recorded(summary)
         t = stats.end
-        summary.update(sim_time_s=t / NS, wall_time_s=stats.wall_time)
-        summary.update(job.result(stats))
-        log.write("/summary", t, summary)
-    return summary
+        result = job.result(stats, Head(job.command, trial.name, seed, log_path, t / NS, stats.wall_time))
+        log.write("/summary", t, result.to_json())
+    return result

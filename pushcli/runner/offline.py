@@ -6,16 +6,17 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from pushcli.analysis.metrics import Recorded, closest_gap, run_metrics
+from pushcli.analysis.metrics import Metrics, PushMetrics, Recorded, SimulateMetrics, closest_gap, run_metrics
 from pushcli.config.loader import load_trial_text
 from pushcli.config.overrides import Override, make_override
 from pushcli.config.types import TrialSpec
 from pushcli.errors import ConfigError, InputError
 from pushcli.log.reader import LogData, read_log
+from pushcli.model.params import Estimate
 from pushcli.streams import NS
 
 if TYPE_CHECKING:
@@ -28,7 +29,7 @@ class Analysis:
 
     data: LogData
     command: str
-    metrics: dict[str, Any]
+    metrics: Metrics | dict[str, Estimate]  # an exploration's: its estimates, by parameter
     success: bool | None = None  # a push's, by the rule its run applied
     warnings: tuple[str, ...] = ()  # a prediction's: the finger never touched the object
 
@@ -87,6 +88,7 @@ def _analysis(log: Path, data: LogData) -> Analysis:
 
         trial = trial_of(log, data)
         metrics = run_metrics(command, recorded(data), trial.goal, gap_function(trial))
+        assert isinstance(metrics, PushMetrics)
         return Analysis(data, command, metrics, success=push_success(metrics))
     if command == "explore":
         return Analysis(data, command, _explore_estimates(log, data))
@@ -104,11 +106,11 @@ def _finger(data: LogData, streams: Recorded) -> np.ndarray:
     return values
 
 
-def _explore_estimates(log: Path, data: LogData) -> dict[str, Any]:
+def _explore_estimates(log: Path, data: LogData) -> dict[str, Estimate]:
     """An exploration's estimates again: the recorded streams fed to a new exploration program as the
     run fed them (it is deterministic, so it takes the same decisions and measures the same samples);
-    ``{name: {value, std, n}}`` for the parameters measured, as in the run's summary."""
-    from pushcli.runner.explore import estimate_fields, estimates_of, explorer_for
+    the parameters measured, as in the run's summary."""
+    from pushcli.runner.explore import estimates_of, explorer_for
     from pushcli.runner.playback import Playback, arrivals
 
     trial = trial_of(log, data, nominal=False)  # exploring again reads what the run believed
@@ -121,7 +123,7 @@ def _explore_estimates(log: Path, data: LogData) -> dict[str, Any]:
         raise InputError(f"{log}: no fingertip or joint stream to explore from")
     robot = explorer_for(trial)
     Playback(robot, arrivals(trial, streams)).run()
-    return {name: estimate_fields(e) for name, e in estimates_of(robot.record).items()}
+    return estimates_of(robot.record)
 
 
 def recorded(data: LogData) -> Recorded:
@@ -162,25 +164,34 @@ def _slips(data: LogData) -> tuple[tuple[float, float], ...]:
 def _outcome(log: Path, data: LogData, command: str) -> str:
     """The run's outcome for the figure's title: from its summary, or, for a log cut short before
     it, from the metrics recomputed (an imported push: how the object moved)."""
-    from pushcli.analysis.outcome import outcome
+    from pushcli.analysis import outcome as words
+    from pushcli.summaries import summary_from_json
 
+    if command == "import":  # its summary has its checks; how the object moved is in its streams
+        moved = run_metrics("simulate", recorded(data))
+        return words.travel_outcome(moved if isinstance(moved, SimulateMetrics) else None)
     summary = data.summary()
-    if command == "import":
-        summary = {"metrics": run_metrics("simulate", recorded(data))}
-    if summary is not None:
-        return outcome(command, summary)
+    try:
+        typed = None if summary is None else summary_from_json(summary)
+    except ValueError:  # a summary of another version's keys: what its streams say instead
+        typed = None
+    if typed is not None:
+        return words.outcome(typed)
     try:
         found = _analysis(log, data)
     except InputError as error:
         return f"no summary in the log, nothing to recompute it from ({error})"
-    if command == "explore":
-        recomputed: dict[str, Any] = {"estimates": found.metrics}
-    else:  # no verdict on a run cut short: where it got to, when
-        recomputed = {"metrics": found.metrics, "warnings": list(found.warnings)}
-        recomputed["sim_time_s"] = (
-            data.messages["/truth/object"][-1]["t"] / NS if "/truth/object" in data.messages else None
-        )
-    return outcome(command, recomputed) + " (recomputed: the log has no summary)"
+    m = found.metrics
+    if isinstance(m, dict):
+        text = words.explore_outcome(m)
+    elif isinstance(m, PushMetrics):  # no verdict on a run cut short: where it got to, when
+        end = data.messages["/truth/object"][-1]["t"] / NS if "/truth/object" in data.messages else None
+        text = words.push_outcome(m, None, end)
+    elif isinstance(m, SimulateMetrics):
+        text = words.travel_outcome(m)
+    else:
+        text = words.prediction_outcome(m, found.warnings)
+    return text + " (recomputed: the log has no summary)"
 
 
 def plot_log(log: Path, out: Path | None = None) -> tuple[Path, LogData]:

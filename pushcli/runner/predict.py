@@ -4,11 +4,10 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
-from pushcli.analysis.metrics import CONTACT_GAP, closest_gap, run_metrics
+from pushcli.analysis.metrics import CONTACT_GAP, closest_gap, predict_metrics
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.log.writer import Keep
@@ -18,6 +17,7 @@ from pushcli.robot.programs.predict import Predicting
 from pushcli.robot.programs.script import ScriptedPath
 from pushcli.runner.job import Job, run_job
 from pushcli.runner.trial import RunStats
+from pushcli.summaries import Head, PredictSummary
 
 
 def predictor_for(trial: TrialSpec) -> PaperPredictor | FusedPredictor:
@@ -52,7 +52,7 @@ def contact_warnings(gap: float | None) -> list[str]:
     ]
 
 
-def predict(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict[str, Any]:
+def predict(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> PredictSummary:
     """Run the trial's ``finger_path`` with its predictor online; write the log; score the prediction.
 
     A run whose finger never touched the object says so in its summary's ``warnings`` (a list of
@@ -60,7 +60,7 @@ def predict(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict
 
     Returns
     -------
-    dict
+    PredictSummary
         The summary (docs/summaries.md#predict; also written to ``/summary``), with ``metrics`` of the prediction
         and of the raw camera against the truth.
 
@@ -79,12 +79,18 @@ def predict(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict
     path = ScriptedPath(waypoints, arm, 1.0 / trial.robot.sensors.fingertip.rate)
     robot = Predicting(path, predictor_for(trial))
 
-    def result(stats: RunStats) -> dict[str, Any]:
+    def result(stats: RunStats, head: Head) -> PredictSummary:
         recorded = stats.recorded()
-        metrics = run_metrics("predict", recorded)
-        keys = {"success": None, "metrics": metrics, "stop_reason": stats.stop_reason}
+        metrics = predict_metrics(recorded.truth, recorded.prediction, recorded.camera)
         warnings = contact_warnings(closest_gap(recorded.truth, recorded.finger, gap_function(trial)))
-        return {**keys, "warnings": warnings} if warnings else keys
+        return PredictSummary(
+            head=head,
+            success=None,
+            predictor=kind,
+            metrics=metrics,
+            stop_reason=stats.stop_reason,
+            warnings=tuple(warnings),
+        )
 
     opening = f"prediction: the {kind} predictor, belief {trial.belief.kind}"
     return run_job(trial, out, seed, Job("predict", robot, opening, result, {"predictor": kind}), keep)

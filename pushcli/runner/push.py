@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any
 
-from pushcli.analysis.metrics import run_metrics
+from pushcli.analysis.metrics import PushMetrics, push_metrics
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.log.writer import Keep
@@ -15,15 +14,16 @@ from pushcli.robot.programs.push import Pusher, Tolerance
 from pushcli.runner.job import Job, run_job
 from pushcli.runner.predict import gap_function, predictor_for
 from pushcli.runner.trial import RunStats
+from pushcli.summaries import Head, PushSummary
 
 #: The trial counts as a success when the object ends this close to the goal (m, rad): Control issue.
 SUCCESS = (0.01, math.radians(5.0))
 
 
-def push_success(metrics: dict[str, Any]) -> bool:
+def push_success(metrics: PushMetrics) -> bool:
     """Whether a push's metrics (:func:`~pushcli.analysis.metrics.push_metrics`) are within ``SUCCESS``."""
-    position, angle = metrics["final_position_error_m"], metrics["final_angle_error_rad"]
-    return bool(position is not None and position <= SUCCESS[0] and angle <= SUCCESS[1])
+    position, angle = metrics.final_position_error_m, metrics.final_angle_error_rad
+    return bool(position is not None and angle is not None and position <= SUCCESS[0] and angle <= SUCCESS[1])
 
 
 def gains_for(trial: TrialSpec) -> Gains:
@@ -52,12 +52,12 @@ def pusher_for(trial: TrialSpec) -> Pusher:
     )
 
 
-def push(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict[str, Any]:
+def push(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> PushSummary:
     """Approach and push the trial's object to its goal; write the log; score the outcome.
 
     Returns
     -------
-    dict
+    PushSummary
         The summary (docs/summaries.md#push; also written to ``/summary``): push ``metrics``, ``success``
         (the object ends within 1 cm and 5 deg of the goal, by the truth), ``stop_reason`` (how the
         program ended), ``approaches`` and ``pushes`` (how each push ended).
@@ -76,16 +76,18 @@ def push(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> dict[st
     goal = trial.goal
     pusher = pusher_for(trial)
 
-    def result(stats: RunStats) -> dict[str, Any]:
-        metrics = run_metrics("push", stats.recorded(), goal, gap_function(trial))
+    def result(stats: RunStats, head: Head) -> PushSummary:
+        recorded = stats.recorded()
+        metrics = push_metrics(recorded.truth, recorded.finger, recorded.phases, goal, gap_function(trial))
         record = pusher.record
-        return {
-            "success": push_success(metrics),
-            "metrics": metrics,
-            "stop_reason": record.outcome or stats.stop_reason,
-            "approaches": record.approaches,
-            "pushes": list(record.pushes),
-        }
+        return PushSummary(
+            head=head,
+            success=push_success(metrics),
+            metrics=metrics,
+            stop_reason=record.outcome or stats.stop_reason,
+            approaches=record.approaches,
+            pushes=tuple(record.pushes),
+        )
 
     opening = (
         f"push: goal ({goal[0]:.3f}, {goal[1]:.3f}) m, {math.degrees(goal[2]):.1f} deg; belief {trial.belief.kind}"

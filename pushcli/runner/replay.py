@@ -13,11 +13,10 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
-from pushcli.analysis.metrics import run_metrics
+from pushcli.analysis.metrics import predict_metrics
 from pushcli.config import load_estimates, make_override
 from pushcli.errors import InputError, PushcliError
 from pushcli.log.reader import read_log
@@ -28,6 +27,7 @@ from pushcli.runner.offline import has_streams, trial_of
 from pushcli.runner.playback import Playback, arrivals, thin
 from pushcli.runner.predict import predictor_for
 from pushcli.runner.trial import RunStats
+from pushcli.summaries import Head, Refused, ReplaySummary, ReplayTotals
 
 
 def replay(
@@ -38,7 +38,7 @@ def replay(
     camera_rate: float | None = None,
     open_loop: bool = False,
     contact: str | None = None,
-) -> dict[str, Any]:
+) -> ReplaySummary:
     """Rerun a predictor on ``log``'s sensor streams; write ``out``; return the summary (docs/summaries.md#replay).
 
     With ``open_loop`` only the first camera pose is given: the whole motion is predicted from the
@@ -68,18 +68,30 @@ def replay(
     if open_loop:
         camera = camera[:1]
     events = arrivals(trial, {"tip": tips, "camera": camera, "truth": data.messages.get("/truth/object", [])})
+    source, kind, how = portable(log), trial.predictor.type, trial.predictor.contact
+
+    def result(stats: RunStats, head: Head) -> ReplaySummary:
+        recorded = stats.recorded()
+        metrics = predict_metrics(recorded.truth, recorded.prediction, recorded.camera)
+        return ReplaySummary(
+            head=head,
+            success=None,
+            source=source,
+            predictor=kind,
+            camera_rate_hz=camera_rate,
+            open_loop=open_loop,
+            contact=how,
+            metrics=metrics,
+            camera_poses=len(camera),
+        )
+
     header = {
-        "source": portable(log),
-        "predictor": trial.predictor.type,
+        "source": source,
+        "predictor": kind,
         "camera_rate_hz": camera_rate,
         "open_loop": open_loop,
-        "contact": trial.predictor.contact,
+        "contact": how,
     }
-
-    def result(stats: RunStats) -> dict[str, Any]:
-        metrics = run_metrics("replay", stats.recorded())
-        return {"success": None, "metrics": metrics, "camera_poses": len(camera)}
-
     job = Job("replay", Predicting(None, predictor_for(trial)), None, result, header)
     seed = int(data.metadata.get("seed", 0))
     return run_job(trial, out, seed, job, source=lambda robot, writer: Playback(robot, events, writer))
@@ -108,7 +120,7 @@ class Options:
     contact: str | None = None
 
 
-def replay_with(log: Path, out: Path, options: Options) -> dict[str, Any]:
+def replay_with(log: Path, out: Path, options: Options) -> ReplaySummary:
     """:func:`replay` with its settings in ``options``."""
     o = options
     return replay(log, out, o.predictor, o.belief, o.camera_rate, o.open_loop, o.contact)
@@ -170,10 +182,10 @@ def targets(logs: Sequence[Path], folder: Path | None) -> list[Path]:
 def replay_many(
     pairs: Sequence[tuple[Path, Path]],
     options: Options,
-    progress: Callable[[int, dict[str, Any]], None] | None = None,
-) -> list[dict[str, Any]]:
-    """Replay each ``(log, out)``; return per log its summary, or ``{"command", "source", "error",
-    "bad_input"}`` for one that could not be replayed (``bad_input``: an input error, not a failure).
+    progress: Callable[[int, ReplaySummary | Refused], None] | None = None,
+) -> list[ReplaySummary | Refused]:
+    """Replay each ``(log, out)``; return per log its summary, or :class:`~pushcli.summaries.Refused`
+    for one that could not be replayed (``bad_input``: an input error, not a failure).
 
     ``progress(i, result)`` is called after each. The settings are checked first, once: a bad rate
     or belief file stops everything.
@@ -186,35 +198,32 @@ def replay_many(
     check_rate(options.camera_rate)
     if options.belief is not None:
         load_estimates(options.belief)  # once, before any log: its errors are the command's
-    results = []
+    results: list[ReplaySummary | Refused] = []
     for i, (log, out) in enumerate(pairs):
+        result: ReplaySummary | Refused
         try:
             out.parent.mkdir(parents=True, exist_ok=True)
             result = replay_with(log, out, options)
         except PushcliError as exc:
             reason = str(exc) if str(log) in str(exc) else f"{log}: {exc}"
-            result = {
-                "command": "replay",
-                "source": str(log),
-                "error": reason,
-                "bad_input": isinstance(exc, InputError),
-            }
+            result = Refused("replay", str(log), reason, isinstance(exc, InputError))
         results.append(result)
         if progress is not None:
             progress(i, result)
     return results
 
 
-def aggregate(results: Sequence[dict[str, Any]]) -> dict[str, Any]:
+def aggregate(results: Sequence[ReplaySummary | Refused]) -> ReplayTotals:
     """Over the replayed logs: how many, and each metric's median and 90th percentile (linear
     interpolation between order statistics, numpy's default; None where no log has the metric)."""
-    done = [r for r in results if "error" not in r]
-    names = list(dict.fromkeys(name for r in done for name in r["metrics"]))
+    done = [r.metrics.as_dict() for r in results if isinstance(r, ReplaySummary)]
+    # By metric name: the aggregate is a table of the metrics, whichever they are.
+    names = list(dict.fromkeys(name for m in done for name in m))
     metrics: dict[str, dict[str, float | None]] = {}
     for name in names:
-        values = [r["metrics"][name] for r in done if r["metrics"].get(name) is not None]
+        values = [m[name] for m in done if m.get(name) is not None]
         values = [v for v in values if math.isfinite(v)]
         found = bool(values)
         median = float(np.median(values)) if found else None
         metrics[name] = {"median": median, "p90": float(np.percentile(values, 90)) if found else None}
-    return {"logs": len(results), "replayed": len(done), "refused": len(results) - len(done), "metrics": metrics}
+    return ReplayTotals(len(results), len(done), len(results) - len(done), metrics)

@@ -4,15 +4,15 @@ from __future__ import annotations
 
 import datetime
 from pathlib import Path
-from typing import Any
 
-from pushcli.analysis.metrics import run_metrics
+from pushcli.analysis.metrics import simulate_metrics
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.model.arm import fingertip
 from pushcli.robot.programs.script import ScriptedPath
 from pushcli.runner.job import Job, run_job
 from pushcli.runner.trial import RunStats
+from pushcli.summaries import Head, SimulateSummary
 
 
 def default_log_path(trial: TrialSpec, folder: Path = Path("logs")) -> Path:
@@ -21,12 +21,12 @@ def default_log_path(trial: TrialSpec, folder: Path = Path("logs")) -> Path:
     return folder / f"{trial.name}-{stamp}.mcap"
 
 
-def simulate(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
+def simulate(trial: TrialSpec, out: Path, seed: int) -> SimulateSummary:
     """Run the trial's ``finger_path`` with no robot-side stack and write the log.
 
     Returns
     -------
-    dict
+    SimulateSummary
         The summary (docs/summaries.md#simulate; also written to ``/summary``).
 
     Raises
@@ -43,9 +43,10 @@ def simulate(trial: TrialSpec, out: Path, seed: int) -> dict[str, Any]:
     waypoints = [(w.to[0], w.to[1], w.speed) for w in trial.finger_path]
     robot = ScriptedPath(waypoints, arm, 1.0 / trial.robot.sensors.fingertip.rate)
 
-    def result(stats: RunStats) -> dict[str, Any]:
-        metrics = run_metrics("simulate", stats.recorded())
-        return {"success": None, "metrics": metrics, "stop_reason": stats.stop_reason}
+    def result(stats: RunStats, head: Head) -> SimulateSummary:
+        recorded = stats.recorded()
+        metrics = simulate_metrics(recorded.truth[:, 1:], recorded.force[:, 1:])
+        return SimulateSummary(head=head, success=None, metrics=metrics, stop_reason=stats.stop_reason)
 
     opening = f"finger path from the home fingertip ({home[0]:.3f}, {home[1]:.3f}) m"
     return run_job(trial, out, seed, Job("simulate", robot, opening, result))

@@ -36,8 +36,9 @@ from typing import Any, Protocol
 
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
+from pushcli.summaries import RunSummary
 
-TrialFunction = Callable[[TrialSpec, int, Path], dict[str, Any]]
+TrialFunction = Callable[[TrialSpec, int, Path], RunSummary]
 #: Seconds between a worker's checks for its sweep process and for the stop event.
 WATCH_PERIOD = 0.2
 
@@ -57,7 +58,7 @@ class Outcome:
     """What a trial gave: its summary (docs/summaries.md#keys-of-every-run), or the error that ended it."""
 
     id: int
-    summary: dict[str, Any] | None
+    summary: RunSummary | None
     error: str | None = None
 
 

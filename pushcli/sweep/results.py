@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from pushcli.errors import InputError
+from pushcli.summaries import RunSummary
 
 RESULTS = "results.csv"
 SWEEP = "sweep.json"
@@ -42,9 +43,10 @@ def cell(value: Any) -> str:
     return json.dumps(value, separators=(", ", ": "))
 
 
-def flatten(summary: dict[str, Any]) -> dict[str, Any]:
+def flatten(summary: RunSummary) -> dict[str, Any]:
     """A trial's summary (docs/summaries.md#keys-of-every-run) as flat columns: ``metrics`` by their own names, other
-    mappings as ``key.sub``; the keys with their own column left out."""
+    mappings as ``key.sub``; the keys with their own column left out. (By the JSON object's keys: the
+    table's columns are its names, whichever command made it.)"""
     flat: dict[str, Any] = {}
 
     def put(prefix: str, value: Any) -> None:
@@ -54,7 +56,7 @@ def flatten(summary: dict[str, Any]) -> dict[str, Any]:
         else:
             flat[prefix] = value
 
-    for key, value in summary.items():
+    for key, value in summary.to_json().items():
         if key in OWN_COLUMNS:
             continue
         put("" if key == "metrics" else key, value)

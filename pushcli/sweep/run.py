@@ -24,6 +24,7 @@ from pushcli.config import load_sweep
 from pushcli.config.overrides import Override
 from pushcli.config.types import SweepSpec, VarySpec
 from pushcli.errors import InputError
+from pushcli.summaries import Head, SweepSummary
 from pushcli.sweep.executors import Backend, DaskBackend, Job, Outcome, ProcessBackend, TrialFunction, run_jobs
 from pushcli.sweep.plan import Plan, PlannedTrial, plan_sweep
 from pushcli.sweep.results import (
@@ -130,7 +131,7 @@ def result_row(folder: Path, p: PlannedTrial, outcome: Outcome | None) -> dict[s
     if summary is not None:
         row.update(status="ok", error="", **flatten(summary))
         # Where the trial's log is (its /summary names it portably: relative, or its file name).
-        row.update(success=summary.get("success"), log=_log_cell(folder, folder / LOGS / Path(summary["log"]).name))
+        row.update(success=summary.success, log=_log_cell(folder, folder / LOGS / Path(summary.log or "").name))
         return row
     error = outcome.error if outcome is not None else p.error
     row.update(status="failed", error=error or "", success=None, log="")
@@ -148,28 +149,24 @@ def _backend(workers: int | None, scheduler: str | None) -> Backend:
     return ProcessBackend(workers or os.cpu_count() or 1)
 
 
-def summary_of(plan: Plan, folder: Path, table: ResultsTable, wall: float) -> dict[str, Any]:
+def summary_of(plan: Plan, folder: Path, table: ResultsTable, wall: float) -> SweepSummary:
     """The sweep's JSON summary (docs/summaries.md#sweep): the common keys, then trials, completed, failed,
     results and aggregates (success rate and error quantiles over the recorded trials)."""
+    # The rows are the results table's text cells: tabular data, read by column name.
     rows = list(table.rows.values())
     sim = sum(float(r.get("sim_time_s") or 0.0) for r in rows if r.get("status") == "ok")
     metrics = [m for m in ERROR_METRICS.get(plan.base.task, ()) if m in table.columns]
-    return {
-        "command": "sweep",
-        "trial": plan.base.name,
-        "seed": plan.spec.seed,
-        "log": str(folder / LOGS),
-        "sim_time_s": sim,
-        "wall_time_s": wall,
-        "success": None,
-        "trials": len(plan.trials),
-        "completed": table.count("ok"),
-        "failed": table.count("failed"),
-        "pending": len(plan.trials) - len(table.rows),
-        "results": str(folder / RESULTS),
-        "folder": str(folder),
-        "aggregates": aggregates(rows, metrics),
-    }
+    return SweepSummary(
+        head=Head("sweep", plan.base.name, plan.spec.seed, str(folder / LOGS), sim, wall),
+        success=None,
+        trials=len(plan.trials),
+        completed=table.count("ok"),
+        failed=table.count("failed"),
+        pending=len(plan.trials) - len(table.rows),
+        results=str(folder / RESULTS),
+        folder=str(folder),
+        aggregates=aggregates(rows, metrics),
+    )
 
 
 def _run(
@@ -204,7 +201,7 @@ def sweep(
     resume: bool = False,
     progress: Progress | None = None,
     run: TrialFunction = run_trial,
-) -> dict[str, Any]:
+) -> SweepSummary:
     """Plan a sweep, run its trials (those not recorded yet, with ``resume``), record each as it ends.
 
     Parameters
@@ -223,7 +220,7 @@ def sweep(
 
     Returns
     -------
-    dict
+    SweepSummary
         The sweep's summary (docs/summaries.md#sweep).
 
     Raises

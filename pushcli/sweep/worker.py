@@ -4,22 +4,24 @@ modules, so that a worker imports only what its trials run (a worker's start is 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
 
 from pushcli.config.types import TrialSpec
 from pushcli.log.writer import Keep
 from pushcli.runner.explore import explore
 from pushcli.runner.predict import predict
 from pushcli.runner.push import push
+from pushcli.summaries import ExploreSummary, PredictSummary, PushSummary
 
 
-def run_trial(trial: TrialSpec, seed: int, out_dir: Path, keep: Keep = "full") -> dict[str, Any]:
+def run_trial(
+    trial: TrialSpec, seed: int, out_dir: Path, keep: Keep = "full"
+) -> PushSummary | PredictSummary | ExploreSummary:
     """Run one trial of a sweep with the command of its task; its log is ``out_dir/<trial name>.mcap``,
     keeping what ``keep`` says (the sweep's ``log``).
 
     Returns
     -------
-    dict
+    PushSummary or PredictSummary or ExploreSummary
         The command's summary (docs/summaries.md#keys-of-every-run).
     """
     log = out_dir / f"{trial.name}.mcap"
