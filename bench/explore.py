@@ -71,7 +71,7 @@ def run_one(job: tuple[Path, int, float | None]) -> dict[str, Any]:
     trial = load_trial(TRIAL, [parse_override(o) for o in overrides])
     with tempfile.TemporaryDirectory() as folder:
         started = time.perf_counter()
-        summary = explore(trial, Path(folder) / "run.mcap", seed)
+        summary = explore(trial, Path(folder) / "run.mcap", seed).to_json()
         wall = time.perf_counter() - started
     estimates, truth = summary["estimates"], summary["truth"]
     errors = {k: estimates[k]["value"] / truth[k] - 1.0 for k in KEYS if k in estimates}

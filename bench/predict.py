@@ -56,7 +56,7 @@ def one(job: tuple[str, str, str, int, tuple[str, ...]]) -> dict[str, Any]:
     obj, push, kind, seed, extra = job
     trial = load_trial(TRIAL, [parse_override(o) for o in overrides(obj, push, kind, extra)])
     with tempfile.TemporaryDirectory() as folder:
-        summary = predict(trial, Path(folder) / "run.mcap", seed)
+        summary = predict(trial, Path(folder) / "run.mcap", seed).to_json()
     m = summary["metrics"]
     return {
         "obj": obj,

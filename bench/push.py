@@ -124,7 +124,7 @@ def one(job: tuple[dict[str, Any], tuple[str, ...], int]) -> dict[str, Any]:
     with tempfile.TemporaryDirectory() as folder:
         try:
             trial = load_trial(TRIAL, [parse_override(o) for o in overrides])
-            summary = push(trial, Path(folder) / "run.mcap", seed)
+            summary = push(trial, Path(folder) / "run.mcap", seed).to_json()
         except Exception as exc:  # a benchmark reports, it does not stop
             return {**spec, "error": f"{type(exc).__name__}: {exc}"}
     m = summary["metrics"]

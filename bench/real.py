@@ -67,7 +67,7 @@ def fit_belief(files: list[Path], obj: Path, folder: Path, fitted: tuple[str, ..
     summary, _, spec, _ = run_fit(files, obj, fitted)
     path = folder / f"belief-{len(list(folder.glob('belief-*')))}.yaml"
     path.write_text(belief_text(summary, spec, files))
-    return path, summary
+    return path, summary.to_json()
 
 
 def imported(file: Path, obj: Path, folder: Path) -> Path:
@@ -92,7 +92,7 @@ def score(log: Path, belief: Path | None, folder: Path, open_loop: bool) -> dict
     from pushcli.runner.replay import replay
 
     out = folder / f"replay-{time.monotonic_ns()}.mcap"
-    summary = replay(log, out, "paper", belief, None if open_loop else 5.0, open_loop)
+    summary = replay(log, out, "paper", belief, None if open_loop else 5.0, open_loop).to_json()
     replayed = read_log(out)
     out.unlink()
     truth = np.array([[m["t"], m["x"], m["y"], m["theta"]] for m in replayed.messages["/truth/object"]])

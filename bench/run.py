@@ -69,7 +69,7 @@ def realtime(tables: Tables) -> None:
             check=True,
         )
         process = time.perf_counter() - start
-    sim = best["sim_time_s"]
+    sim = best.sim_time_s
     nx, ny = trial.sim.support_grid
     rows = [
         ["the run (sim, sensors, log): best of 5", f"{sim / elapsed:.1f}x", ">= 50x"],

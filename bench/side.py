@@ -60,9 +60,9 @@ def ours() -> dict[str, Callable[[Path], dict[str, Any]]]:
     coffee = load_trial(TRIALS / "push-icetea.yaml", [parse_override(f"object={ROOT}/configs/objects/coffee.yaml")])
     scripted = load_trial(TRIALS / "predict-icetea.yaml")
     return {
-        "push demo (icetea)": lambda out: push(demo, out, demo.seed) | {"rate": demo.sim.rate},
-        "push coffee": lambda out: push(coffee, out, coffee.seed) | {"rate": coffee.sim.rate},
-        "simulator alone": lambda out: simulate(scripted, out, scripted.seed) | {"rate": scripted.sim.rate},
+        "push demo (icetea)": lambda out: push(demo, out, demo.seed).to_json() | {"rate": demo.sim.rate},
+        "push coffee": lambda out: push(coffee, out, coffee.seed).to_json() | {"rate": coffee.sim.rate},
+        "simulator alone": lambda out: simulate(scripted, out, scripted.seed).to_json() | {"rate": scripted.sim.rate},
     }
 
 
@@ -106,7 +106,7 @@ def breakdown(tables: Tables) -> None:
     trial = load_trial(TRIALS / "push-icetea.yaml")
     try:
         with tempfile.TemporaryDirectory() as folder:
-            summary = push(trial, Path(folder) / "run.mcap", trial.seed)
+            summary = push(trial, Path(folder) / "run.mcap", trial.seed).to_json()
     finally:
         for cls, attr, method in saved:
             setattr(cls, attr, method)
@@ -162,7 +162,7 @@ def sweep_overhead(tables: Tables, folder: Path, rounds: int) -> None:
     for r in range(rounds):
         for workers in (1, 2):
             out = folder / f"sweep-{workers}-{r}"
-            summary = sweep(spec, folder=out, workers=workers)
+            summary = sweep(spec, folder=out, workers=workers).to_json()
             with open(out / "results.csv") as f:
                 own = sum(float(row["wall_time_s"]) for row in csv.DictReader(f))
             if workers not in best or summary["wall_time_s"] < best[workers][0]:
@@ -185,7 +185,7 @@ def log_volume(tables: Tables, folder: Path) -> None:
     rows = []
     for keep in ("full", "lean", "summary"):
         out = folder / f"volume-{keep}.mcap"
-        summary = push(trial, out, trial.seed, keep=keep)  # type: ignore[arg-type]
+        summary = push(trial, out, trial.seed, keep=keep).to_json()  # type: ignore[arg-type]
         rows.append([f"`{keep}`", f"{out.stat().st_size / 1e6 / (summary['sim_time_s'] / 60.0):.2f}"])
     tables.table(("log keeps", "MB per simulated minute"), rows, "The log's volume, the demo push (lz4):")
 

@@ -13,10 +13,12 @@ attributes, so a renamed key fails the type check, not a reader.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from collections.abc import Callable
+from dataclasses import dataclass, field, fields
+from typing import Any, ClassVar, Self
 
 from pushcli.analysis.metrics import PredictMetrics, PushMetrics, SimulateMetrics
+from pushcli.analysis.sweeps import Group, aggregates_data, group_from_data
 from pushcli.model.params import Estimate
 
 
@@ -100,10 +102,25 @@ class RunSummary:
         out.update(self._body())
         return out
 
+    #: How a field is read from its JSON value, where it is not the value itself (each class's own).
+    READERS: ClassVar[dict[str, Callable[[Any], Any]]] = {}
+
     @classmethod
-    def from_json(cls, data: dict[str, Any]) -> RunSummary:
-        """Read the JSON object back (``to_json``'s inverse); each command's class reads its own keys too."""
-        return cls(head=Head.from_json(data), success=data["success"], error=data.get("error"))
+    def from_json(cls, data: dict[str, Any]) -> Self:
+        """Read the JSON object back (``to_json``'s inverse): each field from its key, through the
+        class's ``READERS``; an optional key that is not there keeps its default.
+
+        Raises
+        ------
+        KeyError, TypeError
+            For an object without a key the class needs, or with one it does not have.
+        """
+        values: dict[str, Any] = {"head": Head.from_json(data)}
+        for f in fields(cls):
+            if f.name != "head" and f.name in data:
+                read = cls.READERS.get(f.name)
+                values[f.name] = data[f.name] if read is None else read(data[f.name])
+        return cls(**values)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -117,7 +134,7 @@ class StoppedSummary(RunSummary):
         return dict(self.header)
 
     @classmethod
-    def from_json(cls, data: dict[str, Any]) -> StoppedSummary:
+    def from_json(cls, data: dict[str, Any]) -> Self:
         keys = list(data)
         own = keys[keys.index("log") + 1 : keys.index("sim_time_s")]
         return cls(
@@ -135,18 +152,10 @@ class SimulateSummary(RunSummary):
     metrics: SimulateMetrics
     stop_reason: str
     COMMAND: ClassVar[str] = "simulate"
+    READERS: ClassVar[dict[str, Callable[[Any], Any]]] = {"metrics": lambda m: SimulateMetrics(**m)}
 
     def _body(self) -> dict[str, Any]:
         return {**super()._body(), "metrics": self.metrics.as_dict(), "stop_reason": self.stop_reason}
-
-    @classmethod
-    def from_json(cls, data: dict[str, Any]) -> SimulateSummary:
-        return cls(
-            head=Head.from_json(data),
-            success=data["success"],
-            metrics=SimulateMetrics(**data["metrics"]),
-            stop_reason=data["stop_reason"],
-        )
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -158,6 +167,7 @@ class PredictSummary(RunSummary):
     stop_reason: str
     warnings: tuple[str, ...] = ()
     COMMAND: ClassVar[str] = "predict"
+    READERS: ClassVar[dict[str, Callable[[Any], Any]]] = {"metrics": lambda m: PredictMetrics(**m), "warnings": tuple}
 
     def _header(self) -> dict[str, Any]:
         return {"predictor": self.predictor}
@@ -167,17 +177,6 @@ class PredictSummary(RunSummary):
         if self.warnings:
             out["warnings"] = list(self.warnings)
         return out
-
-    @classmethod
-    def from_json(cls, data: dict[str, Any]) -> PredictSummary:
-        return cls(
-            head=Head.from_json(data),
-            success=data["success"],
-            predictor=data["predictor"],
-            metrics=PredictMetrics(**data["metrics"]),
-            stop_reason=data["stop_reason"],
-            warnings=tuple(data.get("warnings", ())),
-        )
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -189,21 +188,11 @@ class PushSummary(RunSummary):
     approaches: int
     pushes: tuple[str, ...]  # how each push ended
     COMMAND: ClassVar[str] = "push"
+    READERS: ClassVar[dict[str, Callable[[Any], Any]]] = {"metrics": lambda m: PushMetrics(**m), "pushes": tuple}
 
     def _body(self) -> dict[str, Any]:
         own = {"metrics": self.metrics.as_dict(), "stop_reason": self.stop_reason, "approaches": self.approaches}
         return {**super()._body(), **own, "pushes": list(self.pushes)}
-
-    @classmethod
-    def from_json(cls, data: dict[str, Any]) -> PushSummary:
-        return cls(
-            head=Head.from_json(data),
-            success=data["success"],
-            metrics=PushMetrics(**data["metrics"]),
-            stop_reason=data["stop_reason"],
-            approaches=data["approaches"],
-            pushes=tuple(data["pushes"]),
-        )
 
 
 @dataclass(frozen=True)
@@ -246,6 +235,12 @@ class ExploreSummary(RunSummary):
     failure: FailedAction | None = None
     estimates_file: str | None = None
     COMMAND: ClassVar[str] = "explore"
+    READERS: ClassVar[dict[str, Callable[[Any], Any]]] = {
+        "estimates": lambda found: {k: _estimate(e) for k, e in found.items()},
+        "retried": lambda tried: tuple(FailedAction(**r) for r in tried),
+        "warnings": tuple,
+        "failure": lambda failure: FailedAction(**failure),
+    }
 
     def _body(self) -> dict[str, Any]:
         # The failure comes before success: the run's result names it first.
@@ -265,24 +260,6 @@ class ExploreSummary(RunSummary):
             out["estimates_file"] = self.estimates_file
         return out
 
-    @classmethod
-    def from_json(cls, data: dict[str, Any]) -> ExploreSummary:
-        failure = data.get("failure")
-        return cls(
-            head=Head.from_json(data),
-            success=data["success"],
-            estimates={k: _estimate(v) for k, v in data["estimates"].items()},
-            truth=dict(data["truth"]),
-            repetitions=data["repetitions"],
-            retried=tuple(FailedAction(**r) for r in data["retried"]),
-            warnings=tuple(data["warnings"]),
-            force_noise_n=data["force_noise_n"],
-            object_moved_max_m=data["object_moved_max_m"],
-            stop_reason=data["stop_reason"],
-            failure=None if failure is None else FailedAction(**failure),
-            estimates_file=data.get("estimates_file"),
-        )
-
 
 @dataclass(frozen=True, kw_only=True)
 class ReplaySummary(RunSummary):
@@ -296,6 +273,7 @@ class ReplaySummary(RunSummary):
     metrics: PredictMetrics
     camera_poses: int
     COMMAND: ClassVar[str] = "replay"
+    READERS: ClassVar[dict[str, Callable[[Any], Any]]] = {"metrics": lambda m: PredictMetrics(**m)}
 
     def _header(self) -> dict[str, Any]:
         return {
@@ -308,20 +286,6 @@ class ReplaySummary(RunSummary):
 
     def _body(self) -> dict[str, Any]:
         return {**super()._body(), "metrics": self.metrics.as_dict(), "camera_poses": self.camera_poses}
-
-    @classmethod
-    def from_json(cls, data: dict[str, Any]) -> ReplaySummary:
-        return cls(
-            head=Head.from_json(data),
-            success=data["success"],
-            source=data["source"],
-            predictor=data["predictor"],
-            camera_rate_hz=data["camera_rate_hz"],
-            open_loop=data["open_loop"],
-            contact=data["contact"],
-            metrics=PredictMetrics(**data["metrics"]),
-            camera_poses=data["camera_poses"],
-        )
 
 
 @dataclass(frozen=True)
@@ -356,6 +320,11 @@ class FitSummary(RunSummary):
     final_error: FinalErrors
     belief: str | None = None
     COMMAND: ClassVar[str] = "fit"
+    READERS: ClassVar[dict[str, Callable[[Any], Any]]] = {
+        "fitted": tuple,
+        "estimates": lambda found: {k: _estimate(e) for k, e in found.items()},
+        "final_error": lambda q: FinalErrors(ErrorQuantiles(**q["nominal"]), ErrorQuantiles(**q["fit"])),
+    }
 
     def _body(self) -> dict[str, Any]:
         q = self.final_error
@@ -373,23 +342,6 @@ class FitSummary(RunSummary):
         if self.belief is not None:
             out["belief"] = self.belief
         return out
-
-    @classmethod
-    def from_json(cls, data: dict[str, Any]) -> FitSummary:
-        q = data["final_error"]
-        return cls(
-            head=Head.from_json(data),
-            success=data["success"],
-            pushes=data["pushes"],
-            fitted=tuple(data["fitted"]),
-            contact=data["contact"],
-            estimates={k: _estimate(v) for k, v in data["estimates"].items()},
-            rms_position_m=data["rms_position_m"],
-            rms_angle_rad=data["rms_angle_rad"],
-            evaluations=data["evaluations"],
-            final_error=FinalErrors(ErrorQuantiles(**q["nominal"]), ErrorQuantiles(**q["fit"])),
-            belief=data.get("belief"),
-        )
 
 
 @dataclass(frozen=True)
@@ -421,6 +373,7 @@ class ImportSummary(RunSummary):
     object_poses: int = 0
     camera_poses: int = 0
     COMMAND: ClassVar[str] = "import"
+    READERS: ClassVar[dict[str, Callable[[Any], Any]]] = {"outline": lambda o: OutlineCheck(**o), "notes": tuple}
 
     def _header(self) -> dict[str, Any]:
         return {
@@ -437,23 +390,6 @@ class ImportSummary(RunSummary):
         counts = {"fingertip_samples": self.fingertip_samples, "object_poses": self.object_poses}
         return {**super()._body(), **counts, "camera_poses": self.camera_poses}
 
-    @classmethod
-    def from_json(cls, data: dict[str, Any]) -> ImportSummary:
-        return cls(
-            head=Head.from_json(data),
-            success=data["success"],
-            source=data["source"],
-            meta=dict(data["meta"]),
-            repairs=dict(data["repairs"]),
-            force=data["force"],
-            force_check=dict(data["force_check"]),
-            outline=OutlineCheck(**data["outline"]),
-            notes=tuple(data["notes"]),
-            fingertip_samples=data["fingertip_samples"],
-            object_poses=data["object_poses"],
-            camera_poses=data["camera_poses"],
-        )
-
 
 @dataclass(frozen=True, kw_only=True)
 class SweepSummary(RunSummary):
@@ -465,10 +401,9 @@ class SweepSummary(RunSummary):
     pending: int
     results: str  # the results table
     folder: str
-    # A group's statistics (docs/summaries.md#a-groups-statistics), as analysis.sweeps.group_data
-    # gives them: per metric of the results table, a table's figures rather than a record.
-    aggregates: dict[str, Any]
+    aggregates: Group  # over every recorded trial (docs/summaries.md#a-groups-statistics)
     COMMAND: ClassVar[str] = "sweep"
+    READERS: ClassVar[dict[str, Callable[[Any], Any]]] = {"aggregates": group_from_data}
 
     def _body(self) -> dict[str, Any]:
         counts = {"trials": self.trials, "completed": self.completed, "failed": self.failed, "pending": self.pending}
@@ -477,22 +412,8 @@ class SweepSummary(RunSummary):
             **counts,
             "results": self.results,
             "folder": self.folder,
-            "aggregates": self.aggregates,
+            "aggregates": aggregates_data(self.aggregates),
         }
-
-    @classmethod
-    def from_json(cls, data: dict[str, Any]) -> SweepSummary:
-        return cls(
-            head=Head.from_json(data),
-            success=data["success"],
-            trials=data["trials"],
-            completed=data["completed"],
-            failed=data["failed"],
-            pending=data["pending"],
-            results=data["results"],
-            folder=data["folder"],
-            aggregates=data["aggregates"],
-        )
 
 
 @dataclass(frozen=True)

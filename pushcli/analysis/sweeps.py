@@ -329,7 +329,30 @@ def group_data(group: Group) -> dict[str, Any]:
     }
 
 
-def aggregates(rows: Sequence[dict[str, str]], metrics: Sequence[str]) -> dict[str, Any]:
-    """A sweep's aggregates for its JSON summary: the success rate and each metric's quantiles."""
-    data = group_data(group_stats("all", None, rows, metrics))
-    return {key: value for key, value in data.items() if key not in ("label", "x")}
+def group_from_data(data: dict[str, Any], label: str = "all", x: float | None = None) -> Group:
+    """A group read back from :func:`group_data`'s JSON (given its ``label`` and ``x`` where the JSON
+    leaves them out): a null interval end is an open one (infinite), a null success interval that
+    of no rated trial, (0, 1)."""
+
+    def ends(pair: list[float | None]) -> tuple[float, float]:
+        lo, hi = pair
+        return (-math.inf if lo is None else lo), (math.inf if hi is None else hi)
+
+    metrics = {
+        name: Quantiles(q["n"], q["median"], ends(q["median_interval"]), q["p90"], ends(q["p90_interval"]))
+        for name, q in data["metrics"].items()
+    }
+    rate = data["success_interval"]
+    interval = (0.0, 1.0) if rate is None else (rate[0], rate[1])
+    return Group(label, x, data["trials"], data["failed"], data["rated"], data["successes"], interval, metrics)
+
+
+def aggregates(rows: Sequence[dict[str, str]], metrics: Sequence[str]) -> Group:
+    """A sweep's aggregates for its summary: the success rate and each metric's quantiles over every
+    recorded row (the results table's text cells, by column), one group."""
+    return group_stats("all", None, rows, metrics)
+
+
+def aggregates_data(group: Group) -> dict[str, Any]:
+    """A sweep's aggregates as its JSON summary writes them: :func:`group_data` without ``label`` and ``x``."""
+    return {key: value for key, value in group_data(group).items() if key not in ("label", "x")}

@@ -206,30 +206,27 @@ def _push_outcome(m: PushMetrics, success: bool | None) -> None:
 def show_sweep(summary: SweepSummary) -> None:
     """``pushcli sweep``: trials done and failed, success rate and metric quantiles with intervals."""
     s = summary
-    agg = s.aggregates  # a group's statistics: keyed as the results table's figures are
+    agg = s.aggregates
     say(
         f"sweep      {s.folder}: {s.trials} trials, {s.completed} done, "
         f"{s.failed} failed" + (f", {s.pending} not run" if s.pending else "")
     )
     say(f"results    {s.results}")
-    if agg["rated"]:
-        lo, hi = agg["success_interval"]
+    if agg.rated and agg.success_rate is not None:
+        lo, hi = agg.success_interval
         percent = interval(100 * lo, 100 * hi, lambda v: f"{v:.1f}")
-        say(
-            f"success    {agg['successes']} of {agg['rated']} ({100 * agg['success_rate']:.1f} %; "
-            f"95 % interval {percent} %)"
-        )
+        say(f"success    {agg.successes} of {agg.rated} ({100 * agg.success_rate:.1f} %; 95 % interval {percent} %)")
     from pushcli.analysis.sweeps import metric_scale
 
-    for name, q in agg["metrics"].items():
+    for name, q in agg.metrics.items():
         scale, unit = metric_scale(name)
 
         def text(value: float, scale: float = scale) -> str:
             return f"{scale * value + 0.0:.2f}"
 
         unit = f" {unit}" if unit else ""
-        lo, hi = q["median_interval"]
-        median, p90 = text(q["median"]) + unit, text(q["p90"]) + unit
+        lo, hi = q.median_interval
+        median, p90 = text(q.median) + unit, text(q.p90) + unit
         say(f"{name}  median {median} (95 % interval {interval(lo, hi, text)}{unit}), 90th percentile {p90}")
     say(f"ran        {s.wall_time_s:.1f} s, {s.sim_time_s:.0f} s simulated in all")
 

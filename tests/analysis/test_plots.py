@@ -12,8 +12,11 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from pushcli.analysis.outcome import outcome
+from pushcli.analysis.metrics import PredictMetrics, PushMetrics, SimulateMetrics
+from pushcli.analysis.outcome import explore_outcome, outcome, prediction_outcome, push_outcome, travel_outcome
 from pushcli.analysis.plots import Scene, Streams, draw_run, outline_interval
+from pushcli.model.params import Estimate
+from pushcli.summaries import FailedAction, Head, PushSummary, StoppedSummary
 
 BOX = np.array([[-0.045, -0.045], [0.045, -0.045], [0.045, 0.045], [-0.045, 0.045]])  # icetea.yaml: 9 x 9 cm
 TRAVEL = 0.02  # m: the object's push in the synthetic run, the brief's "2 cm motion"
@@ -120,48 +123,51 @@ def test_outline_intervals_are_round_and_about_ten_per_run() -> None:
 
 
 @pytest.mark.parametrize(
-    ("command", "summary", "text"),
+    ("words", "text"),
     [
         (
-            "push",
-            {"success": True, "metrics": {"final_position_error_m": 0.0021, "final_angle_error_rad": 0.01,
-                                          "time_to_goal_s": 26.175}},
+            push_outcome(PushMetrics(0.0021, 0.01, 26.175), True),
             "success: 2.1 mm, 0.6 deg from the goal at 26.2 s",
         ),
         (
-            "push",
-            {"success": False, "sim_time_s": 60.0,
-             "metrics": {"final_position_error_m": 0.0153, "final_angle_error_rad": 0.1, "time_to_goal_s": None}},
+            push_outcome(PushMetrics(0.0153, 0.1, None), False, 60.0),
             "miss: 15.3 mm, 5.7 deg from the goal, stopped at 60.0 s",
         ),
-        (
-            "push",  # a log cut short: no summary, metrics recomputed, no verdict
-            {"sim_time_s": 16.0,
-             "metrics": {"final_position_error_m": 0.031, "final_angle_error_rad": 0.0244, "time_to_goal_s": None}},
+        (  # a log cut short: no summary, metrics recomputed, no verdict
+            push_outcome(PushMetrics(0.031, 0.0244, None), None, 16.0),
             "no verdict: 31.0 mm, 1.4 deg from the goal, stopped at 16.0 s",
         ),
+        (push_outcome(None, None), "no outcome: no object pose recorded"),
         (
-            "simulate",
-            {"metrics": {"object_travel_m": 0.1116, "object_rotation_rad": -1.2042, "max_finger_force_n": 1.392}},
+            travel_outcome(SimulateMetrics(0.1116, -1.2042, 1.392)),
             "object moved 111.6 mm, turned -69.0 deg; largest finger force 1.39 N",
         ),
         (
-            "explore",
-            {"success": True, "estimates": {k: {"value": v} for k, v in (("mass", 0.4031), ("table_static", 0.2937),
-             ("table_kinetic", 0.2674), ("finger_static", 0.6898), ("finger_kinetic", 0.5761))}},
+            explore_outcome({k: Estimate(v, 0.0, 2) for k, v in (("mass", 0.4031), ("table_static", 0.2937),
+             ("table_kinetic", 0.2674), ("finger_static", 0.6898), ("finger_kinetic", 0.5761))}),
             "estimates: mass 0.403 kg, table mu 0.294 / 0.267, finger mu 0.690 / 0.576 (static / kinetic)",
         ),
+        (explore_outcome({}, FailedAction("touch", 1, "no contact")), "no estimates: no contact"),
     ],
 )  # fmt: skip
-def test_outcomes_in_mm_deg_and_s(command: str, summary: dict, text: str) -> None:  # type: ignore[type-arg]
-    assert outcome(command, summary) == text
+def test_outcomes_in_mm_deg_and_s(words: str, text: str) -> None:
+    assert words == text
+
+
+def test_a_summary_s_outcome_is_its_command_s() -> None:
+    head = Head("push", "t", 0, "p.mcap", 60.0, 1.0)
+    summary = PushSummary(
+        head=head, success=False, metrics=PushMetrics(0.0153, 0.1, None), stop_reason="", approaches=1, pushes=()
+    )
+    assert outcome(summary) == "miss: 15.3 mm, 5.7 deg from the goal, stopped at 60.0 s"
+    stopped = StoppedSummary(head=head, success=None, error="the object left the table")
+    assert outcome(stopped) == "no outcome: no object pose recorded"
 
 
 def test_a_prediction_outcome_gives_the_final_error_and_a_missed_contact() -> None:
-    m = dict.fromkeys(("position_rmse_m", "camera_position_rmse_m"), 0.0028)
-    m |= dict.fromkeys(("angle_rmse_rad", "camera_angle_rmse_rad"), math.radians(0.6))
-    m |= {"final_position_error_m": 0.0032, "final_angle_error_rad": math.radians(0.2)}
-    text = outcome("predict", {"metrics": m, "warnings": ["the finger never touched the object (...)"]})
+    rmse, angle = 0.0028, math.radians(0.6)
+    m = PredictMetrics(rmse, angle, None, None, 0.0032, math.radians(0.2), rmse, angle)
+    text = prediction_outcome(m, ["the finger never touched the object (...)"])
     assert text == (
         "prediction's final error 3.2 mm, 0.2 deg (RMSE 2.8 mm, 0.6 deg; camera RMSE 2.8 mm, 0.6 deg); "
         "the finger never touched the object"

@@ -182,16 +182,21 @@ def test_the_report_table_fits_120_columns(tmp_path: Path, args: list[str]) -> N
 def test_intervals_are_written_one_way_with_unknown_ends_as_a_question_mark(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
+    from pushcli.analysis.sweeps import group_from_data
     from pushcli.cli.render import show_sweep
+    from pushcli.summaries import Head, SweepSummary
 
     folder = make_folder(tmp_path)
     output = runner.invoke(app, ["report", str(folder), "-o", str(tmp_path / "r.png")]).output
     # 4 trials per camera rate: no order statistic holds the median with 95 % (Conover §3.2): both ends unknown.
     assert "[?, ?]" in output and "(? to ?)" not in output and "(- to -)" not in output
     metric = {"n": 3, "median": 0.002, "median_interval": [None, None], "p90": 0.003, "p90_interval": [None, None]}
-    aggregates = {"rated": 0, "metrics": {"final_position_error_m": metric}}
-    summary = {"folder": "f", "trials": 3, "completed": 3, "failed": 0, "pending": 0, "results": "f/results.csv"}
-    show_sweep({**summary, "aggregates": aggregates, "wall_time_s": 1.0, "sim_time_s": 2.0})
+    numbers = {"trials": 3, "failed": 0, "rated": 0, "successes": 0, "success_interval": None}
+    aggregates = group_from_data({**numbers, "metrics": {"final_position_error_m": metric}})
+    head = Head("sweep", "t", 0, "f/logs", 2.0, 1.0)
+    counts = {"trials": 3, "completed": 3, "failed": 0, "pending": 0}
+    files = {"results": "f/results.csv", "folder": "f"}
+    show_sweep(SweepSummary(head=head, success=None, **counts, **files, aggregates=aggregates))
     line = next(line for line in capsys.readouterr().err.splitlines() if line.startswith("final_position_error_m"))
     assert line == "final_position_error_m  median 2.00 mm (95 % interval [?, ?] mm), 90th percentile 3.00 mm"
 

@@ -25,6 +25,7 @@ from pushcli.log.reader import read_log
 from pushcli.runner.import_mcube import import_mcube
 from pushcli.runner.replay import replay
 from pushcli.runner.simulate import simulate
+from pushcli.summaries import ImportSummary
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIGS = ROOT / "configs"
@@ -80,21 +81,21 @@ def test_round_trip_of_an_mcube_file(tmp_path: Path, mcube_file: tuple[Path, dic
     assert truth[:, 1:] == pytest.approx(original[:, 1:], abs=1e-12)
     tips = log.column("/sensors/fingertip", "t", "x", "y", "fx", "fy")
     wrench = np.asarray(content["ft_wrench"])
-    assert len(tips) == len(wrench) == summary["fingertip_samples"]
+    assert len(tips) == len(wrench) == summary.fingertip_samples
     # The simulator records the force the finger applies, with no rest to tare by: taken as is.
-    assert summary["force"] == "applied" and summary["force_check"]["tare_samples"] == 0
-    assert summary["force_check"]["agree_share"] == 1.0
+    assert summary.force == "applied" and summary.force_check["tare_samples"] == 0
+    assert summary.force_check["agree_share"] == 1.0
     assert tips[:, 3:] == pytest.approx(wrench[:, 1:3], abs=1e-12)
-    assert set(summary["repairs"].values()) == {0}
+    assert set(summary.repairs.values()) == {0}
     # The finger touches the box: its centre stays about its radius from the outline.
-    assert summary["outline"]["median_distance_m"] == pytest.approx(0.008, abs=3e-4)
-    assert summary["outline"]["deepest_depth_m"] < 5e-4
+    assert summary.outline.median_distance_m == pytest.approx(0.008, abs=3e-4)
+    assert summary.outline.deepest_depth_m < 5e-4
     # The object poses thinned to the 15 Hz camera: 15.7 s of them.
     camera = log.column("/sensors/camera", "t")
-    assert len(camera) == summary["camera_poses"] and 230 <= len(camera) <= 240
+    assert len(camera) == summary.camera_poses and 230 <= len(camera) <= 240
     # A predictor runs on it, and is scored against the file's object poses.
     again = replay(tmp_path / "push.mcap", tmp_path / "replay.mcap", predictor="fused")
-    assert again["metrics"]["position_rmse_m"] < 2e-3
+    assert again.metrics.position_rmse_m is not None and again.metrics.position_rmse_m < 2e-3
 
 
 def test_the_imported_config_is_built_from_the_push(tmp_path: Path, mcube_file: tuple[Path, dict]) -> None:  # type: ignore[type-arg]
@@ -110,9 +111,9 @@ def test_the_imported_config_is_built_from_the_push(tmp_path: Path, mcube_file: 
     assert trial.start == pytest.approx(tuple(content["object_pose"][0][1:]))
     assert trial.finger_path[-1].speed == pytest.approx(0.020)  # v=20 mm/s in the name
     # The name's conditions: in the summary, and as comments heading the config the log carries.
-    assert summary["meta"] == {"surface": "abs", "shape": "icetea", "a": 0.0, "v": 20.0, "i": 3.0, "s": 0.389, "t": 0.0}
+    assert summary.meta == {"surface": "abs", "shape": "icetea", "a": 0.0, "v": 20.0, "i": 3.0, "s": 0.389, "t": 0.0}
     assert "# conditions: surface=abs shape=icetea a=0.0 v=20.0 i=3.0 s=0.389 t=0.0" in log.metadata["config"]
-    assert log.messages["/summary"][0]["meta"] == summary["meta"]
+    assert log.messages["/summary"][0]["meta"] == summary.meta
 
 
 def test_repairs_are_made_counted_and_said(tmp_path: Path, mcube_file: tuple[Path, dict]) -> None:  # type: ignore[type-arg]
@@ -281,8 +282,9 @@ def test_every_shared_push_imports(tmp_path: Path) -> None:
     for shape, config in CONFIG_OF.items():
         files = [p for p in abs_files if f"_shape={shape}_" in p.name]
         results = import_mcube(files, CONFIGS / "objects" / f"{config}.yaml", tmp_path / shape)
-        assert [r.get("error") for r in results] == [None] * len(files)
-        assert all(r["outline"]["deepest_depth_m"] < 0.003 and r["force"] != "applied" for r in results)
+        assert [type(r) for r in results] == [ImportSummary] * len(files)
+        imported = [r for r in results if isinstance(r, ImportSummary)]
+        assert all(r.outline.deepest_depth_m < 0.003 and r.force != "applied" for r in imported)
     assert len(list(tmp_path.rglob("*.mcap"))) == 82
 
 
@@ -301,12 +303,12 @@ def test_an_imported_push_is_predicted_open_loop_and_fits_the_same_from_file_and
     assert moved > 0.05  # the simulated push moves the box (predict-icetea: 9 cm of finger travel)
     for kind in ("paper", "fused"):
         summary = replay(log, tmp_path / f"{kind}.mcap", kind, None, None, open_loop=True)
-        assert summary["camera_poses"] == 1 and summary["contact"] == "geometry"
-        m = summary["metrics"]
+        assert summary.camera_poses == 1 and summary.contact == "geometry"
+        m = summary.metrics
         # Predicted from the probe alone through the nominal model: the whole 9 cm followed to
         # within a fifth of it (the ellipsoid's known turning error, README Prediction), far from
         # the no-motion answer.
-        assert m["final_position_error_m"] < 0.2 * moved, (kind, m)
+        assert m.final_position_error_m is not None and m.final_position_error_m < 0.2 * moved, (kind, m)
     # The fit reads the dataset file as the importer does: the same pushes, the same result.
     from_file, from_log = read_pushes([path]), read_pushes([log])
     np.testing.assert_allclose(from_file[0].tips, from_log[0].tips, atol=1e-8)
@@ -378,7 +380,8 @@ def test_a_real_push_replayed_shows_the_probe_and_the_predicted_outline(
     scene, streams, _ = figure_inputs(tmp_path / "push.replay.mcap")
     fingertip = read_log(tmp_path / "push.mcap").messages["/sensors/fingertip"]
     assert streams.finger_measured and len(streams.finger) == len(fingertip)
-    error = summary["metrics"]["final_position_error_m"]
+    error = summary.metrics.final_position_error_m
+    assert error is not None
     assert scene.outcome.startswith(f"prediction's final error {1000 * error:.1f} mm")
     fig = draw_run(scene, streams)
     legend = fig.axes[0].get_legend()

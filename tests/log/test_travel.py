@@ -67,7 +67,7 @@ def estimates(tmp_path_factory: pytest.TempPathFactory) -> Path:
     folder = tmp_path_factory.mktemp("explore")
     trial = load_trial(TRIALS / "explore-icetea.yaml", [parse_override("repetitions=2")])
     summary = explore(trial, folder / "explore.mcap", seed=0)
-    assert summary["success"] is True
+    assert summary.success is True
     return folder / "explore.estimates.yaml"
 
 

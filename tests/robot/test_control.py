@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+from pushcli.analysis.metrics import PushMetrics
 from pushcli.cli import app
 from pushcli.config import load_trial, parse_override
 from pushcli.config.types import TrialSpec
@@ -177,10 +178,11 @@ def test_the_push_stops_once_the_goal_is_behind_the_face() -> None:
 )
 def test_the_paper_objects_reach_their_goals_with_nominal_beliefs(tmp_path: Path, overrides: tuple[str, ...]) -> None:
     summary = push(trial_with(*overrides), tmp_path / "push.mcap", 0)
-    m = summary["metrics"]
-    assert summary["success"], summary
-    assert m["final_position_error_m"] < 0.01 and m["final_angle_error_rad"] < math.radians(5.0)
-    assert m["time_to_goal_s"] is not None and m["path_length_m"] > 0.15
+    m = summary.metrics
+    assert summary.success, summary
+    assert m.final_position_error_m is not None and m.final_angle_error_rad is not None
+    assert m.final_position_error_m < 0.01 and m.final_angle_error_rad < math.radians(5.0)
+    assert m.time_to_goal_s is not None and m.path_length_m is not None and m.path_length_m > 0.15
 
 
 @pytest.mark.parametrize("name", ["icetea", "coffee", "cereal"])
@@ -189,10 +191,10 @@ def test_the_paper_objects_reach_their_goals_with_explored_beliefs(tmp_path: Pat
 
     estimates = tmp_path / f"{name}.estimates.yaml"
     explored = load_trial(CONFIGS / "trials" / f"explore-{name}.yaml")
-    assert explore(explored, tmp_path / "explore.mcap", 0, estimates)["success"]
+    assert explore(explored, tmp_path / "explore.mcap", 0, estimates).success
     where = {"icetea": (), "coffee": COFFEE, "cereal": CEREAL}[name]
     summary = push(trial_with(*where, f"belief={estimates}"), tmp_path / "push.mcap", 0)
-    assert summary["success"], summary
+    assert summary.success, summary
 
 
 def test_a_poke_in_mid_push_is_recovered(tmp_path: Path) -> None:
@@ -200,7 +202,7 @@ def test_a_poke_in_mid_push_is_recovered(tmp_path: Path) -> None:
     summary = push(
         trial_with("perturbations=[{time: 9.0, impulse: [0.0, 0.035], point: [0.01, 0.0]}]"), tmp_path / "p.mcap", 0
     )
-    assert summary["success"], summary
+    assert summary.success, summary
 
 
 def test_push_command_logs_and_summary(tmp_path: Path) -> None:
@@ -226,7 +228,7 @@ def test_push_command_logs_and_summary(tmp_path: Path) -> None:
     assert {"look", "approach", "touch", "start", "push", "back off"} <= phases
     pushing = [m for m in data.messages["/control/command"] if m["phase"] == "push"]
     assert max(abs(m["v_for"]) for m in pushing) == pytest.approx(0.015)
-    assert analyze_log(tmp_path / "p.mcap").metrics == summary["metrics"]
+    assert analyze_log(tmp_path / "p.mcap").metrics == PushMetrics(**summary["metrics"])
     # analyze says it as the push did: mm, deg, the verdict, the path; the figure's title too.
     analysed = CliRunner().invoke(app, ["analyze", str(tmp_path / "p.mcap")])
     assert analysed.exit_code == 0, analysed.output

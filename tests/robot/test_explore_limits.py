@@ -42,55 +42,56 @@ def test_a_light_grippy_object_is_explored_where_it_failed(tmp_path: Path, seed:
     # Seed 1 failed with "the finger did not slip at a friction ratio of 1.2" (a noisy ratio over 5
     # samples), seed 5 after a first slip misplaced at 0.42 (the press then made safe for 0.85 only).
     summary = explore(trial_with(LIGHT, f"seed={seed}"), tmp_path / "light.mcap", seed)
-    assert summary["success"] is True, summary.get("failure")
-    for key, truth in summary["truth"].items():
-        found = summary["estimates"][key]
+    assert summary.success is True, summary.failure
+    for key, truth in summary.truth.items():
+        found = summary.estimates[key]
         # Every estimate within 4 of its standard errors (which are never 0) and 7 % of the truth.
-        assert found["std"] > 0.0 and abs(found["value"] - truth) <= 4.0 * found["std"], key
-        assert found["value"] == pytest.approx(truth, rel=0.07), key
+        assert found.std > 0.0 and abs(found.value - truth) <= 4.0 * found.std, key
+        assert found.value == pytest.approx(truth, rel=0.07), key
     if seed == 5:
-        assert [r["action"] for r in summary["retried"]] == ["finger friction"]
-        assert "misplaced" in summary["retried"][0]["reason"]
+        assert [r.action for r in summary.retried] == ["finger friction"]
+        assert "misplaced" in summary.retried[0].reason
 
 
 def test_estimates_report_their_standard_error_and_their_spread(tmp_path: Path) -> None:
     summary = explore(trial_with("repetitions=4"), tmp_path / "four.mcap", seed=0)
-    assert summary["success"] is True
-    for key, found in summary["estimates"].items():
-        assert found["n"] == 4 and found["spread"] > 0.0
+    assert summary.success is True
+    for key, found in summary.estimates.items():
+        assert found.n == 4 and found.spread > 0.0
         # The mean's error: the spread over sqrt(n) (never below what the fits say of it).
-        assert found["std"] >= found["spread"] / 2.0 * (1 - 1e-12), key
+        assert found.std >= found.spread / 2.0 * (1 - 1e-12), key
     written = load_estimates(tmp_path / "four.estimates.yaml")  # next to the log
-    assert written.mass is not None and written.mass.spread == summary["estimates"]["mass"]["spread"]
+    assert written.mass is not None and written.mass.spread == summary.estimates["mass"].spread
     one = explore(trial_with("repetitions=1"), tmp_path / "one.mcap", seed=0)
-    assert one["success"] is True
-    for key, found in one["estimates"].items():
+    assert one.success is True
+    for key, found in one.estimates.items():
         # One repetition: no spread, and the std is its fits' own (from their residuals), not 0.
-        assert found["spread"] is None and found["std"] > 0.0, key
+        assert found.spread is None and found.std > 0.0, key
 
 
 def test_a_finger_too_soft_for_the_press_is_refused(tmp_path: Path) -> None:
     # At 100 N/m the finger's force into the face swings by 40 % of the press and mu_s read -21 %.
     summary = explore(trial_with("robot.finger.stiffness=100", "repetitions=2"), tmp_path / "soft.mcap", seed=0)
-    assert summary["success"] is False
-    failure = summary["failure"]
+    assert summary.success is False
+    failure = summary.failure
+    assert failure is not None
     # The press swings (or, swinging, never settles) on each of the three attempts.
-    assert failure["action"] == "finger friction" and "100 N/m is too soft for this press" in failure["reason"]
-    assert "estimates_file" not in summary
+    assert failure.action == "finger friction" and "100 N/m is too soft for this press" in failure.reason
+    assert summary.estimates_file is None
 
 
 def test_a_noiseless_force_sensor_is_warned_of(tmp_path: Path) -> None:
     trial = trial_with("robot.sensors.fingertip.force_noise=0.0", "repetitions=2")
     summary = explore(trial, tmp_path / "quiet.mcap", seed=0)
-    assert summary["success"] is True
-    assert any("noiseless sensor" in w and "understate" in w for w in summary["warnings"])
+    assert summary.success is True
+    assert any("noiseless sensor" in w and "understate" in w for w in summary.warnings)
     noisy = explore(trial_with("repetitions=2"), tmp_path / "noisy.mcap", seed=0)
-    assert noisy["warnings"] == []
+    assert noisy.warnings == ()
 
 
 def test_exploring_a_trial_of_another_task_says_what_it_explored(tmp_path: Path) -> None:
     trial = load_trial(CONFIGS / "trials" / "push-icetea.yaml", [parse_override("repetitions=2")])
     summary = explore(trial, tmp_path / "push-trial.mcap", seed=0)
-    assert summary["success"] is True
-    assert summary["warnings"][0].startswith("the trial's task is push: explored its object and robot")
-    assert math.isclose(summary["estimates"]["mass"]["value"], 0.4, rel_tol=0.02)
+    assert summary.success is True
+    assert summary.warnings[0].startswith("the trial's task is push: explored its object and robot")
+    assert math.isclose(summary.estimates["mass"].value, 0.4, rel_tol=0.02)

@@ -51,19 +51,19 @@ def test_faces_through_the_centre_of_a_rectangle_and_a_pentagon() -> None:
 def test_exploration_measures_the_paper_objects_and_the_hexagon(tmp_path: Path, name: str) -> None:
     trial = trial_with(f"object={CONFIGS}/objects/{name}.yaml")
     summary = explore(trial, tmp_path / "explore.mcap", seed=0)
-    assert summary["success"] is True, summary.get("failure")
-    assert summary["sim_time_s"] <= 60.0
+    assert summary.success is True, summary.failure
+    assert summary.sim_time_s <= 60.0
     for key, bar in BARS.items():
-        found = summary["estimates"][key]
-        assert found["n"] == 10
-        assert found["value"] == pytest.approx(summary["truth"][key], rel=bar), key
+        found = summary.estimates[key]
+        assert found.n == 10
+        assert found.value == pytest.approx(summary.truth[key], rel=bar), key
     # The estimates file is what a trial's belief: accepts, about this object. The summary names it as
     # a log records a path outside the working folder: by its name (pushcli/paths.py).
     path = tmp_path / "explore.estimates.yaml"
-    assert summary["estimates_file"] == path.name
+    assert summary.estimates_file == path.name
     estimates = load_estimates(path)
     assert estimates.object == trial.object.name
-    assert estimates.mass.value == summary["estimates"]["mass"]["value"]
+    assert estimates.mass.value == summary.estimates["mass"].value
     believed = load_trial(
         TRIAL,
         [
@@ -76,11 +76,11 @@ def test_exploration_measures_the_paper_objects_and_the_hexagon(tmp_path: Path, 
 
 def test_too_heavy_an_object_fails_cleanly_without_numbers(tmp_path: Path) -> None:
     summary = explore(trial_with("object.mass=8.0"), tmp_path / "heavy.mcap", seed=0)
-    assert summary["success"] is False
-    assert summary["failure"]["action"] == "table friction"
-    assert "too heavy" in summary["failure"]["reason"]
-    assert summary["estimates"] == {}
-    assert "estimates_file" not in summary and not list(tmp_path.glob("*.yaml"))
+    assert summary.success is False
+    assert summary.failure.action == "table friction"
+    assert "too heavy" in summary.failure.reason
+    assert summary.estimates == {}
+    assert summary.estimates_file is None and not list(tmp_path.glob("*.yaml"))
 
 
 def test_a_light_slippery_object_gets_no_finger_friction(tmp_path: Path) -> None:
@@ -89,20 +89,20 @@ def test_a_light_slippery_object_gets_no_finger_friction(tmp_path: Path) -> None
     action, words = "finger friction", "too weak against the force noise"
     for seed in (0, 1):
         summary = explore(trial_with(f"object={bench}"), tmp_path / f"light-{seed}.mcap", seed=seed)
-        assert summary["success"] is False
-        assert summary["failure"]["action"] == action and words in summary["failure"]["reason"]
-        assert "finger_static" not in summary["estimates"] and "finger_kinetic" not in summary["estimates"]
-        assert "estimates_file" not in summary
+        assert summary.success is False
+        assert summary.failure.action == action and words in summary.failure.reason
+        assert "finger_static" not in summary.estimates and "finger_kinetic" not in summary.estimates
+        assert summary.estimates_file is None
 
 
 def test_an_object_pushed_out_of_reach_fails_cleanly(tmp_path: Path) -> None:
     summary = explore(trial_with("start=[0.95, 0.0, 0.0]"), tmp_path / "far.mcap", seed=0)
-    assert summary["success"] is False
-    assert summary["failure"]["action"] == "reach"
+    assert summary.success is False
+    assert summary.failure.action == "reach"
     # What the finished repetitions measured is reported; nothing for the failed one.
-    done = summary["failure"]["repetition"] - 1
-    assert summary["estimates"] and all(e["n"] == done for e in summary["estimates"].values())
-    assert "estimates_file" not in summary
+    done = summary.failure.repetition - 1
+    assert summary.estimates and all(e.n == done for e in summary.estimates.values())
+    assert summary.estimates_file is None
 
 
 def test_explore_command_json_and_exit_codes(tmp_path: Path) -> None:

@@ -57,7 +57,7 @@ def run(trial: TrialSpec, tmp_path: Path, stack: type[Predicting] = Predicting) 
         robot = stack(path, PaperPredictor(trial.belief.model(trial.object), trial.robot.finger.radius))
         loop = TrialLoop(trial, robot, log, 0)
         stats = loop.run()
-    return robot, run_metrics("predict", stats.recorded())
+    return robot, run_metrics("predict", stats.recorded()).as_dict()
 
 
 def test_a_perfect_fast_camera_leaves_one_sample_of_model_error(tmp_path: Path) -> None:
@@ -141,12 +141,12 @@ def test_analyze_recomputes_the_online_prediction_metrics_exactly(tmp_path: Path
     from pushcli.runner.offline import analyze_log
 
     summary = predict(trial_with(), tmp_path / "p.mcap", 0)
-    assert analyze_log(tmp_path / "p.mcap").metrics == summary["metrics"]
-    assert "warnings" not in summary  # the shipped path pushes the box: nothing to warn of
+    assert analyze_log(tmp_path / "p.mcap").metrics == summary.metrics
+    assert "warnings" not in summary.to_json()  # the shipped path pushes the box: nothing to warn of
     # analyze prints it as predict does: mm and deg, the prediction beside the raw camera.
     result = CliRunner().invoke(app, ["analyze", str(tmp_path / "p.mcap")])
     assert result.exit_code == 0, result.output
-    m = summary["metrics"]
+    m = summary.to_json()["metrics"]
     assert f"prediction position RMSE {1000 * m['position_rmse_m']:.2f} mm" in result.output
     ratios = m["position_rmse_m"] / m["camera_position_rmse_m"], m["angle_rmse_rad"] / m["camera_angle_rmse_rad"]
     assert f"the prediction's are {ratios[0]:.2f}x and {ratios[1]:.2f}x these" in result.output
@@ -190,14 +190,14 @@ def test_fused_halves_the_camera_error(tmp_path: Path, overrides: tuple[str, ...
 
     Measured 0.28 / 0.44 (ice tea, 1 cm off centre, turns 69 deg) and 0.27 / 0.48 (coffee, turns 74 deg).
     """
-    m = predict(trial_with(*overrides, "predictor.type=fused"), tmp_path / "f.mcap", 0)["metrics"]
+    m = predict(trial_with(*overrides, "predictor.type=fused"), tmp_path / "f.mcap", 0).to_json()["metrics"]
     assert m["position_rmse_m"] <= 0.5 * m["camera_position_rmse_m"]
     assert m["angle_rmse_rad"] <= 0.5 * m["camera_angle_rmse_rad"]
 
 
 def test_fused_with_a_1_hz_camera_stays_within_a_centimetre(tmp_path: Path) -> None:
     m = predict(trial_with(*COFFEE_OFF, "predictor.type=fused", "robot.sensors.camera.rate=1"), tmp_path / "f.mcap", 0)
-    assert m["metrics"]["position_max_m"] < 0.01
+    assert m.metrics.position_max_m is not None and m.metrics.position_max_m < 0.01
 
 
 def _lag_along_motion(log: Path) -> float:
@@ -257,8 +257,8 @@ def test_replay_reproduces_the_online_prediction_exactly(tmp_path: Path, kind: s
     # A late camera makes the order of arrivals matter: it must be the run's.
     online = predict(trial_with(f"predictor.type={kind}", "robot.sensors.camera.latency=0.05"), tmp_path / "on.mcap", 0)
     again = replay(tmp_path / "on.mcap", tmp_path / "again.mcap")
-    assert again["metrics"] == online["metrics"]
-    assert analyze_log(tmp_path / "again.mcap").metrics == again["metrics"]
+    assert again.metrics == online.metrics
+    assert analyze_log(tmp_path / "again.mcap").metrics == again.metrics
     on = read_log(tmp_path / "on.mcap").messages["/predict/object"]
     re = read_log(tmp_path / "again.mcap").messages["/predict/object"]
     assert on == re
@@ -270,8 +270,8 @@ def test_replay_with_a_slower_camera_and_another_predictor(tmp_path: Path) -> No
     predict(trial_with(), tmp_path / "on.mcap", 0)
     slow = replay(tmp_path / "on.mcap", tmp_path / "slow.mcap", predictor="fused", camera_rate=1.0)
     # 15.7 s of a 15 Hz camera thinned to 1 Hz: one pose a second.
-    assert slow["predictor"] == "fused" and 15 <= slow["camera_poses"] <= 17
-    assert slow["metrics"]["position_max_m"] < 0.01
+    assert slow.predictor == "fused" and 15 <= slow.camera_poses <= 17
+    assert slow.metrics.position_max_m is not None and slow.metrics.position_max_m < 0.01
     runner = CliRunner()
     bad = runner.invoke(
         app, ["replay", str(tmp_path / "on.mcap"), "--camera-rate", "0", "-o", str(tmp_path / "x.mcap")]

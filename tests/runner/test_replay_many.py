@@ -16,10 +16,12 @@ import pytest
 from mcube_files import TRAVEL, UNIX, streams, travel, write_json
 from typer.testing import CliRunner
 
+from pushcli.analysis.metrics import PredictMetrics
 from pushcli.cli import app
 from pushcli.paths import portable
 from pushcli.runner.import_mcube import import_mcube
 from pushcli.runner.replay import aggregate, find_logs, targets
+from pushcli.summaries import Head, Refused, ReplaySummary
 
 RECT1 = Path(__file__).resolve().parents[2] / "configs" / "objects" / "mcube-rect1.yaml"
 DRIFTS = (0.0, 0.002, 0.005, 0.009)  # m sideways over the push, one log each
@@ -36,7 +38,7 @@ def logs(tmp_path_factory: pytest.TempPathFactory) -> list[Path]:
         obj[:, 2] += drift * travel(obj[:, 0] - UNIX) / TRAVEL  # the plate's y, along with the push
         source = write_json(folder / f"push-{i}.json", data)
         (summary,) = import_mcube([source], RECT1, folder / "logs" / f"push-{i}.mcap")
-        assert summary["log"] == portable(folder / "logs" / f"push-{i}.mcap")
+        assert summary.log == portable(folder / "logs" / f"push-{i}.mcap")
         made.append(folder / "logs" / f"push-{i}.mcap")
     return made
 
@@ -132,12 +134,27 @@ def test_names_met_again_in_the_output_folder_are_numbered(tmp_path: Path) -> No
 
 
 def test_the_aggregate_leaves_out_refused_logs_and_missing_values() -> None:
+    def replayed(**metrics: float | None) -> ReplaySummary:
+        head = Head("replay", "t", 0, "x.replay.mcap")
+        return ReplaySummary(
+            head=head,
+            success=None,
+            source="x.mcap",
+            predictor="paper",
+            camera_rate_hz=None,
+            open_loop=False,
+            contact="force",
+            metrics=PredictMetrics(**metrics),
+            camera_poses=1,
+        )
+
     results = [
-        {"metrics": {"a_m": 1.0, "b_rad": None}},
-        {"metrics": {"a_m": 3.0, "b_rad": 2.0}},
-        {"source": "x", "error": "x: bad"},
+        replayed(position_rmse_m=1.0, angle_rmse_rad=None),
+        replayed(position_rmse_m=3.0, angle_rmse_rad=2.0),
+        Refused("replay", "x", "x: bad", True),
     ]
     totals = aggregate(results)
-    assert (totals["logs"], totals["replayed"], totals["refused"]) == (3, 2, 1)
-    assert totals["metrics"]["a_m"] == {"median": 2.0, "p90": pytest.approx(2.8)}  # 1 + 0.9 (3 - 1)
-    assert totals["metrics"]["b_rad"] == {"median": 2.0, "p90": 2.0}
+    assert (totals.logs, totals.replayed, totals.refused) == (3, 2, 1)
+    assert totals.metrics["position_rmse_m"] == {"median": 2.0, "p90": pytest.approx(2.8)}  # 1 + 0.9 (3 - 1)
+    assert totals.metrics["angle_rmse_rad"] == {"median": 2.0, "p90": 2.0}
+    assert totals.metrics["camera_angle_rmse_rad"] == {"median": None, "p90": None}

@@ -13,6 +13,7 @@ from typer.testing import CliRunner
 from pushcli.cli import app
 from pushcli.config import load_trial, parse_override
 from pushcli.runner.simulate import simulate
+from pushcli.summaries import SimulateSummary
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 PREDICT = CONFIGS / "trials" / "predict-icetea.yaml"
@@ -26,21 +27,21 @@ IDLE = [
 ]
 
 
-def run(tmp_path: Path, sets: list[str], seed: int = 0, name: str = "run.mcap") -> tuple[dict, Path]:  # type: ignore[type-arg]
+def run(tmp_path: Path, sets: list[str], seed: int = 0, name: str = "run.mcap") -> tuple[SimulateSummary, Path]:
     trial = load_trial(PREDICT, [parse_override(s) for s in sets])
     path = tmp_path / name
     return simulate(trial, path, seed), path
 
 
 @pytest.fixture(scope="module")
-def idle(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict, Path]:  # type: ignore[type-arg]
+def idle(tmp_path_factory: pytest.TempPathFactory) -> tuple[SimulateSummary, Path]:  # type: ignore[type-arg]
     return run(tmp_path_factory.mktemp("idle"), IDLE)
 
 
-def test_rates_are_exact(idle: tuple[dict, Path]) -> None:  # type: ignore[type-arg]
+def test_rates_are_exact(idle: tuple[SimulateSummary, Path]) -> None:  # type: ignore[type-arg]
     summary, path = idle
     logged = messages(path)
-    duration = summary["sim_time_s"]
+    duration = summary.sim_time_s
     for topic in ("/truth/object", "/truth/finger", "/sensors/fingertip", "/arm/joints"):
         times = np.array([t for t, _, _ in logged[topic]])
         assert len(times) == round(duration * 120) + 1
@@ -49,7 +50,7 @@ def test_rates_are_exact(idle: tuple[dict, Path]) -> None:  # type: ignore[type-
         assert len(logged[topic]) == round(duration * 30) + 1
 
 
-def test_message_times_equal_log_times(idle: tuple[dict, Path]) -> None:  # type: ignore[type-arg]
+def test_message_times_equal_log_times(idle: tuple[SimulateSummary, Path]) -> None:  # type: ignore[type-arg]
     _, path = idle
     for topic, items in messages(path).items():
         for log_time, publish_time, body in items:
@@ -64,7 +65,7 @@ def truth_at(logged: dict, topic: str = "/truth/object") -> dict[int, dict]:  # 
     return {t: body for t, _, body in logged[topic]}
 
 
-def test_noise_is_what_the_config_says(idle: tuple[dict, Path]) -> None:  # type: ignore[type-arg]
+def test_noise_is_what_the_config_says(idle: tuple[SimulateSummary, Path]) -> None:  # type: ignore[type-arg]
     _, path = idle
     logged = messages(path)
     finger = truth_at(logged, "/truth/finger")
@@ -82,9 +83,9 @@ def test_noise_is_what_the_config_says(idle: tuple[dict, Path]) -> None:  # type
     assert np.std([b["theta"] - o["theta"] for b, o in seen]) == pytest.approx(0.02, rel=0.1)
 
 
-def test_dropout_fraction(idle: tuple[dict, Path]) -> None:  # type: ignore[type-arg]
+def test_dropout_fraction(idle: tuple[SimulateSummary, Path]) -> None:  # type: ignore[type-arg]
     summary, path = idle
-    captured = round(summary["sim_time_s"] * 120) + 1
+    captured = round(summary.sim_time_s * 120) + 1
     delivered = len(messages(path)["/sensors/camera"])
     late = round(0.05 * 120)  # frames captured in the last latency (0.05 s) have not arrived at the end
     assert (captured - delivered - late) / captured == pytest.approx(0.2, abs=0.03)
@@ -134,7 +135,7 @@ def test_changing_one_sensor_leaves_the_other_alone(tmp_path: Path) -> None:
     assert messages(a)["/sensors/camera"] == messages(b)["/sensors/camera"]
 
 
-def test_foxglove_and_pushcli_messages_validate_against_their_schemas(idle: tuple[dict, Path]) -> None:  # type: ignore[type-arg]
+def test_foxglove_and_pushcli_messages_validate_against_their_schemas(idle: tuple[SimulateSummary, Path]) -> None:  # type: ignore[type-arg]
     _, path = idle
     found = schemas(path)
     logged = messages(path)
@@ -147,7 +148,7 @@ def test_foxglove_and_pushcli_messages_validate_against_their_schemas(idle: tupl
     assert found["/events"][0] == "foxglove.Log"
 
 
-def test_scene_entities_keep_their_ids(idle: tuple[dict, Path]) -> None:  # type: ignore[type-arg]
+def test_scene_entities_keep_their_ids(idle: tuple[SimulateSummary, Path]) -> None:  # type: ignore[type-arg]
     _, path = idle
     ids = {tuple(e["id"] for e in body["entities"]) for _, _, body in messages(path)["/scene"]}
     assert ids == {("object", "finger", "force", "arm")}
@@ -236,7 +237,7 @@ def test_camera_bias_shifts_every_pose(tmp_path: Path) -> None:
 
 def test_a_poke_after_the_path_still_happens(tmp_path: Path) -> None:
     summary, path = run(tmp_path, ["perturbations=[{time: 20.0, impulse: [0.0, 0.05]}]"])
-    assert summary["sim_time_s"] > 20.0
+    assert summary.sim_time_s > 20.0
     assert any("perturbation" in body["message"] for _, _, body in messages(path)["/events"])
 
 

@@ -23,6 +23,7 @@ from pushcli.cli import app
 from pushcli.config import load_sweep
 from pushcli.config.types import TrialSpec
 from pushcli.errors import ConfigError
+from pushcli.summaries import RunSummary
 from pushcli.sweep.plan import plan_sweep, trial_seed
 from pushcli.sweep.results import ResultsTable, read_rows
 from pushcli.sweep.run import run_trial, sweep
@@ -264,7 +265,7 @@ def test_one_and_two_workers_give_the_same_table(tmp_path: Path) -> None:
     assert float(rows[0]["position_rmse_m"]) > 0
 
 
-def dies_or_fails(trial: TrialSpec, seed: int, out_dir: Path) -> dict[str, Any]:
+def dies_or_fails(trial: TrialSpec, seed: int, out_dir: Path) -> RunSummary:
     """A test trial: id 1 kills its worker every time, id 3 the first time only, id 4 raises."""
     if trial.name.endswith("-0001"):
         os.kill(os.getpid(), signal.SIGKILL)
@@ -286,7 +287,7 @@ def test_a_failing_or_killed_trial_is_a_row_and_the_sweep_goes_on(tmp_path: Path
     assert rows["3"]["status"] == "ok"  # killed once beside another trial, then fine alone
     assert rows["4"]["error"] == "RuntimeError: the trial broke on two lines"
     assert [rows[i]["status"] for i in "025"] == ["ok"] * 3, [rows[i]["error"] for i in "025"]
-    assert (summary["completed"], summary["failed"], summary["pending"]) == (4, 2, 0)
+    assert (summary.completed, summary.failed, summary.pending) == (4, 2, 0)
 
 
 def test_resume_runs_only_what_is_missing_and_refuses_another_sweep(tmp_path: Path) -> None:
@@ -298,7 +299,7 @@ def test_resume_runs_only_what_is_missing_and_refuses_another_sweep(tmp_path: Pa
     lines = (folder / "results.csv").read_text(encoding="utf-8").splitlines(keepends=True)
     (folder / "results.csv").write_text("".join(lines[:-2]) + lines[-2][:25], encoding="utf-8")
     summary = sweep(path, folder=folder, workers=2, resume=True)
-    assert summary["completed"] == 6
+    assert summary.completed == 6
     assert without_times(table(folder))[:4] == without_times(rows)[:4]
     assert [r["id"] for r in table(folder)] == [str(i) for i in range(6)]
     code, out = run_cli("sweep", str(path), "-o", str(folder))
@@ -390,7 +391,7 @@ def test_sigint_stops_the_sweep_with_130_and_a_consistent_table(tmp_path: Path) 
     assert (folder / "results.csv").read_text(encoding="utf-8").endswith("\n")
     assert len(rows) < 24 and len({r["id"] for r in rows}) == len(rows)
     summary = sweep(path, folder=folder, workers=2, resume=True)
-    assert summary["completed"] == 24 and [r["id"] for r in table(folder)] == [str(i) for i in range(24)]
+    assert summary.completed == 24 and [r["id"] for r in table(folder)] == [str(i) for i in range(24)]
 
 
 def test_json_summary_of_a_sweep(tmp_path: Path) -> None:
