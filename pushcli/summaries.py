@@ -108,12 +108,13 @@ class RunSummary:
     @classmethod
     def from_json(cls, data: dict[str, Any]) -> Self:
         """Read the JSON object back (``to_json``'s inverse): each field from its key, through the
-        class's ``READERS``; an optional key that is not there keeps its default.
+        class's ``READERS``; an optional key that is not there keeps its default, a key that is no
+        field is left out.
 
         Raises
         ------
         KeyError, TypeError
-            For an object without a key the class needs, or with one it does not have.
+            For an object without a key the class needs.
         """
         values: dict[str, Any] = {"head": Head.from_json(data)}
         for f in fields(cls):

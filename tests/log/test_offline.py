@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+from pushcli.analysis.metrics import SimulateMetrics
 from pushcli.cli import app
 from pushcli.log.reader import read_info, read_log
 
@@ -182,7 +183,8 @@ def test_a_log_cut_before_its_summary_is_titled_from_recomputed_metrics(
     assert read_log(cut).summary() is None
     scene, _, _ = figure_inputs(cut)
     m = analyze_log(cut).metrics
-    travel, turn = 1000 * m["object_travel_m"], np.degrees(m["object_rotation_rad"])
+    assert isinstance(m, SimulateMetrics)
+    travel, turn = 1000 * m.object_travel_m, np.degrees(m.object_rotation_rad)
     assert scene.outcome.startswith(f"object moved {travel:.1f} mm, turned {turn:.1f} deg")
     assert scene.outcome.endswith("(recomputed: the log has no summary)")
 

@@ -256,7 +256,7 @@ def test_one_and_two_workers_give_the_same_table(tmp_path: Path) -> None:
     path = write(tmp_path, TINY)
     one = sweep(path, folder=tmp_path / "one", workers=1)
     two = sweep(path, folder=tmp_path / "two", workers=2)
-    assert one["completed"] == two["completed"] == 6 and one["failed"] == 0
+    assert one.completed == two.completed == 6 and one.failed == 0
     assert without_times(table(tmp_path / "one")) == without_times(table(tmp_path / "two"))
     rows = table(tmp_path / "one")
     assert [r["id"] for r in rows] == [str(i) for i in range(6)]
@@ -430,7 +430,7 @@ def test_a_dask_cluster_gives_the_process_pools_results(tmp_path: Path) -> None:
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         on_dask = sweep(path, folder=tmp_path / "dask", scheduler=cluster.scheduler_address)
     local = sweep(path, folder=tmp_path / "local", workers=2)
-    assert on_dask["completed"] == local["completed"] == 6
+    assert on_dask.completed == local.completed == 6
     assert without_times(table(tmp_path / "dask")) == without_times(table(tmp_path / "local"))
 
 
