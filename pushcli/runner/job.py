@@ -14,7 +14,7 @@ import contextlib
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any, Generic, Protocol, TypeVar
 
 from pushcli.config.types import TrialSpec
 from pushcli.log.writer import Keep, LogWriter
@@ -23,6 +23,9 @@ from pushcli.robot.base import RobotStack
 from pushcli.runner.record import Recorder
 from pushcli.runner.trial import RunStats, TrialLoop
 from pushcli.streams import NS
+from pushcli.summaries import Head, RunSummary
+
+S = TypeVar("S", bound=RunSummary)
 
 
 class Source(Protocol):
@@ -38,7 +41,7 @@ class Source(Protocol):
 
 
 @dataclass
-class Job:
+class Job(Generic[S]):
     """What one command runs.
 
     Parameters
@@ -50,16 +53,17 @@ class Job:
     opening : str or None
         The run's first event (none for a playback: the recorded run's events are its own).
     result : callable
-        ``result(stats) -> dict``: the summary's keys after its times (``success``, ``metrics``,
-        ``stop_reason`` and the command's own), from what the run recorded.
+        ``result(stats, head) -> summary``: the command's typed summary (:mod:`pushcli.summaries`)
+        with ``head``, from what the run recorded.
     header : dict
-        The command's own keys right after ``command``, ``trial``, ``seed`` and ``log``.
+        The command's own keys right after ``command``, ``trial``, ``seed`` and ``log``, as the
+        summary of a run that stops early records them.
     """
 
     command: str
     robot: RobotStack
     opening: str | None
-    result: Callable[[RunStats], dict[str, Any]]
+    result: Callable[[RunStats, Head], S]
     header: dict[str, Any] = field(default_factory=dict)
 
 
@@ -67,10 +71,10 @@ def run_job(
     trial: TrialSpec,
     out: Path | None,
     seed: int,
-    job: Job,
+    job: Job[S],
     keep: Keep = "full",
     source: Callable[[RobotStack, Recorder], Source] | None = None,
-) -> dict[str, Any]:
+) -> S:
     """Run ``job`` on ``trial``: the log at ``out`` (keeping what ``keep`` says; with ``out`` None,
     no log: the record is kept in memory only and the summary's ``log`` is None), in the simulator
     with the sensors' noise from ``seed`` unless ``source(robot, record)`` makes another source;
@@ -84,6 +88,7 @@ def run_job(
         the summary so far.
     """
     log_path = portable(out) if out is not None else None
+    # What the summary holds before the run: a run that stops early records it with its error.
     summary: dict[str, Any] = {"command": job.command, "trial": trial.name, "seed": seed, "log": log_path}
     summary.update(job.header)
     writer = LogWriter(out, job.command, seed, trial.resolved_yaml, keep=keep) if out is not None else None
@@ -94,7 +99,6 @@ def run_job(
             loop.event(0, job.opening)
         stats = loop.run_recorded(summary)
         t = stats.end
-        summary.update(sim_time_s=t / NS, wall_time_s=stats.wall_time)
-        summary.update(job.result(stats))
-        record.summary(t, summary)
-    return summary
+        result = job.result(stats, Head(job.command, trial.name, seed, log_path, t / NS, stats.wall_time))
+        record.summary(t, result.to_json())
+    return result

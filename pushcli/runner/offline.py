@@ -6,18 +6,19 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from pushcli import topics
-from pushcli.analysis.metrics import closest_gap, run_metrics
+from pushcli.analysis.metrics import Metrics, PushMetrics, SimulateMetrics, closest_gap, run_metrics
 from pushcli.analysis.recorded import Recorded
 from pushcli.config.loader import load_trial_text
 from pushcli.config.overrides import Override, make_override
 from pushcli.config.types import TrialSpec
 from pushcli.errors import ConfigError, InputError
 from pushcli.log.reader import LogData, read_log
+from pushcli.model.params import Estimate
 from pushcli.streams import NS
 
 if TYPE_CHECKING:
@@ -30,7 +31,7 @@ class Analysis:
 
     data: LogData
     command: str
-    metrics: dict[str, Any]
+    metrics: Metrics | dict[str, Estimate]  # an exploration's: its estimates, by parameter
     success: bool | None = None  # a push's, by the rule its run applied
     warnings: tuple[str, ...] = ()  # a prediction's: the finger never touched the object
 
@@ -89,6 +90,7 @@ def _analysis(log: Path, data: LogData) -> Analysis:
 
         trial = trial_of(log, data)
         metrics = run_metrics(command, recorded(data), trial.goal, gap_function(trial))
+        assert isinstance(metrics, PushMetrics)
         return Analysis(data, command, metrics, success=push_success(metrics))
     if command == "explore":
         return Analysis(data, command, _explore_estimates(log, data))
@@ -97,11 +99,11 @@ def _analysis(log: Path, data: LogData) -> Analysis:
     )
 
 
-def _explore_estimates(log: Path, data: LogData) -> dict[str, Any]:
+def _explore_estimates(log: Path, data: LogData) -> dict[str, Estimate]:
     """An exploration's estimates again: the recorded streams fed to a new exploration program as the
     run fed them (it is deterministic, so it takes the same decisions and measures the same samples);
-    ``{name: {value, std, n}}`` for the parameters measured, as in the run's summary."""
-    from pushcli.runner.explore import estimate_fields, estimates_of
+    the parameters measured, as in the run's summary."""
+    from pushcli.runner.explore import estimates_of
     from pushcli.runner.playback import Playback, arrivals
     from pushcli.runner.stacks import explorer_for
 
@@ -115,7 +117,7 @@ def _explore_estimates(log: Path, data: LogData) -> dict[str, Any]:
         raise InputError(f"{log}: no fingertip or joint stream to explore from")
     robot = explorer_for(trial)
     Playback(robot, arrivals(trial, streams)).run()
-    return {name: estimate_fields(e) for name, e in estimates_of(robot.record).items()}
+    return estimates_of(robot.record)
 
 
 def recorded(data: LogData) -> Recorded:
@@ -143,25 +145,34 @@ def recorded(data: LogData) -> Recorded:
 def _outcome(log: Path, data: LogData, command: str) -> str:
     """The run's outcome for the figure's title: from its summary, or, for a log cut short before
     it, from the metrics recomputed (an imported push: how the object moved)."""
-    from pushcli.analysis.outcome import outcome
+    from pushcli.analysis import outcome as words
+    from pushcli.summaries import summary_from_json
 
+    if command == "import":  # its summary has its checks; how the object moved is in its streams
+        moved = run_metrics("simulate", recorded(data))
+        return words.travel_outcome(moved if isinstance(moved, SimulateMetrics) else None)
     summary = data.summary()
-    if command == "import":
-        summary = {"metrics": run_metrics("simulate", recorded(data))}
-    if summary is not None:
-        return outcome(command, summary)
+    try:
+        typed = None if summary is None else summary_from_json(summary)
+    except ValueError:  # a summary of another version's keys: what its streams say instead
+        typed = None
+    if typed is not None:
+        return words.outcome(typed)
     try:
         found = _analysis(log, data)
     except InputError as error:
         return f"no summary in the log, nothing to recompute it from ({error})"
-    if command == "explore":
-        recomputed: dict[str, Any] = {"estimates": found.metrics}
-    else:  # no verdict on a run cut short: where it got to, when
-        recomputed = {"metrics": found.metrics, "warnings": list(found.warnings)}
-        recomputed["sim_time_s"] = (
-            data.messages[topics.TRUTH_OBJECT][-1]["t"] / NS if topics.TRUTH_OBJECT in data.messages else None
-        )
-    return outcome(command, recomputed) + " (recomputed: the log has no summary)"
+    m = found.metrics
+    if isinstance(m, dict):
+        text = words.explore_outcome(m)
+    elif isinstance(m, PushMetrics):  # no verdict on a run cut short: where it got to, when
+        truth = data.messages.get(topics.TRUTH_OBJECT)
+        text = words.push_outcome(m, None, truth[-1]["t"] / NS if truth else None)
+    elif isinstance(m, SimulateMetrics):
+        text = words.travel_outcome(m)
+    else:
+        text = words.prediction_outcome(m, found.warnings)
+    return text + " (recomputed: the log has no summary)"
 
 
 def plot_log(log: Path, out: Path | None = None) -> tuple[Path, LogData]:

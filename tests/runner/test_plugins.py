@@ -80,11 +80,11 @@ def test_a_program_made_from_the_setup_alone_pushes_as_the_builtin(tmp_path: Pat
     theirs = load_trial(PUSH, [parse_override("time_limit=8.0")])
     ours = push(load_trial(mine), tmp_path / "mine.mcap", 0)
     builtin = push(theirs, tmp_path / "builtin.mcap", 0)
-    assert ours["metrics"] == builtin["metrics"]
+    assert ours.metrics == builtin.metrics
     for topic in ("/truth/object", "/control/command", "/predict/object"):
         a, b = read_log(tmp_path / "mine.mcap").messages[topic], read_log(tmp_path / "builtin.mcap").messages[topic]
         assert a == b and len(a) > 500
-    assert (ours["stop_reason"], ours["pushes"]) == (builtin["stop_reason"], builtin["pushes"])
+    assert (ours.stop_reason, ours.pushes) == (builtin.stop_reason, builtin.pushes)
 
 
 def test_the_example_law_pushes_and_passes_the_checks(tmp_path: Path) -> None:
@@ -96,7 +96,7 @@ def test_the_example_law_pushes_and_passes_the_checks(tmp_path: Path) -> None:
     assert check_stack(lambda: stacks.pusher_for(short), short) > 1000
     summary = push(trial, tmp_path / "law.mcap", 0)
     # Measured at this commit: 1.8 mm, 3.0 deg from the goal (docs/plugins.md#a-controller-law).
-    assert summary["success"] is True
+    assert summary.success is True
     lateral = [m["v_lat"] for m in read_log(tmp_path / "law.mcap").messages["/control/command"]]
     assert any(v != 0.0 for v in lateral)  # the law steered
 
@@ -108,10 +108,11 @@ def test_the_example_predictor_predicts_and_passes_the_check(tmp_path: Path) -> 
     assert check_predictor(predictor) > 1000
     ours = predict(trial, tmp_path / "cv.mcap", 0)
     paper = predict(load_trial(PREDICT), tmp_path / "paper.mcap", 0)
-    assert ours["predictor"] == PREDICTOR and paper["predictor"] == "paper"
+    assert ours.predictor == PREDICTOR and paper.predictor == "paper"
     # The same world and camera; the model between camera poses is what makes the paper's better.
-    assert ours["metrics"]["camera_position_rmse_m"] == paper["metrics"]["camera_position_rmse_m"]
-    assert ours["metrics"]["position_rmse_m"] > paper["metrics"]["position_rmse_m"]
+    assert ours.metrics.camera_position_rmse_m == paper.metrics.camera_position_rmse_m
+    assert ours.metrics.position_rmse_m is not None and paper.metrics.position_rmse_m is not None
+    assert ours.metrics.position_rmse_m > paper.metrics.position_rmse_m
 
 
 def test_replay_runs_a_predictor_named_on_the_command_line(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
@@ -165,7 +166,7 @@ def test_a_sweep_runs_a_program_in_worker_processes(tmp_path: Path) -> None:
         "high: [0.55, 0.06, 0.0]}}\n"
     )
     summary = sweep(path, folder=tmp_path / "out", workers=2)
-    assert summary["completed"] == 2 and summary["failed"] == 0
+    assert summary.completed == 2 and summary.failed == 0
 
 
 def test_a_sweep_compares_the_paper_law_with_a_users(tmp_path: Path) -> None:
@@ -181,7 +182,7 @@ def test_a_sweep_compares_the_paper_law_with_a_users(tmp_path: Path) -> None:
         """)
     )
     summary = sweep(path, folder=tmp_path / "out", workers=2)
-    assert summary["completed"] == 2 and summary["failed"] == 0
+    assert summary.completed == 2 and summary.failed == 0
     with open(tmp_path / "out" / "results.csv", encoding="utf-8", newline="") as file:
         rows = list(csv.DictReader(file))
     assert sorted(row["controller.law"] for row in rows) == sorted(["paper", LAW])

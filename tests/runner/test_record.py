@@ -78,13 +78,14 @@ def test_a_run_without_a_log_is_the_run_with_one(tmp_path: Path, monkeypatch: py
     monkeypatch.chdir(tmp_path)
     trial = load_trial(PUSH, [])
     logged = push(trial, tmp_path / "push.mcap", 3)
-    unlogged = push(trial, None, 3)  # type: ignore[arg-type]
-    assert unlogged["log"] is None and logged["log"] is not None
+    unlogged = push(trial, None, 3)
+    assert unlogged.log is None and logged.log is not None
     assert sorted(os.listdir(tmp_path)) == ["push.mcap"]
-    for summary in (logged, unlogged):
-        del summary["log"], summary["wall_time_s"]
-    assert unlogged == logged
-    assert logged["metrics"]["path_length_m"] > 0.0  # the push moved the object: a run to compare
+    texts = [summary.to_json() for summary in (logged, unlogged)]
+    for text in texts:
+        del text["log"], text["wall_time_s"]
+    assert texts[0] == texts[1]
+    assert logged.metrics.path_length_m is not None and logged.metrics.path_length_m > 0.0  # it moved: a run to compare
 
 
 def test_an_event_kept_but_not_logged(tmp_path: Path) -> None:
