@@ -14,10 +14,10 @@ import os
 import signal
 import sys
 import warnings
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any, NoReturn, TypeVar
+from typing import TYPE_CHECKING, Annotated, Any, NoReturn
 
 import typer
 
@@ -26,9 +26,7 @@ from pushcli import __version__
 if TYPE_CHECKING:
     from pushcli.config.overrides import Override
     from pushcli.config.types import TrialSpec
-    from pushcli.summaries import RunSummary
-
-S = TypeVar("S", bound="RunSummary")
+    from pushcli.runner.commands import Command, TrialSummary
 
 
 PANEL_CONFIG = "Configs and the model"
@@ -187,19 +185,23 @@ def overrides(values: list[str] | None) -> list[Override]:
 
 
 def run_trial_file(
+    command: Command,
     trial_file: Path,
     set_: list[str] | None,
     out: Path | None,
     seed: int | None,
-    run: Callable[[TrialSpec, Path, int], S],
-) -> tuple[TrialSpec, S]:
+    estimates_out: Path | None = None,
+) -> tuple[TrialSpec, TrialSummary]:
     """Load a trial (with --set), pick its log path (-o or the default) and seed (--seed or the
-    trial's), and run it; return the trial and the run's summary."""
-    from pushcli.config import load_trial
+    trial's), and run ``command`` on it as ``pushcli.run`` does (one code path); return the trial and
+    the run's summary."""
+    from pushcli.api import load_trial
+    from pushcli.runner.commands import run_command
     from pushcli.runner.simulate import default_log_path
 
-    trial = load_trial(trial_file, overrides(set_))
-    return trial, run(trial, out or default_log_path(trial), trial.seed if seed is None else seed)
+    trial = load_trial(trial_file, set_ or None)
+    path = out or default_log_path(trial)
+    return trial, run_command(command, trial, path, trial.seed if seed is None else seed, estimates_out=estimates_out)
 
 
 def _version(value: bool) -> None:

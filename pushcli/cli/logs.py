@@ -3,20 +3,17 @@
 
 from __future__ import annotations
 
-import dataclasses
 import sys
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Annotated
 
 import typer
 
 from pushcli.cli.common import PANEL_LOGS, JsonOption, app, emit_json, emit_json_lines, errors, import_app, say
 from pushcli.cli.render import show_analysis, show_fit, show_import, show_info, show_replay, show_replays
 
+
 #: ``pushcli fit --fit`` words -> the fit's parameter names.
-FIT_NAMES = {"scale": ("m_max_scale",), "mu": ("finger_mu",), "cof": ("cof_x", "cof_y")}
-
-
 @app.command(rich_help_panel=PANEL_LOGS)
 def replay(
     logs: Annotated[
@@ -199,30 +196,21 @@ def fit(
     push). [b]-o[/b] writes a belief YAML that a trial's belief: and [b]replay --belief[/b] accept.
     """
     with errors():
-        from pushcli.errors import InputError
-        from pushcli.runner.fit import belief_text, run_fit
+        from pushcli.runner.fit import contact_of, fit_names, run_fit, write_belief
 
-        words = [w.strip() for w in what.split(",") if w.strip()]
-        unknown = [w for w in words if w not in FIT_NAMES]
-        if unknown or not words:
-            raise InputError(f"--fit {what}: choose from {', '.join(FIT_NAMES)}")
-        if contact not in ("geometry", "force"):
-            raise InputError(f"--contact {contact}: choose geometry or force")
-        names = tuple(n for w in words for n in FIT_NAMES[w])
+        names = fit_names([w.strip() for w in what.split(",") if w.strip()], what)
+        how = contact_of(contact)
 
         def progress(calls: int, cost: float) -> None:
             print(f"\rfit        evaluation {calls}, cost {cost:.3g}", end="", file=sys.stderr, flush=True)
 
         live = sys.stderr.isatty()
-        how: Literal["force", "geometry"] = "force" if contact == "force" else "geometry"
         summary, _, obj, _ = run_fit(paths, object_file, names, probe_radius, how, progress if live else None)
         if live:
             print(file=sys.stderr)
         show_fit(summary, obj)
         if out is not None:
-            out.parent.mkdir(parents=True, exist_ok=True)
-            out.write_text(belief_text(summary, obj, paths))
-            summary = dataclasses.replace(summary, belief=str(out))
+            summary = write_belief(summary, obj, paths, out)
             say(f"wrote      {out} (belief: for a trial, or replay --belief)")
         emit_json(summary.to_json(), json_out)
 

@@ -33,9 +33,10 @@ def simulate(
 ) -> None:
     """Run a trial's scripted [b]finger_path[/b] in the simulator (no robot-side stack) and record it."""
     with errors(run=True):
-        from pushcli.runner.simulate import simulate as run_simulate
+        from pushcli.summaries import SimulateSummary
 
-        _, summary = run_trial_file(trial_file, set_, out, seed, run_simulate)
+        _, summary = run_trial_file("simulate", trial_file, set_, out, seed)
+        assert isinstance(summary, SimulateSummary)
         show_simulate(summary)
         emit_json(summary.to_json(), json_out)
 
@@ -55,9 +56,10 @@ def predict(
     /predict/object; its errors are printed beside the raw camera's.
     """
     with errors(run=True):
-        from pushcli.runner.predict import predict as run_predict
+        from pushcli.summaries import PredictSummary
 
-        _, summary = run_trial_file(trial_file, set_, out, seed, run_predict)
+        _, summary = run_trial_file("predict", trial_file, set_, out, seed)
+        assert isinstance(summary, PredictSummary)
         show_predict(summary)
         emit_json(summary.to_json(), json_out)
 
@@ -79,9 +81,10 @@ def push(
     5 deg of the goal. Exit 0 also for a miss; exit 2 for a goal off the table or out of reach.
     """
     with errors(run=True):
-        from pushcli.runner.push import push as run_push
+        from pushcli.summaries import PushSummary
 
-        _, summary = run_trial_file(trial_file, set_, out, seed, run_push)
+        _, summary = run_trial_file("push", trial_file, set_, out, seed)
+        assert isinstance(summary, PushSummary)
         show_push(summary)
         emit_json(summary.to_json(), json_out)
 
@@ -166,17 +169,13 @@ def explore(
     repetitions' spread.
     """
     with errors(run=True):
-        from pushcli.config.types import TrialSpec
         from pushcli.errors import InputError
-        from pushcli.runner.explore import explore as run_explore
         from pushcli.summaries import ExploreSummary
 
-        def run(trial: TrialSpec, path: Path, seed: int) -> ExploreSummary:
-            if estimates_out is not None and estimates_out.is_dir():
-                raise InputError(f"--estimates-out {estimates_out}: is a folder; give a file name")
-            return run_explore(trial, path, seed, estimates_out)
-
-        trial, summary = run_trial_file(trial_file, set_, out, seed, run)
+        if estimates_out is not None and estimates_out.is_dir():
+            raise InputError(f"--estimates-out {estimates_out}: is a folder; give a file name")
+        trial, summary = run_trial_file("explore", trial_file, set_, out, seed, estimates_out)
+        assert isinstance(summary, ExploreSummary)
         show_explore(summary, trial.object.name)
         emit_json(summary.to_json(), json_out)
         failure = summary.failure

@@ -47,7 +47,7 @@ def default_estimates_path(log: Path) -> Path:
 
 
 def explore(
-    trial: TrialSpec, out: Path, seed: int, estimates_out: Path | None = None, keep: Keep = "full"
+    trial: TrialSpec, out: Path | None, seed: int, estimates_out: Path | None = None, keep: Keep = "full"
 ) -> ExploreSummary:
     """Run exploration on the trial's object, write the log and (if every action worked) the estimates.
 
@@ -64,7 +64,8 @@ def explore(
         When the simulation diverges; the log is finished first.
     """
     robot = explorer_for(trial)
-    path = estimates_out or default_estimates_path(out)
+    # The estimates file: where asked, else beside the log; a run without a log and not asked writes none.
+    path = estimates_out or (default_estimates_path(out) if out is not None else None)
 
     def result(stats: RunStats, head: Head) -> ExploreSummary:
         record = robot.record
@@ -96,14 +97,15 @@ def explore(
             object_moved_max_m=max(moved) if moved else None,
             stop_reason=stats.stop_reason,
             failure=failure,
-            estimates_file=portable(path) if success else None,
+            estimates_file=portable(path) if success and path is not None else None,
         )
 
     opening = f"exploration: {trial.repetitions} repetitions of touch, push, speed-up, finger slide"
     summary = run_job(trial, out, seed, Job("explore", robot, opening, result), keep)
-    if summary.success:  # once the log it names is finished
+    if summary.success and path is not None:  # once the log it names is finished
         found = estimates_of(robot.record)
-        source: dict[str, str | int | float] = {"trial": trial.name, "log": portable(out), "seed": seed}
+        logged = {"log": portable(out)} if out is not None else {}
+        source: dict[str, str | int | float] = {"trial": trial.name, **logged, "seed": seed}
         from pushcli.config import estimates_text  # the loader (pydantic, yaml): only when writing
 
         try:

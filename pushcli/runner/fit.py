@@ -8,6 +8,7 @@ dataset (read as ``pushcli import mcube`` reads them). The fit itself is
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections.abc import Callable, Sequence
@@ -21,7 +22,7 @@ from pushcli.config import load_object
 from pushcli.config.estimates import estimates_text
 from pushcli.config.types import ObjectSpec
 from pushcli.data import PROBE_RADIUS, OutlineFit, outline_fit
-from pushcli.errors import InputError
+from pushcli.errors import InputError, LogWriteError
 from pushcli.log.reader import read_log
 from pushcli.model.params import Estimate
 from pushcli.model.se2 import wrap_angle
@@ -222,3 +223,44 @@ def belief_text(summary: FitSummary, obj: ObjectSpec, paths: Sequence[Path]) -> 
         "contact": summary.contact,
     }
     return estimates_text(obj, values, source, by="fit")
+
+
+#: ``--fit``'s words and the parameters each stands for.
+FIT_NAMES = {"scale": ("m_max_scale",), "mu": ("finger_mu",), "cof": ("cof_x", "cof_y")}
+
+
+def fit_names(words: Sequence[str], given: str) -> tuple[str, ...]:
+    """The parameters that ``words`` (of :data:`FIT_NAMES`, as ``--fit`` gives them: ``given``) stand for.
+
+    Raises
+    ------
+    InputError
+        For an unknown word, or none.
+    """
+    unknown = [w for w in words if w not in FIT_NAMES]
+    if unknown or not words:
+        raise InputError(f"--fit {given}: choose from {', '.join(FIT_NAMES)}")
+    return tuple(n for w in words for n in FIT_NAMES[w])
+
+
+def contact_of(contact: str) -> Contact:
+    """``--contact``: geometry or force.
+
+    Raises
+    ------
+    InputError
+        For anything else.
+    """
+    if contact not in ("geometry", "force"):
+        raise InputError(f"--contact {contact}: choose geometry or force")
+    return "force" if contact == "force" else "geometry"
+
+
+def write_belief(summary: FitSummary, obj: ObjectSpec, paths: Sequence[Path], out: Path) -> FitSummary:
+    """Write the fit's belief YAML to ``out``; return the summary naming it (``belief``)."""
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(belief_text(summary, obj, paths))
+    except OSError as exc:
+        raise LogWriteError(f"cannot write the belief file {out}: {exc.strerror or exc}") from None
+    return dataclasses.replace(summary, belief=str(out))

@@ -11,6 +11,7 @@ from pushcli.analysis.metrics import CONTACT_GAP, closest_gap, predict_metrics
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.log.writer import Keep
+from pushcli.robot.base import RobotStack
 from pushcli.runner.job import Job, run_job
 from pushcli.runner.stacks import stack_for
 from pushcli.runner.trial import RunStats
@@ -39,8 +40,12 @@ def contact_warnings(gap: float | None) -> list[str]:
     ]
 
 
-def predict(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> PredictSummary:
+def predict(
+    trial: TrialSpec, out: Path | None, seed: int, keep: Keep = "full", stack: RobotStack | None = None
+) -> PredictSummary:
     """Run the trial's ``finger_path`` with its predictor online; write the log; score the prediction.
+
+    ``out`` None runs without a log; ``stack`` runs in place of the trial's own stack.
 
     A run whose finger never touched the object says so in its summary's ``warnings`` (a list of
     text, there only when it has one): its errors then do not test the prediction.
@@ -61,7 +66,8 @@ def predict(trial: TrialSpec, out: Path, seed: int, keep: Keep = "full") -> Pred
     if not trial.finger_path:
         raise InputError(f"{trial.name}: predict needs a finger_path (a list of {{to: [x, y], speed}})")
     kind = trial.predictor.type
-    robot = stack_for(trial, "predict")  # the predictor on the finger path, or the trial's program:
+    # The predictor on the finger path, the trial's program:, or a stack given (pushcli.run(stack=...)).
+    robot = stack_for(trial, "predict") if stack is None else stack
 
     def result(stats: RunStats, head: Head) -> PredictSummary:
         recorded = stats.recorded()

@@ -9,6 +9,7 @@ from pushcli.analysis.metrics import PushMetrics, push_metrics
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError
 from pushcli.log.writer import Keep
+from pushcli.robot.base import RobotStack
 from pushcli.robot.programs.push import Pusher, PushRecord
 from pushcli.runner.job import Job, run_job
 from pushcli.runner.predict import gap_function
@@ -26,8 +27,12 @@ def push_success(metrics: PushMetrics) -> bool:
     return bool(position is not None and angle is not None and position <= SUCCESS[0] and angle <= SUCCESS[1])
 
 
-def push(trial: TrialSpec, out: Path | None, seed: int, keep: Keep = "full") -> PushSummary:
+def push(
+    trial: TrialSpec, out: Path | None, seed: int, keep: Keep = "full", stack: RobotStack | None = None
+) -> PushSummary:
     """Approach and push the trial's object to its goal; write the log; score the outcome.
+
+    ``out`` None runs without a log; ``stack`` runs in place of the trial's own stack.
 
     Returns
     -------
@@ -48,7 +53,8 @@ def push(trial: TrialSpec, out: Path | None, seed: int, keep: Keep = "full") -> 
         where = f"{trial.source}: goal" if trial.source is not None else "goal"
         raise InputError(f"{where}: a push trial needs a goal pose [x, y, theta]")
     goal = trial.goal
-    pusher = stack_for(trial, "push")  # the pushing program, or the trial's program:
+    # The pushing program, the trial's program:, or a stack given (pushcli.run(stack=...)).
+    pusher = stack_for(trial, "push") if stack is None else stack
 
     def result(stats: RunStats, head: Head) -> PushSummary:
         recorded = stats.recorded()

@@ -21,7 +21,7 @@ def default_log_path(trial: TrialSpec, folder: Path = Path("logs")) -> Path:
     return folder / f"{trial.name}-{stamp}.mcap"
 
 
-def simulate(trial: TrialSpec, out: Path, seed: int) -> SimulateSummary:
+def simulate(trial: TrialSpec, out: Path | None, seed: int) -> SimulateSummary:
     """Run the trial's ``finger_path`` with no robot-side stack and write the log.
 
     Returns

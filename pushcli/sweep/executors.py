@@ -87,7 +87,8 @@ def _pool_execute(run: TrialFunction, job: Job) -> Outcome:
 
 def _warm_up() -> None:
     """A worker's first call: import what its trials will run (the commands of their tasks)."""
-    importlib.import_module("pushcli.sweep.worker")
+    for module in ("pushcli.sweep.worker", "pushcli.runner.push", "pushcli.runner.predict", "pushcli.runner.explore"):
+        importlib.import_module(module)
 
 
 def _watch(stop: Any, parent: int) -> None:

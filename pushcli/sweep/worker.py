@@ -7,26 +7,16 @@ from pathlib import Path
 
 from pushcli.config.types import TrialSpec
 from pushcli.log.writer import Keep
-from pushcli.runner.explore import explore
-from pushcli.runner.predict import predict
-from pushcli.runner.push import push
-from pushcli.summaries import ExploreSummary, PredictSummary, PushSummary
+from pushcli.runner.commands import TrialSummary, run_command
 
 
-def run_trial(
-    trial: TrialSpec, seed: int, out_dir: Path, keep: Keep = "full"
-) -> PushSummary | PredictSummary | ExploreSummary:
-    """Run one trial of a sweep with the command of its task; its log is ``out_dir/<trial name>.mcap``,
-    keeping what ``keep`` says (the sweep's ``log``).
+def run_trial(trial: TrialSpec, seed: int, out_dir: Path, keep: Keep = "full") -> TrialSummary:
+    """Run one trial of a sweep with the command of its task (as ``pushcli.run`` and the command line
+    run it); its log is ``out_dir/<trial name>.mcap``, keeping what ``keep`` says (the sweep's ``log``).
 
     Returns
     -------
     PushSummary or PredictSummary or ExploreSummary
         The command's summary (docs/summaries.md#keys-of-every-run).
     """
-    log = out_dir / f"{trial.name}.mcap"
-    if trial.task == "push":
-        return push(trial, log, seed, keep)
-    if trial.task == "predict":
-        return predict(trial, log, seed, keep)
-    return explore(trial, log, seed, keep=keep)
+    return run_command(trial.task, trial, out_dir / f"{trial.name}.mcap", seed, keep=keep)

@@ -389,3 +389,31 @@ def test_a_real_push_replayed_shows_the_probe_and_the_predicted_outline(
     assert {"finger path (measured)", "object (prediction)", "object (truth)"} <= set(names)
     assert not {"table edge", "arm reach", "arm base"} & set(names)  # the imported table and arm lie outside
     plt.close(fig)
+
+
+def test_the_api_imports_and_fits_as_the_commands_do(
+    tmp_path: Path,
+    mcube_file: tuple[Path, dict],  # type: ignore[type-arg]
+) -> None:
+    """``pushcli.import_mcube`` and ``pushcli.fit`` (docs/api.md#fit-and-import_mcube) give the
+    commands' summaries and files, to the last bit but the clock."""
+    pytest.importorskip("scipy")
+    import pushcli
+
+    path, _ = mcube_file
+    [imported] = pushcli.import_mcube([path], OBJECT, tmp_path / "api.mcap", probe_radius=0.008)
+    assert isinstance(imported, ImportSummary)
+    assert invoke(path, "--object", OBJECT, "-o", tmp_path / "cli.mcap", "--probe-radius", "0.008", "--json")[0] == 0
+    cli = last_json()
+    assert {**imported.to_json(), "log": None, "wall_time_s": 0} == {**cli, "log": None, "wall_time_s": 0}
+    fitted = pushcli.fit([tmp_path / "api.mcap"], OBJECT, fit=["scale"], probe_radius=0.008, out=tmp_path / "a.yaml")
+    args = ["fit", str(tmp_path / "api.mcap"), "--object", str(OBJECT), "--fit", "scale", "--probe-radius", "0.008"]
+    result = runner.invoke(app, [*args, "-o", str(tmp_path / "b.yaml"), "--json"])
+    assert result.exit_code == 0, result.stderr
+    by_cli = json.loads(result.stdout)
+    ours = fitted.summary
+    for summary in (ours, by_cli):
+        del summary["wall_time_s"], summary["belief"]
+    assert ours == by_cli and list(fitted.estimates) == ["m_max_scale"]
+    assert fitted.belief == tmp_path / "a.yaml"
+    assert (tmp_path / "a.yaml").read_text() == (tmp_path / "b.yaml").read_text()
