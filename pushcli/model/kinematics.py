@@ -16,6 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from pushcli.model._arrays import matrix, vector
 from pushcli.model._arrays import xy as _xy
+from pushcli.model._linalg import matvec
 from pushcli.model.se2 import rotate_twist
 
 Array = NDArray[np.float64]
@@ -211,7 +212,7 @@ def contact_point_velocity(V_O: ArrayLike, p_OC: ArrayLike) -> Array:
     ndarray, shape (..., 2)
         Velocity of that point, frame O (m/s).
     """
-    return np.asarray(np.einsum("...ij,...j->...i", D_matrix(p_OC), np.asarray(V_O, dtype=float)))
+    return matvec(D_matrix(p_OC), V_O)
 
 
 def velocity_direction(F_C: ArrayLike, p_OC: ArrayLike, rho: ArrayLike) -> Array:

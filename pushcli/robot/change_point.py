@@ -12,6 +12,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
+from pushcli.model._linalg import dot, matvec
 from pushcli.model.params import Estimate
 
 Array = NDArray[np.float64]
@@ -154,8 +155,8 @@ def ramp_top(
     if fits.any():
         with np.errstate(invalid="ignore", over="ignore"):
             weight = np.where(fits, np.exp(-0.5 * np.where(fits, total - total[best], 0.0)), 0.0)
-        top = float(weight @ np.where(fits, tops, 0.0) / weight.sum())
-        spread_of_place = float(weight @ np.where(fits, (tops - top) ** 2, 0.0) / weight.sum())
+        top = dot(weight, np.where(fits, tops, 0.0) / weight.sum())
+        spread_of_place = dot(weight, np.where(fits, (tops - top) ** 2, 0.0) / weight.sum())
     else:
         top, spread_of_place = float(lines.intercept[best] + lines.slope[best] * mid[best]), 0.0
     at = float(mid[best])
@@ -185,12 +186,12 @@ def hinge(t: Array, x: Array, begin: int, end: int) -> tuple[int, Array]:
     knees = ts[:-2]
     ramp = np.maximum(ts[None, :] - knees[:, None], 0.0)  # (candidates, samples)
     s1, sx = float(n), float(xs.sum())
-    sr, srr, srx = ramp.sum(1), (ramp * ramp).sum(1), ramp @ xs
+    sr, srr, srx = ramp.sum(1), (ramp * ramp).sum(1), matvec(ramp, xs)
     det = s1 * srr - sr**2
     ok = det > 1e-18
     v = np.where(ok, (s1 * srx - sr * sx) / np.where(ok, det, 1.0), 0.0)
     c = (sx - v * sr) / s1
-    sse = np.where(ok, float(xs @ xs) - c * sx - v * srx, np.inf)
+    sse = np.where(ok, dot(xs, xs) - c * sx - v * srx, np.inf)
     best = int(np.argmin(sse))
     sigma2 = max(float(sse[best]) / max(n - 3, 1), 1e-18)
     cost[begin : begin + len(knees)] = (sse - sse[best]) / sigma2

@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pushcli.errors import EstimationError
+from pushcli.model._linalg import convolve_same, dot, inverse, lstsq, matmul, matvec, norm
 from pushcli.model.limit_surface import normal_force
 from pushcli.model.params import Estimate
 from pushcli.robot.change_point import hinge, ramp_top
@@ -80,7 +81,7 @@ class _Breakaway:
 def _breakaway(
     t: Array, f: Array, x: Array, noise: float, settle: float, window: float, whole: bool = False
 ) -> _Breakaway:
-    smooth_f = np.convolve(f, np.ones(5) / 5.0, mode="same")
+    smooth_f = convolve_same(f, np.ones(5) / 5.0)
     if whole:  # the record starts with the ramp, in contact: only a rise must be seen
         if len(f) < 10 or float(smooth_f.max()) <= 5.0 * noise / np.sqrt(5.0):
             raise EstimationError(f"the force never rose above the noise ({noise:.3g} N std)")
@@ -97,7 +98,7 @@ def _breakaway(
     onset = start + int(moved[0])
     # Where it started to move: the knee of the advance, fitted up to its first 0.8 mm (a pusher
     # that speeds up once it sees motion makes a second knee there, which this mostly leaves out).
-    smooth = np.convolve(x, np.ones(5) / 5.0, mode="same")
+    smooth = convolve_same(x, np.ones(5) / 5.0)
     rest = float(np.median(x[start : start + 5]))
     early = np.flatnonzero(smooth[start : onset + 1] > rest + KNEE_TRAVEL)
     gave, motion = hinge(t, x, start, start + int(early[0]) if len(early) else onset)
@@ -174,7 +175,7 @@ def mass_window(
     (on the object) was seen nearly still.
     """
     first = int(np.searchsorted(t, t[steady - 1] - settle))
-    smooth = np.convolve(advance, np.ones(9) / 9.0, mode="same")
+    smooth = convolve_same(advance, np.ones(9) / 9.0)
     speed_now = np.gradient(smooth, t)
     still = np.flatnonzero(speed_now[first : steady - 4] < 0.3 * speed)
     if len(still):
@@ -226,13 +227,13 @@ def mass_from_acceleration(t: ArrayLike, force: ArrayLike, position: ArrayLike) 
     G = np.concatenate([[0.0], np.cumsum(impulse[:-1] * dt + 0.5 * f[1:] * dt**2)])
     base = np.stack([np.ones_like(tau), tau, -0.5 * tau**2], axis=-1)
     # With a constant force G is a multiple of t^2: the push must change its acceleration.
-    along = base @ np.linalg.lstsq(base, G, rcond=None)[0]
-    if float(np.linalg.norm(G - along)) < 1e-3 * float(np.linalg.norm(G)):
+    along = matvec(base, lstsq(base, G)[0])
+    if norm(G - along) < 1e-3 * norm(G):
         raise EstimationError("the push hardly changed its acceleration: mass and friction cannot be told apart")
     design = np.column_stack([base, G])
-    solution, residuals, _, _ = np.linalg.lstsq(design, x, rcond=None)
-    sigma2 = float(residuals[0]) / max(len(x) - 4, 1) if len(residuals) else 0.0
-    covariance = sigma2 * np.linalg.inv(design.T @ design)
+    solution, residual = lstsq(design, x)
+    sigma2 = residual / max(len(x) - 4, 1)
+    covariance = sigma2 * inverse(matmul(design.T, design))
     mu_g, inverse_mass = float(solution[2]), float(solution[3])
     if inverse_mass <= 0.0:
         raise EstimationError("the accelerating push gave no positive mass (the finger lost the object?)")
@@ -242,7 +243,7 @@ def mass_from_acceleration(t: ArrayLike, force: ArrayLike, position: ArrayLike) 
     var_w, var_c, cov_cw = covariance[3, 3], covariance[2, 2], covariance[2, 3]
     std_mass = float(np.sqrt(var_w)) * mass**2
     grad = np.array([mass, -mu_g * mass**2])  # dF/dc, dF/dw
-    std_friction = float(np.sqrt(max(grad @ np.array([[var_c, cov_cw], [cov_cw, var_w]]) @ grad, 0.0)))
+    std_friction = float(np.sqrt(max(dot(grad, matvec(np.array([[var_c, cov_cw], [cov_cw, var_w]]), grad)), 0.0)))
     n = len(x)
     return Estimate(mass, std_mass, n), Estimate(friction, std_friction, n)
 
@@ -321,7 +322,7 @@ def resting_motion(positions: Array, sigmas: float, floor: float) -> tuple[float
 def force_ratio(raw: list[tuple[float, float, float, float, float]], normal: Array, along: Array) -> float:
     """The force along the face over the force into it, over a few samples (t, fx, fy, x, y)."""
     force = np.array([r[1:3] for r in raw]).sum(axis=0)
-    return float(force @ along) / max(float(force @ normal), 1e-12)
+    return dot(force, along) / max(dot(force, normal), 1e-12)
 
 
 def travel(positions: list[float], window: int = 5) -> float:

@@ -28,6 +28,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
+from pushcli.model._linalg import dot, matmul, matvec, norm, solve
 from pushcli.model.limit_surface import GRAVITY
 from pushcli.model.params import FrictionPair
 from pushcli.sim.support import Support
@@ -63,13 +64,12 @@ class TableFriction:
         r = support.points - np.asarray(centre_of_mass, dtype=float)
         n = len(r)
         # Velocity of every point from the twist [vx, vy, omega] about the centre of mass,
-        # v_i = v + omega x r_i: x parts are Ax @ twist, y parts Ay @ twist.
+        # v_i = v + omega x r_i: x parts are Ax twist, y parts Ay twist.
         self._Ax = np.column_stack([np.ones(n), np.zeros(n), -r[:, 1]])
         self._Ay = np.column_stack([np.zeros(n), np.ones(n), r[:, 0]])
         self._AxT = np.ascontiguousarray(self._Ax.T)
         self._AyT = np.ascontiguousarray(self._Ay.T)
-        self._A = np.vstack([self._Ax, self._Ay])  # both at once: (2n, 3)
-        self._AT = np.ascontiguousarray(self._A.T)
+        self._AT = np.ascontiguousarray(np.vstack([self._Ax, self._Ay]).T)  # both at once: (3, 2n)
         normal = support.weights * mass * GRAVITY
         self._limit_static = coefficients.static * normal
         self._limit_kinetic = coefficients.kinetic * normal
@@ -77,8 +77,13 @@ class TableFriction:
         # The kinetic wrench runs at every step of a sliding object: its arrays are kept, not made
         # (numpy's cost per call, not the arithmetic, is what a step pays here).
         self._negated = {id(self._limit_kinetic): -self._limit_kinetic, id(self._limit_static): -self._limit_static}
+        self._lever = self._AT[2].copy()  # omega x r_i per unit omega (x parts, then y)
+        self._offset = np.empty((2, 1))  # the twist's linear part, for the x and the y parts
+        self._products = np.empty((3, 2 * n))  # of AT and the points' forces
         self._velocities = np.empty(2 * n)  # x parts, then y parts
-        self._scale = np.empty(2 * n)  # -limit_i / |v_i| per point, twice (for the x and the y part)
+        self._by_axis = self._velocities.reshape(2, n)  # the same memory: x parts, y parts
+        self._x_parts, self._y_parts = self._by_axis  # (views kept: making them costs a step)
+        self._scale = np.empty(n)  # -limit_i / |v_i| per point
         self._floor = np.full(n, 1e-300)  # a point at rest (speed 0) has v = 0: this only avoids 0 / 0
         self._wrench_buffer = np.empty(3)
         self.stuck = True
@@ -109,16 +114,19 @@ class TableFriction:
 
     def _sum(self, twist: Array | tuple[float, float, float], limit: Array) -> Array:
         """:meth:`_friction` in this object's buffers: the result is overwritten by the next call."""
-        v, scale = self._velocities, self._scale
-        n = len(limit)
-        np.dot(self._A, twist, out=v)
-        speed = scale[:n]
-        np.hypot(v[:n], v[n:], out=speed)
+        v, speed, products = self._velocities, self._scale, self._products
+        # v_i = v + omega x r_i and A^T f by element-wise products and numpy's sums, not BLAS (whose
+        # kernel, chosen by the CPU, would set the order of the sums).
+        vx, vy, omega = twist if isinstance(twist, tuple) else twist.tolist()
+        np.multiply(self._lever, omega, out=v)
+        self._offset[0, 0], self._offset[1, 0] = vx, vy
+        np.add(self._by_axis, self._offset, out=self._by_axis)
+        np.hypot(self._x_parts, self._y_parts, out=speed)
         np.add(speed, self._floor, out=speed)
         np.divide(self._negated[id(limit)], speed, out=speed)
-        np.copyto(scale[n:], speed)
-        np.multiply(v, scale, out=v)
-        return np.dot(self._AT, v, out=self._wrench_buffer)
+        np.multiply(self._by_axis, speed, out=self._by_axis)
+        np.multiply(self._AT, v, out=products)
+        return np.add.reduce(products, axis=1, out=self._wrench_buffer)
 
     def kinetic_step(self, twist: Array, dt: float) -> Array:
         """Return a sliding object's twist after one step of kinetic friction, before the contacts.
@@ -200,21 +208,21 @@ class TableFriction:
 
     def _support(self, d: Array, limit: Array) -> tuple[float, Array, Array]:
         """``h(d)``, its gradient and Hessian (about the centre of mass, body frame)."""
-        vx, vy = np.dot(self._Ax, d), np.dot(self._Ay, d)
+        vx, vy = matvec(self._Ax, d), matvec(self._Ay, d)
         speed = np.hypot(vx, vy)
         floor = 1e-12 * (float(speed.max()) + 1e-300)
         speed = np.maximum(speed, floor)
         ux, uy = vx / speed, vy / speed
-        gradient = np.dot(self._AxT, limit * ux) + np.dot(self._AyT, limit * uy)
+        gradient = matvec(self._AxT, limit * ux) + matvec(self._AyT, limit * uy)
         w = limit / speed
         xx, xy, yy = w * (1.0 - ux * ux), -w * ux * uy, w * (1.0 - uy * uy)
         hessian = (
-            (self._AxT * xx) @ self._Ax
-            + (self._AxT * xy) @ self._Ay
-            + (self._AyT * xy) @ self._Ax
-            + (self._AyT * yy) @ self._Ay
+            matmul(self._AxT * xx, self._Ax)
+            + matmul(self._AxT * xy, self._Ay)
+            + matmul(self._AyT * xy, self._Ax)
+            + matmul(self._AyT * yy, self._Ay)
         )
-        return float(np.dot(limit, speed)), gradient, hessian
+        return dot(limit, speed), gradient, hessian
 
     def _margin(self, W: Array, start: Array, limit: Array, iterations: int = 12) -> float:
         """``min_d h(d) - W . d`` over directions near ``start`` (< 0: ``W`` is outside the surface).
@@ -224,35 +232,35 @@ class TableFriction:
         """
         if not W.any():
             return 0.0
-        d0 = start / float(np.linalg.norm(start))
+        d0 = start / norm(start)
         # Two unit directions orthogonal to d0 span the plane of search.
         helper = np.eye(3)[int(np.argmin(np.abs(d0)))]
         e1 = np.cross(d0, helper)
-        e1 /= float(np.linalg.norm(e1))
+        e1 /= norm(e1)
         E = np.stack([e1, np.cross(d0, e1)], axis=1)  # (3, 2)
         x = np.zeros(2)
         h, grad, hess = self._support(d0, limit)
-        value = h - float(W @ d0)
+        value = h - dot(W, d0)
         scale = abs(h) + 1e-300
         for _ in range(iterations):
             if value < -1e-9 * scale:
                 return value  # a direction in which the wrench beats friction: it moves
-            g = E.T @ (grad - W)
-            H = E.T @ hess @ E + 1e-12 * scale * np.eye(2)
-            step = -np.linalg.solve(H, g)
-            if -0.5 * float(g @ step) < 0.1 * value:
+            g = matvec(E.T, grad - W)
+            H = matmul(matmul(E.T, hess), E) + 1e-12 * scale * np.eye(2)
+            step = -solve(H, g)
+            if -0.5 * dot(g, step) < 0.1 * value:
                 return value  # Newton cannot lower it below zero from here: comfortably inside
             for _ in range(8):
-                d = d0 + E @ (x + step)
+                d = d0 + matvec(E, x + step)
                 h_new, grad_new, hess_new = self._support(d, limit)
-                trial = h_new - float(W @ d)
+                trial = h_new - dot(W, d)
                 if trial <= value:
                     break
                 step *= 0.5
             else:
                 return value
             x, value, grad, hess = x + step, trial, grad_new, hess_new
-            if float(np.linalg.norm(step)) < 1e-10:
+            if norm(step) < 1e-10:
                 break
         return value
 

@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pushcli.errors import GeometryError
+from pushcli.model._linalg import matmul, matvec, solve
 from pushcli.model.shapes import Shape, area_centroid
 
 Array = NDArray[np.float64]
@@ -37,7 +38,7 @@ class Support:
     @property
     def centre_of_pressure(self) -> Array:
         """Weighted mean of the points (m, frame O), shape (2,)."""
-        return np.asarray(self.weights @ self.points)
+        return matvec(self.points.T, self.weights)
 
 
 def _tilt(points: Array, base: Array, target: Array) -> Array:
@@ -56,14 +57,15 @@ def _tilt(points: Array, base: Array, target: Array) -> Array:
     rel = points - target
     g = np.zeros(2)
     for _ in range(50):
-        w = base * np.exp(rel @ g - np.max(rel @ g))
+        exponent = matvec(rel, g)
+        w = base * np.exp(exponent - np.max(exponent))
         w /= w.sum()
-        mean = w @ rel
+        mean = matvec(rel.T, w)
         if np.hypot(*mean) < 1e-13:
             break
-        cov = (rel * w[:, None]).T @ rel - np.outer(mean, mean)
+        cov = matmul((rel * w[:, None]).T, rel) - np.outer(mean, mean)
         try:
-            g -= np.linalg.solve(cov, mean)
+            g -= solve(cov, mean)
         except np.linalg.LinAlgError:
             break
     else:
@@ -143,6 +145,6 @@ def support_grid(shape: Shape, grid: tuple[int, int], com_offset: ArrayLike = (0
     table = np.array(cells)
     points, area = table[:, 1:], table[:, 0] / table[:, 0].sum()
     target = np.asarray(com_offset, dtype=float)
-    if np.allclose(area @ points, target, atol=1e-12, rtol=0.0):
+    if np.allclose(matvec(points.T, area), target, atol=1e-12, rtol=0.0):
         return Support(points, area)
     return Support(points, _tilt(points, area, target))

@@ -8,6 +8,7 @@ a different order of the sums shows in the last bits.
 
 from __future__ import annotations
 
+import ast
 import json
 import os
 import platform
@@ -21,6 +22,12 @@ import pytest
 from pushcli.model._linalg import convolve_same, dot, inverse, lstsq, matmul, matvec, norm, solve
 
 ROOT = Path(__file__).resolve().parents[2]
+#: What may still call BLAS or LAPACK: the offline fit of recorded pushes, on large arrays
+#: (docs/reproducibility.md#across-blas-kernels-the-same-bits).
+MAY_USE_BLAS = {"robot/fit.py"}
+#: numpy functions that hand float64 work to BLAS or LAPACK.
+BLAS_FUNCTIONS = {"dot", "vdot", "inner", "matmul", "tensordot", "einsum", "convolve", "correlate", "cov", "corrcoef"}
+BLAS_FUNCTIONS |= {"polyfit", "vecdot", "matvec", "vecmat", "linalg"}
 
 
 def spread(rng: np.random.Generator, *shape: int) -> np.ndarray:
@@ -142,6 +149,50 @@ def test_convolution_is_numpys_summed_in_kernel_order(width: int, n: int) -> Non
     ]
     start = (min(n, width) - 1) // 2
     assert np.array_equal(found, full[start : start + max(n, width)])
+
+
+def blas_calls(source: str) -> list[str]:
+    """The lines of ``source`` that call BLAS or LAPACK through numpy: ``@``, ``np.dot``, ``np.linalg``, ..."""
+    found: list[tuple[int, str]] = []
+    nodes = list(ast.walk(ast.parse(source)))
+    # np.linalg.LinAlgError is an exception class, no arithmetic (pushcli.model._linalg raises it too).
+    errors = {id(n.value) for n in nodes if isinstance(n, ast.Attribute) and n.attr == "LinAlgError"}
+    for node in nodes:
+        if isinstance(node, ast.BinOp | ast.AugAssign) and isinstance(node.op, ast.MatMult):
+            found.append((node.lineno, "@"))
+        elif isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name) and id(node) not in errors:
+            if node.value.id in ("np", "numpy") and node.attr in BLAS_FUNCTIONS:
+                found.append((node.lineno, f"{node.value.id}.{node.attr}"))
+        elif isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and node.func.attr == "dot":
+            owner = node.func.value
+            if not (isinstance(owner, ast.Name) and owner.id in ("np", "numpy")):  # np.dot: found above
+                found.append((node.lineno, ".dot()"))
+    return [f"line {line}: {what}" for line, what in sorted(found)]
+
+
+def test_a_runs_arithmetic_does_not_call_blas() -> None:
+    # Every module a run (simulate, predict, push, explore, replay) goes through, and the rest of
+    # the package but for the offline fit: a BLAS call makes a log depend on the CPU's kernel.
+    package = ROOT / "pushcli"
+    calls = {}
+    for path in sorted(package.rglob("*.py")):
+        name = path.relative_to(package).as_posix()
+        if name not in MAY_USE_BLAS and (found := blas_calls(path.read_text(encoding="utf-8"))):
+            calls[name] = found
+    assert not calls, f"BLAS or LAPACK through numpy (use pushcli.model._linalg): {calls}"
+
+
+def test_the_blas_checker_finds_them() -> None:
+    source = "a @ b\nx @= y\nnp.dot(a, b)\nnp.linalg.solve(a, b)\nnumpy.einsum('i,i', a, b)\na.dot(b)\na * b\n"
+    source += "np.linalg.LinAlgError\n"
+    assert blas_calls(source) == [
+        "line 1: @",
+        "line 2: @",
+        "line 3: np.dot",
+        "line 4: np.linalg",
+        "line 5: numpy.einsum",
+        "line 6: .dot()",
+    ]
 
 
 #: A run of every helper on fixed inputs, printed as hex bits with the kernel OpenBLAS used; also

@@ -2,9 +2,16 @@
 
 ``tests/runner/golden_logs.json`` holds, per case and topic, the number of messages and a SHA-256
 of their log times, publish times and bytes (``/summary`` without its wall time and file paths).
-The digests are of this machine's arithmetic (numpy's BLAS, libm): a change that should leave the
-logs alone must leave them; one that changes the arithmetic on purpose regenerates them, from the
-code before the change and after, and says so::
+A run's arithmetic does not go through BLAS or LAPACK (``pushcli/model/_linalg.py``), so the
+digests do not depend on the kernel OpenBLAS picks for the CPU: they were made, and pass, with
+``OPENBLAS_CORETYPE`` unset, Haswell, Zen, SkylakeX, Cooperlake, Sandybridge, Nehalem and Prescott
+(docs/reproducibility.md#across-blas-kernels-the-same-bits); test_golden_logs.py runs one case
+under Sandybridge and Haswell. They do depend on the C library's ``cos``, ``sin`` and ``atan2``,
+numpy's own vectorised functions (``np.hypot``, ``np.exp``, ...) and pymunk's build.
+
+A change that should leave the logs alone must leave them; one that changes the arithmetic on
+purpose regenerates them, from the code before the change and after, and says so (which topics
+moved, and by how much)::
 
     .venv/bin/python tests/runner/golden.py --update
 """
@@ -12,6 +19,7 @@ code before the change and after, and says so::
 from __future__ import annotations
 
 import argparse
+import ctypes
 import hashlib
 import json
 import sys
@@ -20,6 +28,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from mcap.reader import make_reader
 
 from pushcli.config import load_trial, parse_override
@@ -86,6 +95,24 @@ def run_case(name: str, folder: Path) -> dict[str, list[Any]]:
     out = folder / f"{name}.mcap"
     task(trial, out, trial.seed)
     return digest(out)
+
+
+def openblas_kernel() -> str | None:
+    """The kernel OpenBLAS runs in this process (``OPENBLAS_CORETYPE``'s, or its own pick for the
+    CPU); None where numpy's BLAS is not OpenBLAS or its library cannot be asked (not Linux)."""
+    config = getattr(np, "__config__", None)
+    blas = str(getattr(config, "CONFIG", {}).get("Build Dependencies", {}).get("blas", {}).get("name", ""))
+    maps = Path("/proc/self/maps")
+    if "openblas" not in blas.lower() or not maps.exists():
+        return None
+    libraries = {line.split()[-1] for line in maps.read_text().splitlines() if "openblas" in line.lower()}
+    for library in sorted(p for p in libraries if p.startswith("/")):
+        for name in ("scipy_openblas_get_corename64_", "scipy_openblas_get_corename", "openblas_get_corename"):
+            get = getattr(ctypes.CDLL(library), name, None)
+            if get is not None:
+                get.restype = ctypes.c_char_p
+                return str(get().decode())
+    return None
 
 
 def main() -> None:

@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pushcli.errors import GeometryError
+from pushcli.model._linalg import dot
 from pushcli.model.se2 import rotate, to_frame, wrap_angle
 from pushcli.model.shapes import Shape
 
@@ -49,8 +50,8 @@ def corner_limits(shape: Shape, face: int, cone: float | None = None) -> tuple[f
     start, end, normal = faces.start[face], faces.end[face], faces.normal[face]
     length = float(faces.length[face])
     edge = (end - start) / length
-    depth = float(start @ normal)
-    foot = float(-start @ edge)  # the normal's foot, along the face from its start
+    depth = dot(start, normal)
+    foot = dot(-start, edge)  # the normal's foot, along the face from its start
     a_start = math.atan2(0.0 - foot, depth)
     a_end = math.atan2(length - foot, depth)
     middle = 0.5 * (a_start + a_end) if not (a_start <= 0.0 <= a_end) else 0.0
@@ -111,16 +112,16 @@ def pushing_point(
         start, normal, length = faces.start[face], faces.normal[face], float(faces.length[face])
         edge = (faces.end[face] - start) / length
         lo, hi = corner_limits(shape, face, cone)
-        behind = float(normal @ -direction)
+        behind = dot(normal, -direction)
         if behind > 1e-12:
-            hit = -direction * float(start @ normal) / behind
-            alongs = [float(np.clip((hit - start) @ edge, lo, hi))]
+            hit = -direction * dot(start, normal) / behind
+            alongs = [float(np.clip(dot(hit - start, edge), lo, hi))]
         else:
             alongs = [lo, hi]
         for along in alongs:
             point = start + along * edge
             through = -point / float(np.hypot(*point))
-            miss = math.acos(float(np.clip(through @ direction, -1.0, 1.0)))
+            miss = math.acos(float(np.clip(dot(through, direction), -1.0, 1.0)))
             if best is None or miss < best[0] - 1e-9:
                 best = (miss, face, point)
     assert best is not None

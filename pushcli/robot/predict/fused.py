@@ -25,6 +25,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
+from pushcli.model._linalg import dot, inverse, matmul, matvec
 from pushcli.model.params import ObjectModel
 from pushcli.model.se2 import wrap, wrap_angle
 from pushcli.robot.predict.paper import SMOOTHING, Contact, ModelStep, Tip, finger_motion
@@ -128,7 +129,7 @@ class FusedPredictor:
         q_p = (MODEL_ERROR_POSITION * moved) ** 2 + walk_p**2 * dt
         q_a = (MODEL_ERROR_ANGLE * turned) ** 2 + (MODEL_ERROR_TURN_PER_METRE * moved) ** 2 + walk_a**2 * dt
         F = jacobian
-        propagated = F @ cov @ F.T
+        propagated = matmul(matmul(F, cov), F.T)
         for i, q in enumerate((q_p, q_p, q_a, SCALE_WALK**2 * dt)):
             propagated[i, i] += q
         return Predicted(np.array([new_x, new_y, new_theta, log_scale]), propagated, True, first[4], jacobian)
@@ -172,16 +173,17 @@ class FusedPredictor:
         innovation = z - state[:3]
         innovation[2] = float(wrap_angle(innovation[2]))
         S = cov[:3, :3] + self._R
-        distance = float(innovation @ np.linalg.solve(S, innovation))
+        S_inv = inverse(S)
+        distance = dot(innovation, matvec(S_inv, innovation))
         jump = max(JUMP, JUMP_SIGMAS * float(np.sqrt(self._R[0, 0])))
         if distance > GATE or float(np.hypot(innovation[0], innovation[1])) > jump:
             return state, cov, False
-        K = cov[:, :3] @ np.linalg.inv(S)  # (4, 3)
-        new = state + K @ innovation
+        K = matmul(cov[:, :3], S_inv)  # (4, 3)
+        new = state + matvec(K, innovation)
         new[2] = float(wrap_angle(new[2]))
         H = np.eye(4)[:3]
-        I_KH = np.eye(4) - K @ H
-        return new, I_KH @ cov @ I_KH.T + K @ self._R @ K.T, True
+        I_KH = np.eye(4) - matmul(K, H)
+        return new, matmul(matmul(I_KH, cov), I_KH.T) + matmul(matmul(K, self._R), K.T), True
 
     # Messages -----------------------------------------------------------------------------------
 

@@ -41,6 +41,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from pushcli.errors import EstimationError
+from pushcli.model._linalg import dot
 from pushcli.model.arm import ArmGeometry, reachable
 from pushcli.model.shapes import Shape
 from pushcli.robot.estimators import (
@@ -206,10 +207,10 @@ class Explorer(FingerFriction):
         back = self._home[:2] - pose[:2]
         if float(np.hypot(*back)) > 0.005:
             want = back / float(np.hypot(*back))
-            return max(candidates, key=lambda f: float(f.inward @ want))
+            return max(candidates, key=lambda f: dot(f.inward, want))
         if self._last_push is not None:
             last = self._last_push
-            return max(candidates, key=lambda f: float(-(f.inward @ last)))
+            return max(candidates, key=lambda f: -dot(f.inward, last))
         return min(candidates, key=lambda f: float(np.hypot(*(self._front(f) - self._finger))))
 
     def _front(self, face: Face) -> Array:
@@ -238,8 +239,8 @@ class Explorer(FingerFriction):
         deadline = self._deadline("table friction", 15.0)
         while travel(advances) <= 0.001:
             self._late(deadline, "table friction", "the object's break-away")
-            along = float(self._force @ d)
-            advances.append(float(self._finger @ d))
+            along = dot(self._force, d)
+            advances.append(dot(self._finger, d))
             peak = max(peak, along)
             over = over + 1 if along > refuse else 0
             if over >= REFUSE_SAMPLES:
@@ -287,7 +288,7 @@ class Explorer(FingerFriction):
         fast = float(np.clip(expected / (k * LOAD_FAST_TIME), 0.001, 0.05))
         slow = float(np.clip(math.sqrt(2.0 * LOAD_OVERSHOOT * 0.3 * expected / k), 0.0005, fast))
         slow_from = expected - max(LOAD_SLOW_SHARE * expected, LOAD_SLOW_TIME * k * slow)
-        trace = PushTrace(float(self._finger @ d), d)
+        trace = PushTrace(dot(self._finger, d), d)
         refuse = FORCE_SAFETY * self._force_limit
         over = 0
         load_speed = fast

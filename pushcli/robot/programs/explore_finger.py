@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from pushcli.errors import EstimationError
+from pushcli.model._linalg import dot, matvec
 from pushcli.model.se2 import rotate
 from pushcli.robot.estimators import finger_friction, force_ratio, resting_motion, travel
 from pushcli.robot.programs.explore_record import ExploreRecord, Face, Repetition
@@ -110,7 +111,7 @@ class FingerFriction(ArmProgram):
         gain = 1.0 / (self._stiffness * PRESS_TIME)
 
         def pressing() -> float:
-            normal = float(self._force @ d)
+            normal = dot(self._force, d)
             return float(np.clip(gain * (press - normal), -0.01, 0.01))
 
         begin = self.now
@@ -118,7 +119,7 @@ class FingerFriction(ArmProgram):
         # Settled: the last ten readings average within 10 % of the press (or their noise).
         band = max(0.1 * press, 3.0 * self.noise / math.sqrt(10.0))
         while len(normals) < 10 or abs(sum(normals[-10:]) / 10.0 - press) > band:  # press
-            normals.append(float(self._force @ d))
+            normals.append(dot(self._force, d))
             if self.now - begin > 2.0:
                 swing = self._swing(np.asarray(normals[-60:]))
                 soft = f": {self._too_soft(swing, press)}" if swing > self._held(press) else ""
@@ -149,7 +150,7 @@ class FingerFriction(ArmProgram):
         # The ratio's noise, averaged over the window: both forces' noise, the press's scale.
         ratio_noise = self.noise * math.sqrt(1.0 + mu_bound**2) / (press * math.sqrt(RATIO_WINDOW))
         threshold = CONTACT_SIGMAS * self.noise
-        origin = float(self._finger @ s)
+        origin = dot(self._finger, s)
         raw: list[tuple[float, float, float, float, float]] = []
         advances: list[float] = []
         statics = [r.finger_static.value for r in self.record.repetitions if r.finger_static is not None]
@@ -158,8 +159,8 @@ class FingerFriction(ArmProgram):
         slip_time = SLIP_TIME * self._attempt
         slipped: float | None = None  # when the slip was seen
         while True:
-            tangential = float(self._force @ s)
-            advances.append(float(self._finger @ s) - origin)
+            tangential = dot(self._force, s)
+            advances.append(dot(self._finger, s) - origin)
             (fx, fy), (px, py) = self._force.tolist(), self._finger.tolist()
             raw.append((self.now, fx, fy, px, py))
             if advances[-1] > 0.002 + SLIP_TRAVEL and slipped is not None and self.now - slipped > slip_time:
@@ -207,7 +208,7 @@ class FingerFriction(ArmProgram):
             s = rotate(theta, face.along_O if rep.index % 2 else -face.along_O)
         rows = np.asarray(raw)
         t, force, finger = rows[:, 0], rows[:, 1:3], rows[:, 3:5]
-        normal_, tangential_, advance_ = force @ d, force @ s, (finger - finger[0]) @ s
+        normal_, tangential_, advance_ = matvec(force, d), matvec(force, s), matvec(finger - finger[0], s)
         rep.samples["finger"] = np.stack([t, normal_, tangential_, advance_])
         # The ratio of the forces is the friction only if the press was held: a finger too soft for
         # the press control makes the force into the face swing (by 40 % of it at 100 N/m).

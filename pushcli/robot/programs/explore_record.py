@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from pushcli.model._linalg import dot
 from pushcli.model.limit_surface import mean_distance, start_stop_ratio
 from pushcli.model.params import Estimate
 from pushcli.model.se2 import rotate, transform_points
@@ -80,9 +81,9 @@ def faces_to_push(shape: Shape, pose: Array, margin: float) -> list[Face]:
     for i in range(len(faces.length)):
         normal, start = faces.normal[i], faces.start[i]
         edge = (faces.end[i] - start) / faces.length[i]
-        depth = float(start @ normal)
+        depth = dot(start, normal)
         foot = depth * normal  # where the line from the centre along the normal meets the face
-        along = float((foot - start) @ edge)
+        along = dot(foot - start, edge)
         if margin <= along <= faces.length[i] - margin:
             theta = float(pose[2])
             found.append(
@@ -175,7 +176,7 @@ class PushTrace:
     def sample(self, now: float, force: Array, finger: Array) -> tuple[float, float]:
         """Record a sample (once per time, also across phases); return its force and advance."""
         d = self._inward
-        along, advance = float(force @ d), float(finger @ d) - self._contact
+        along, advance = dot(force, d), dot(finger, d) - self._contact
         if not self.rows or self.rows[-1][0] != now:
             self.rows.append((now, along, advance))
         return along, advance

@@ -18,6 +18,7 @@ from collections.abc import Generator
 import numpy as np
 from numpy.typing import NDArray
 
+from pushcli.model._linalg import dot
 from pushcli.model.arm import ArmGeometry, fingertip, reachable
 from pushcli.model.se2 import to_frame, wrap_angle
 from pushcli.model.shapes import Shape
@@ -244,13 +245,13 @@ class ArmProgram:
         the camera) along the normal until the force rises above the noise, at most ``beyond`` (m)
         past where the camera sees the face."""
         threshold = CONTACT_SIGMAS * self.noise
-        surface = float(point @ inward)  # the face, by the camera, along the push
-        start = float(self._finger @ inward)
+        surface = dot(point, inward)  # the face, by the camera, along the push
+        start = dot(self._finger, inward)
         deadline = self._deadline("touch", 3.0 + (CLEARANCE + beyond) / TOUCH_SPEED)
         while float(np.hypot(*self._force)) <= threshold:
             self._late(deadline, "touch", "contact with the face")
-            gap = surface - float(self._finger @ inward) - self._radius
-            if float(self._finger @ inward) - start > CLEARANCE + beyond:
+            gap = surface - dot(self._finger, inward) - self._radius
+            if dot(self._finger, inward) - start > CLEARANCE + beyond:
                 raise ActionError(
                     "touch",
                     f"no contact: the force never rose above the noise ({threshold:.2g} N) within "
