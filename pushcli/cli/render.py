@@ -183,7 +183,8 @@ def show_push(summary: PushSummary) -> None:
     sim, wall = summary.sim_time_s, summary.wall_time_s
     say(f"log        {summary.log}")
     say(f"ran        {sim:.2f} s simulated in {wall:.2f} s ({sim / max(wall, 1e-9):.0f}x real time)")
-    say(f"program    {summary.stop_reason}; {summary.approaches} approach(es): " + "; ".join(summary.pushes))
+    ended = "; ".join(summary.pushes) if summary.pushes else "none ended"  # cut short in the middle of one
+    say(f"program    {summary.stop_reason}; {summary.approaches} approach(es): {ended}")
     _push_outcome(summary.metrics, summary.success)
 
 
