@@ -177,3 +177,19 @@ def test_a_run_read_back_gives_its_config_summary_topics_and_tables(tmp_path: Pa
         run.stream("/scene")
     with pytest.raises(LogReadError, match="no such file"):
         pushcli.read_log(tmp_path / "none.mcap")
+
+
+def test_an_exploration_gives_its_estimates_and_writes_their_file_only_when_asked(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    trial = pushcli.load_trial(ROOT / "configs" / "trials" / "explore-icetea.yaml", {"repetitions": 1})
+    result = pushcli.run(trial)
+    assert result.success is True and result.metrics is None and list(tmp_path.iterdir()) == []
+    assert set(result.estimates) == {"mass", "table_static", "table_kinetic", "finger_static", "finger_kinetic"}
+    assert result.estimates["mass"].value == pytest.approx(trial.object.mass, rel=0.1)
+    asked = pushcli.run(trial, estimates=tmp_path / "e.yaml")
+    assert (tmp_path / "e.yaml").is_file() and asked.summary["estimates_file"] == "e.yaml"
+    assert asked.estimates == result.estimates  # the same run, with or without its file
+    believed = pushcli.load_trial(PUSH, {"belief": str(tmp_path / "e.yaml")})
+    assert believed.belief.kind != "nominal"
