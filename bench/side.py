@@ -59,10 +59,15 @@ def ours() -> dict[str, Callable[[Path], dict[str, Any]]]:
     demo = load_trial(TRIALS / "push-icetea.yaml")
     coffee = load_trial(TRIALS / "push-icetea.yaml", [parse_override(f"object={ROOT}/configs/objects/coffee.yaml")])
     scripted = load_trial(TRIALS / "predict-icetea.yaml")
+
+    def plain(summary: Any) -> dict[str, Any]:
+        """A summary as JSON data: today's typed one, or the plain dict of older code (``--before``)."""
+        return summary.to_json() if hasattr(summary, "to_json") else dict(summary)
+
     return {
-        "push demo (icetea)": lambda out: push(demo, out, demo.seed).to_json() | {"rate": demo.sim.rate},
-        "push coffee": lambda out: push(coffee, out, coffee.seed).to_json() | {"rate": coffee.sim.rate},
-        "simulator alone": lambda out: simulate(scripted, out, scripted.seed).to_json() | {"rate": scripted.sim.rate},
+        "push demo (icetea)": lambda out: plain(push(demo, out, demo.seed)) | {"rate": demo.sim.rate},
+        "push coffee": lambda out: plain(push(coffee, out, coffee.seed)) | {"rate": coffee.sim.rate},
+        "simulator alone": lambda out: plain(simulate(scripted, out, scripted.seed)) | {"rate": scripted.sim.rate},
     }
 
 
