@@ -12,7 +12,6 @@ and the model.
 from __future__ import annotations
 
 import ast
-import importlib.util
 import io
 import json
 import re
@@ -22,6 +21,7 @@ from typing import Any
 
 import pytest
 import typer
+from conftest import Printed
 from typer.testing import CliRunner
 
 from pushcli.cli import app
@@ -340,77 +340,22 @@ SUMMARIES = DOCS / "summaries.md"
 RUNS = ("simulate", "predict", "push", "explore", "replay", "sweep", "fit", "import mcube, one file")
 
 
-def invoke_lines(*args: Any) -> list[dict[str, Any]]:
-    """Run a command with ``--json``; its JSON Lines, one object a line."""
-    result = runner.invoke(app, [*map(str, args), "--json"])
-    assert result.exit_code == 0, result.output
-    lines = [line for line in result.stdout.splitlines() if line.startswith("{")]
-    loaded = [json.loads(line) for line in lines]
-    assert all(isinstance(item, dict) for item in loaded)
-    return loaded
-
-
-def invoke(*args: Any) -> dict[str, Any]:
-    """Run a command of one input with ``--json``; its one JSON object."""
-    loaded = invoke_lines(*args)
-    assert len(loaded) == 1, loaded
-    return loaded[0]
-
-
-def mcube_files() -> Any:
-    spec = importlib.util.spec_from_file_location("mcube_files", ROOT / "tests" / "data" / "mcube_files.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 @pytest.fixture(scope="module")
-def summaries(tmp_path_factory: pytest.TempPathFactory) -> dict[str, dict[str, Any]]:
-    """Every command's summary, on short settings (a 5 cm scripted push, two repetitions, ...)."""
-    out = tmp_path_factory.mktemp("summaries")
-    trials, objects = CONFIGS / "trials", CONFIGS / "objects"
-    short = "finger_path=[{to: [0.50, 0.05], speed: 0.03}]"
-    checked = invoke_lines("validate", objects / "icetea.yaml", objects / "coffee.yaml")
-    found = {
-        "validate": checked[0],
-        "validate, aggregate": checked[-1],
-        "simulate": invoke("simulate", trials / "predict-icetea.yaml", "--set", short, "-o", out / "sim.mcap"),
-        "predict": invoke("predict", trials / "predict-icetea.yaml", "--set", short, "-o", out / "pred.mcap"),
-        "push": invoke("push", trials / "push-icetea.yaml", "--set", "goal=[0.60, 0.05, 0.0]", "-o", out / "push.mcap"),
-        "explore": invoke("explore", trials / "explore-icetea.yaml", "--set", "repetitions=2", "-o", out / "ex.mcap"),
-    }
-    found["examples"] = invoke("examples", out / "examples")
-    found["model"] = invoke(
-        "model", objects / "icetea.yaml", "--contact", "-0.045", "0.01", "--push", "0.02", "0", "--force", "1.3", "0"
-    )
-    found["replay"] = invoke("replay", out / "pred.mcap", "--camera-rate", "5", "-o", out / "pred.replay.mcap")
-    found["info"] = invoke("info", out / "sim.mcap")
-    found["analyze"] = invoke("analyze", out / "push.mcap")
-    found["plot"] = invoke("plot", out / "sim.mcap", "-o", out / "sim.png")
-    (out / "cut.mcap.part").write_bytes((out / "sim.mcap").read_bytes()[:-2000])
-    found["recover"] = invoke("recover", out / "cut.mcap.part")
-    files, rect1 = mcube_files(), objects / "mcube-rect1.yaml"
-    one = files.write_json(out / f"{files.NAME}.json", files.streams("reaction"))
-    found["import mcube, one file"] = invoke("import", "mcube", one, "--object", rect1, "-o", out / "one.mcap")
-    (out / "many").mkdir()
-    files.write_json(out / "many" / f"{files.NAME}.json", files.streams("applied"))
-    files.write_json(out / "many" / "flat.json", files.streams("flat"))
-    several = invoke_lines("import", "mcube", out / "many", "--object", rect1, "-o", out / "m")
-    found["import mcube, several files"] = several[-1]
-    found["import mcube, several files, a file"] = {"lines": several[:-1]}
-    logs = invoke_lines("replay", out / "sim.mcap", out / "pred.mcap", "-o", out / "replays")
-    found["replay, several logs"] = logs[-1]
-    found["replay, several logs, a log"] = {"lines": logs[:-1]}
-    found["fit"] = invoke("fit", out / "one.mcap", "--object", rect1, "-o", out / "fit.yaml")
-    sweep = out / "tiny.yaml"
-    sweep.write_text(
-        f"base: {trials / 'predict-icetea.yaml'}\ntrials: 2\nseed: 0\nvary:\n"
-        f"  finger_path: {{grid: [[{{to: [0.50, 0.05], speed: 0.03}}]]}}\n"
-        "  robot.sensors.camera.rate: {choice: [5, 15]}\n"
-    )
-    found["sweep"] = invoke("sweep", sweep, "--workers", "1", "-o", out / "sweep")
-    found["report"] = invoke("report", out / "sweep", "-o", out / "report.png")
+def summaries(every_command: Printed) -> dict[str, dict[str, Any]]:
+    """Every command's summary, on short settings (tests/conftest.py's ``every_command``); of a
+    command of many inputs, its aggregate, and its per-input lines under ``<name>, a file|log``."""
+    found: dict[str, dict[str, Any]] = {}
+    for name, (lines, _) in every_command.items():
+        loaded = [json.loads(line) for line in lines]
+        assert loaded and all(isinstance(item, dict) for item in loaded), (name, lines)
+        if name == "validate":
+            found["validate"], found["validate, aggregate"] = loaded[0], loaded[-1]
+        elif name in ("import mcube, several files", "replay, several logs"):
+            found[name] = loaded[-1]
+            found[f"{name}, {'a file' if name.startswith('import') else 'a log'}"] = {"lines": loaded[:-1]}
+        else:
+            assert len(loaded) == 1, (name, loaded)
+            found[name] = loaded[0]
     return found
 
 

@@ -4,12 +4,11 @@ same bytes again (keys, order, values); optional keys appear only where the comm
 
 from __future__ import annotations
 
-import importlib.util
 import json
 from pathlib import Path
-from typing import Any
 
 import pytest
+from conftest import Printed
 from typer.testing import CliRunner
 
 from pushcli.analysis.metrics import PredictMetrics, PushMetrics, SimulateMetrics
@@ -32,62 +31,15 @@ from pushcli.summaries import (
 )
 
 ROOT = Path(__file__).resolve().parents[1]
-TRIALS, OBJECTS = ROOT / "configs" / "trials", ROOT / "configs" / "objects"
-SHORT = "finger_path=[{to: [0.50, 0.05], speed: 0.03}]"
+TRIALS = ROOT / "configs" / "trials"
 runner = CliRunner()
 
 
-def lines(*args: Any, code: int = 0) -> list[str]:
-    """A command's ``--json`` lines, as printed."""
-    result = runner.invoke(app, [*map(str, args), "--json"])
-    assert result.exit_code == code, result.output
-    return [line for line in result.stdout.splitlines() if line.startswith("{")]
-
-
-def mcube_files() -> Any:
-    spec = importlib.util.spec_from_file_location("mcube_files", ROOT / "tests" / "data" / "mcube_files.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 @pytest.fixture(scope="module")
-def printed(tmp_path_factory: pytest.TempPathFactory) -> dict[str, tuple[str, Path | None]]:
-    """Each command's ``--json`` line on short settings, and the log holding its ``/summary``."""
-    out = tmp_path_factory.mktemp("typed")
-    found: dict[str, tuple[str, Path | None]] = {}
-    for name, trial, sets in (
-        ("simulate", "predict-icetea.yaml", [SHORT]),
-        ("predict", "predict-icetea.yaml", [SHORT]),
-        ("push", "push-icetea.yaml", ["goal=[0.60, 0.05, 0.0]"]),
-        ("explore", "explore-icetea.yaml", ["repetitions=2"]),
-    ):
-        log = out / f"{name}.mcap"
-        found[name] = lines(name, TRIALS / trial, *(a for s in sets for a in ("--set", s)), "-o", log)[0], log
-    # Too short to explore: the run fails (exit 1) with a failure and no estimates file.
-    cut = out / "explore-cut.mcap"
-    found["explore, failed"] = (
-        lines("explore", TRIALS / "explore-icetea.yaml", "--set", "time_limit=2.0", "-o", cut, code=1)[0],
-        cut,
-    )
-    # A finger path that misses the object: predict's summary then has warnings.
-    missed = out / "missed.mcap"
-    far = "finger_path=[{to: [0.30, -0.20], speed: 0.05}]"
-    found["predict, warned"] = lines("predict", TRIALS / "predict-icetea.yaml", "--set", far, "-o", missed)[0], missed
-    replayed = out / "replay.mcap"
-    found["replay"] = lines("replay", out / "predict.mcap", "--camera-rate", "5", "-o", replayed)[0], replayed
-    files, rect1 = mcube_files(), OBJECTS / "mcube-rect1.yaml"
-    one = files.write_json(out / f"{files.NAME}.json", files.streams("reaction"))
-    found["import"] = lines("import", "mcube", one, "--object", rect1, "-o", out / "one.mcap")[0], out / "one.mcap"
-    found["fit"] = lines("fit", out / "one.mcap", "--object", rect1, "-o", out / "fit.yaml")[0], None
-    sweep = out / "tiny.yaml"
-    sweep.write_text(
-        f"base: {TRIALS / 'predict-icetea.yaml'}\ntrials: 2\nseed: 0\nvary:\n"
-        f"  finger_path: {{grid: [[{{to: [0.50, 0.05], speed: 0.03}}]]}}\n"
-    )
-    found["sweep"] = lines("sweep", sweep, "--workers", "1", "-o", out / "sweep")[0], None
-    return found
+def printed(every_command: Printed) -> dict[str, tuple[str, Path | None]]:
+    """Each command's ``--json`` line on short settings, and the log holding its ``/summary``
+    (tests/conftest.py's ``every_command``)."""
+    return {name: (lines[0], log) for name, (lines, log) in every_command.items() if name in KINDS}
 
 
 KINDS = {
@@ -98,7 +50,7 @@ KINDS = {
     "explore": ExploreSummary,
     "explore, failed": ExploreSummary,
     "replay": ReplaySummary,
-    "import": ImportSummary,
+    "import mcube, one file": ImportSummary,
     "fit": FitSummary,
     "sweep": SweepSummary,
 }
@@ -131,7 +83,15 @@ def test_optional_keys_are_written_only_when_the_command_writes_them(
     assert "estimates_file" not in failed
     assert failed[failed.index("wall_time_s") + 1 : failed.index("success")] == ["failure"]  # as the run wrote it
     assert "belief" in keys("fit") and "error" not in keys("push")
-    assert keys("import")[4:11] == ["source", "meta", "repairs", "force", "force_check", "outline", "notes"]
+    assert keys("import mcube, one file")[4:11] == [
+        "source",
+        "meta",
+        "repairs",
+        "force",
+        "force_check",
+        "outline",
+        "notes",
+    ]
 
 
 def test_the_typed_fields_are_the_summary_s_values(printed: dict[str, tuple[str, Path | None]]) -> None:
@@ -151,7 +111,7 @@ def test_a_run_stopped_early_reads_back_with_its_header_and_error(tmp_path: Path
     log = tmp_path / "off.mcap"
     sets = ["table={min: [0.0, -0.6], max: [1.2, 0.3]}", "perturbations=[{time: 0.5, impulse: [0.0, 3.0]}]"]
     args = ["predict", TRIALS / "predict-icetea.yaml", "-o", log, *(a for s in sets for a in ("--set", s))]
-    lines(*args, code=1)
+    assert runner.invoke(app, [*map(str, args), "--json"]).exit_code == 1
     data = read_log(log).summary()
     assert data is not None
     summary = summary_from_json(data)
