@@ -168,8 +168,13 @@ class PredictSummary(RunSummary):
     metrics: PredictMetrics
     stop_reason: str
     warnings: tuple[str, ...] = ()
+    predicted_final: FinalSpread | None = None  # with --spread only
     COMMAND: ClassVar[str] = "predict"
-    READERS: ClassVar[dict[str, Callable[[Any], Any]]] = {"metrics": lambda m: PredictMetrics(**m), "warnings": tuple}
+    READERS: ClassVar[dict[str, Callable[[Any], Any]]] = {
+        "metrics": lambda m: PredictMetrics(**m),
+        "warnings": tuple,
+        "predicted_final": FinalSpread.from_json,
+    }
 
     def _header(self) -> dict[str, Any]:
         return {"predictor": self.predictor}
@@ -178,6 +183,8 @@ class PredictSummary(RunSummary):
         out = {**super()._body(), "metrics": self.metrics.as_dict(), "stop_reason": self.stop_reason}
         if self.warnings:
             out["warnings"] = list(self.warnings)
+        if self.predicted_final is not None:
+            out["predicted_final"] = self.predicted_final.to_json()
         return out
 
 

@@ -191,17 +191,19 @@ def run_trial_file(
     out: Path | None,
     seed: int | None,
     estimates_out: Path | None = None,
+    spread: int | None = None,
 ) -> tuple[TrialSpec, TrialSummary]:
     """Load a trial (with --set), pick its log path (-o or the default) and seed (--seed or the
     trial's), and run ``command`` on it as ``pushcli.run`` does (one code path); return the trial and
-    the run's summary."""
+    the run's summary (``spread``: predict's draws)."""
     from pushcli.api import load_trial
     from pushcli.runner.commands import run_command
     from pushcli.runner.simulate import default_log_path
 
     trial = load_trial(trial_file, set_ or None)
     path = out or default_log_path(trial)
-    return trial, run_command(command, trial, path, trial.seed if seed is None else seed, estimates_out=estimates_out)
+    run_seed = trial.seed if seed is None else seed
+    return trial, run_command(command, trial, path, run_seed, estimates_out=estimates_out, spread=spread)
 
 
 def _version(value: bool) -> None:

@@ -21,7 +21,7 @@ from pushcli.cli.common import (
     recorded_warnings,
     say,
 )
-from pushcli.cli.render import answer_json, show_model
+from pushcli.cli.render import answer_json, show_final, show_model
 
 
 def _config_files(paths: list[Path]) -> Iterator[tuple[Path, str | None]]:
@@ -123,10 +123,42 @@ def model(
             metavar="X Y THETA", help="Object pose in the table frame (m, m, rad), for the table-frame twist."
         ),
     ] = (0.0, 0.0, 0.0),
+    belief: Annotated[
+        Path | None,
+        typer.Option(
+            "--belief",
+            metavar="FILE",
+            help="An estimates file about the object (pushcli fit -o, explore): its values are the model's.",
+        ),
+    ] = None,
+    travel: Annotated[
+        float | None,
+        typer.Option(
+            "--travel",
+            metavar="D",
+            help="Also predict the final pose of a straight push at --push over D m of finger travel.",
+        ),
+    ] = None,
+    spread: Annotated[
+        int | None,
+        typer.Option(
+            "--spread",
+            metavar="N",
+            help="And draw N final poses from --belief's variation (a fit's; --travel default its pushes' mean).",
+        ),
+    ] = None,
+    seed: Annotated[
+        int | None, typer.Option("--seed", metavar="SEED", help="Seed of --spread's draws (default 0).")
+    ] = None,
     set_: SetOption = None,
     json_out: JsonOption = False,
 ) -> None:
     """Ask the model what a push does: f_max, m_max, the object twist, stick or slip, and start/stop.
+
+    [b]--belief FILE[/b] answers with the file's values (a fit's finger friction and m_max factor).
+    [b]--travel D[/b] also predicts where a straight push of the finger at [b]--push[/b] from the
+    contact leaves the object after D m; [b]--spread N[/b] draws N final poses from the belief's
+    variation: their median and 50 % / 90 % intervals (docs/spread.md).
 
     Example: [b]pushcli model configs/objects/icetea.yaml --contact -0.045 0.01 --push 0.02 0 --force 1.3 0[/b]
     """
@@ -138,11 +170,21 @@ def model(
         from pushcli.model.query import query_push
 
         given = {"--contact": contact, "--push": push, "--pose": pose, "--force": force or ()}
+        given["--travel"] = () if travel is None else (travel,)
         for option, values in given.items():
             if not all(math.isfinite(v) for v in values):
                 raise InputError(f"{option}: expected finite numbers, got {' '.join(str(v) for v in values)}")
+        if spread is not None and belief is None:
+            raise InputError(f"--spread {spread}: give --belief FILE, a fit's estimates with a variation to draw from")
+        if seed is not None and spread is None:
+            raise InputError("--seed: it seeds --spread's draws; give --spread N")
         spec = load_object(object_file, overrides(set_))
-        obj = spec.nominal_model()
+        believed = None
+        if belief is not None:
+            from pushcli.runner.spread import belief_file
+
+            believed = belief_file(spec, belief)
+        obj = spec.nominal_model() if believed is None else believed.model(spec)
         try:
             with np.errstate(over="raise", invalid="raise", divide="raise"):
                 answer = query_push(obj, contact, push, pose, force)
@@ -154,7 +196,21 @@ def model(
             "m_max_over_f_max_m": obj.rho,
         }
         summary = {"command": "model", "object": spec.name, **limits, **answer_json(answer)}
+        if belief is not None:
+            summary["belief"] = str(belief)
+        final = None
+        if travel is not None or spread is not None:
+            from pushcli.config.types import BeliefSpec
+            from pushcli.runner.spread import straight_final
+
+            rng = np.random.default_rng(0 if seed is None else seed)
+            final = straight_final(spec, believed or BeliefSpec(), answer, travel, spread, rng)
+            summary["final"] = final.to_json()
+            if final.spread is not None:
+                summary["predicted_final"] = final.spread.to_json()
         show_model(spec.name, limits, answer, to_stderr=json_out)
+        if final is not None:
+            show_final(final, to_stderr=json_out)
         emit_json(summary, json_out)
 
 

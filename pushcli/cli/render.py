@@ -7,6 +7,7 @@ log command read) and prints it; nothing here runs anything. ``--json`` output i
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -21,6 +22,7 @@ if TYPE_CHECKING:
     from pushcli.model.params import Estimate
     from pushcli.model.query import PushAnswer
     from pushcli.runner.offline import Analysis
+    from pushcli.runner.spread import StraightFinal
     from pushcli.summaries import (
         ExploreSummary,
         FitSummary,
@@ -153,6 +155,19 @@ def show_model(name: str, limits: dict[str, Any], answer: PushAnswer, to_stderr:
     console.print("[dim]* eq. 2a with the corrected denominator 12 l1 l2 (docs/model.md#eq-2a)[/dim]")
 
 
+def show_final(final: StraightFinal, to_stderr: bool) -> None:
+    """``model --travel``: the point prediction's final pose; with ``--spread`` the drawn ones'
+    (on stdout with the model's table, unless ``--json`` puts both on stderr)."""
+    x, y, theta = final.point
+    lines = [
+        f"pushed     {1000 * final.travel:.1f} mm in {final.duration:.2f} s ({final.rate:g} Hz fingertip samples): "
+        f"final pose {1000 * x:.1f} mm, {1000 * y:.1f} mm, {math.degrees(theta):.2f} deg (table frame)"
+    ]
+    if final.spread is not None:
+        lines += spread_lines(final.spread)
+    print("\n".join(lines), file=sys.stderr if to_stderr else sys.stdout)
+
+
 def show_simulate(summary: SimulateSummary) -> None:
     """``pushcli simulate``: where the log is, how fast it ran, what the object did."""
     sim, wall = summary.sim_time_s, summary.wall_time_s
@@ -177,6 +192,8 @@ def show_predict(summary: PredictSummary) -> None:
     show_prediction(summary.metrics)
     for warning in summary.warnings:
         say(f"warning    {warning}")
+    if summary.predicted_final is not None:
+        show_spread(summary.predicted_final)
 
 
 def show_push(summary: PushSummary) -> None:
@@ -243,16 +260,24 @@ def show_replay(summary: ReplaySummary) -> None:
 
 
 def show_spread(spread: FinalSpread) -> None:
-    """``replay --spread``: the drawn final pose's median, 50 % and 90 % intervals (mm, deg)."""
+    """``replay`` and ``predict --spread``: :func:`spread_lines`."""
+    for line in spread_lines(spread):
+        say(line)
+
+
+def spread_lines(spread: FinalSpread) -> list[str]:
+    """The drawn final pose's median, 50 % and 90 % intervals (mm, deg), and where there is one,
+    which 90 % intervals hold the recorded final pose."""
     q = spread.quantiles
     parts = []
     for c, scale, unit in (("x", 1000.0, "mm"), ("y", 1000.0, "mm"), ("theta", math.degrees(1.0), "deg")):
         v = {k: scale * q[c][k] for k in q[c]}
         parts.append(f"{c} {v['q50']:.1f} {unit} [{v['q25']:.1f}, {v['q75']:.1f}] [{v['q05']:.1f}, {v['q95']:.1f}]")
-    say(f"final      {spread.draws} draws: median [50 %] [90 %] " + "; ".join(parts))
+    lines = [f"final      {spread.draws} draws: median [50 %] [90 %] " + "; ".join(parts)]
     if spread.covered is not None:
         inside = [c for c in spread.covered if spread.covered[c]["90"]]
-        say(f"recorded   final pose inside the 90 % interval in {', '.join(inside) or 'none'} of x, y, theta")
+        lines.append(f"recorded   final pose inside the 90 % interval in {', '.join(inside) or 'none'} of x, y, theta")
+    return lines
 
 
 def _show_predictor(summary: ReplaySummary) -> None:

@@ -44,6 +44,15 @@ def simulate(
 @app.command(rich_help_panel=PANEL_RUN)
 def predict(
     trial_file: Annotated[Path, typer.Argument(metavar="TRIAL.yaml", help="Trial config with a finger_path.")],
+    spread: Annotated[
+        int | None,
+        typer.Option(
+            "--spread",
+            metavar="N",
+            help="Then draw N final poses of the run's push from the belief's variation (a fit's file as the "
+            "trial's belief), open loop from its first camera pose, scored against the truth (docs/spread.md).",
+        ),
+    ] = None,
     seed: SeedOption = None,
     set_: SetOption = None,
     out: OutOption = None,
@@ -53,12 +62,14 @@ def predict(
 
     The predictor (the trial's [b]predictor.type[/b]; [b]paper[/b]: Sec. VI, believe each camera pose
     on arrival and integrate the fingertip's motion through the model in between) writes
-    /predict/object; its errors are printed beside the raw camera's.
+    /predict/object; its errors are printed beside the raw camera's. [b]--spread N[/b] then draws N
+    final poses of the push from the belief's variation: their median and 50 % / 90 % intervals, and
+    whether they hold the true final pose (the draws from the run's seed).
     """
     with errors(run=True):
         from pushcli.summaries import PredictSummary
 
-        _, summary = run_trial_file("predict", trial_file, set_, out, seed)
+        _, summary = run_trial_file("predict", trial_file, set_, out, seed, spread=spread)
         assert isinstance(summary, PredictSummary)
         show_predict(summary)
         emit_json(summary.to_json(), json_out)

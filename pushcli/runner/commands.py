@@ -29,17 +29,19 @@ def run_command(
     keep: Keep = "full",
     stack: RobotStack | None = None,
     estimates_out: Path | None = None,
+    spread: int | None = None,
 ) -> TrialSummary:
     """Run ``command`` on ``trial``: its log at ``out`` (None: no file), the sensors' noise from
     ``seed``; ``stack`` in place of the trial's robot stack (predict, push); ``estimates_out`` the
-    estimates file of an exploration (default beside the log).
+    estimates file of an exploration (default beside the log); ``spread`` the final poses a
+    prediction draws (predict, :func:`pushcli.runner.predict.predict`).
 
     Raises
     ------
     InputError
         For a stack given to a command that runs none of its own (simulate's scripted path,
-        exploration's explorer), or an estimates file given to another command; and what the
-        command itself raises.
+        exploration's explorer), an estimates file given to another command or a spread to
+        another than predict; and what the command itself raises.
     """
     # The commands' modules are imported when run: a worker, the CLI and ``import pushcli`` load
     # only what they use.
@@ -48,6 +50,8 @@ def run_command(
         raise InputError(f"{command} {what}: a robot stack of one's own runs a predict or push trial")
     if estimates_out is not None and command != "explore":
         raise InputError(f"an estimates file is an exploration's, not {command}'s")
+    if spread is not None and command != "predict":
+        raise InputError(f"a spread of final poses is drawn by predict, not {command}")
     if command == "simulate":
         from pushcli.runner.simulate import simulate
 
@@ -55,7 +59,7 @@ def run_command(
     if command == "predict":
         from pushcli.runner.predict import predict
 
-        return predict(trial, out, seed, keep, stack)
+        return predict(trial, out, seed, keep, stack, spread)
     if command == "push":
         from pushcli.runner.push import push
 

@@ -13,9 +13,13 @@ from pushcli.errors import InputError
 from pushcli.log.writer import Keep
 from pushcli.robot.base import RobotStack
 from pushcli.runner.job import Job, run_job
+from pushcli.runner.spread import trial_spread, variation_of
 from pushcli.runner.stacks import stack_for
 from pushcli.runner.trial import RunStats
 from pushcli.summaries import Head, PredictSummary
+
+#: How to give a trial a belief to draw a spread from.
+HOW = "give the trial a belief: file that pushcli fit -o wrote from at least 2 pushes (--set belief=FIT.yaml)"
 
 
 def gap_function(trial: TrialSpec) -> Callable[[np.ndarray], np.ndarray]:
@@ -41,11 +45,21 @@ def contact_warnings(gap: float | None) -> list[str]:
 
 
 def predict(
-    trial: TrialSpec, out: Path | None, seed: int, keep: Keep = "full", stack: RobotStack | None = None
+    trial: TrialSpec,
+    out: Path | None,
+    seed: int,
+    keep: Keep = "full",
+    stack: RobotStack | None = None,
+    spread: int | None = None,
 ) -> PredictSummary:
     """Run the trial's ``finger_path`` with its predictor online; write the log; score the prediction.
 
-    ``out`` None runs without a log; ``stack`` runs in place of the trial's own stack.
+    ``out`` None runs without a log; ``stack`` runs in place of the trial's own stack. ``spread``
+    (a belief that holds a fit's variation) then draws that many final poses of the run's own
+    push, open loop from its first camera pose through its fingertip stream, scored against the
+    simulator's last true pose (:func:`pushcli.runner.spread.trial_spread`, as ``replay --open-loop
+    --spread`` of the log draws them: the same draws from the same ``seed``); the run itself is
+    the same to the last bit with or without it.
 
     A run whose finger never touched the object says so in its summary's ``warnings`` (a list of
     text, there only when it has one): its errors then do not test the prediction.
@@ -59,12 +73,15 @@ def predict(
     Raises
     ------
     InputError
-        When the trial has no ``finger_path``.
+        When the trial has no ``finger_path``; with ``spread``, for fewer than 1 draw or a belief
+        without a variation (before the run), or a run without a camera pose.
     SimulationError
         When the simulation diverges; the log is finished first.
     """
     if not trial.finger_path:
         raise InputError(f"{trial.name}: predict needs a finger_path (a list of {{to: [x, y], speed}})")
+    if spread is not None:
+        variation_of(trial.belief, spread, HOW)  # refused before anything runs
     kind = trial.predictor.type
     # The predictor on the finger path, the trial's program:, or a stack given (pushcli.run(stack=...)).
     robot = stack_for(trial, "predict") if stack is None else stack
@@ -73,6 +90,13 @@ def predict(
         recorded = stats.recorded()
         metrics = predict_metrics(recorded.truth, recorded.prediction, recorded.camera)
         warnings = contact_warnings(closest_gap(recorded.truth, recorded.finger, gap_function(trial)))
+        drawn = None
+        if spread is not None:
+            if not len(recorded.camera):
+                raise InputError(f"--spread {spread}: the run recorded no camera pose to predict from")
+            # A generator of its own: the run's noise does not depend on whether it draws.
+            rng = np.random.default_rng(seed)
+            drawn = trial_spread(trial, recorded.fingertip, recorded.camera[0], recorded.truth, spread, rng, HOW)
         return PredictSummary(
             head=head,
             success=None,
@@ -80,6 +104,7 @@ def predict(
             metrics=metrics,
             stop_reason=stats.stop_reason,
             warnings=tuple(warnings),
+            predicted_final=drawn,
         )
 
     opening = f"prediction: the {kind} predictor, belief {trial.belief.kind}"

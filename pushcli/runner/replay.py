@@ -24,14 +24,11 @@ from pushcli.config import load_estimates, make_override
 from pushcli.config.types import TrialSpec
 from pushcli.errors import InputError, PushcliError
 from pushcli.log.reader import read_log
-from pushcli.model.se2 import wrap_angle
 from pushcli.paths import portable
-from pushcli.robot.fit import Parameters, RecordedPush
-from pushcli.robot.predict.paper import Contact
-from pushcli.robot.spread import sample_finals
 from pushcli.runner.job import Job, run_job
 from pushcli.runner.offline import has_streams, trial_of
 from pushcli.runner.playback import Playback, arrivals, thin
+from pushcli.runner.spread import trial_spread
 from pushcli.runner.stacks import replaying_for
 from pushcli.runner.trial import RunStats
 from pushcli.streams import NS
@@ -141,36 +138,11 @@ def final_spread(
     """
     if not open_loop:
         raise InputError(f"--spread {draws}: a spread is of an open-loop prediction; add --open-loop")
-    if draws < 1:
-        raise InputError(f"--spread must be at least 1 draw, got {draws}")
-    belief = trial.belief
-    variation = belief.estimates.variation if belief.kind == "file" and belief.estimates is not None else None
-    if variation is None:
-        raise InputError(
-            f"--spread {draws}: the belief holds no variation to draw from; give --belief a file that "
-            "pushcli fit -o wrote from at least 2 pushes"
-        )
-    model = belief.model(trial.object)
-    base = Parameters(
-        model.m_max_scale,
-        model.finger.static,
-        model.cof[0],
-        model.cof[1],
-        belief.finger_radius(trial.robot.finger.radius),
-    )
-    tip = np.array([[m["t"] / NS, m["x"], m["y"], m["fx"], m["fy"]] for m in tips])
+    tip = np.array([[m["t"] / NS, m["x"], m["y"], m["fx"], m["fy"]] for m in tips], dtype=float).reshape(-1, 5)
     start = [first["t"] / NS, first["x"], first["y"], first["theta"]]
-    end = truth[-1]["t"] / NS if truth else float(tip[-1, 0])
-    # Only the start pose is the robot's (open loop); the second row only closes the record.
-    push = RecordedPush("replay", tip, np.array([start, [max(end, start[0]), *start[1:]]]))
-    contact: Contact = "force" if trial.predictor.contact == "force" else "geometry"
-    f_k = model.f_max(kinetic=True)
-    point, finals = sample_finals(push, model.shape, f_k, base, variation, draws, rng, end, contact)
-    recorded = None
-    if truth:
-        last = truth[-1]
-        recorded = (last["x"], last["y"], point[2] + wrap_angle(last["theta"] - point[2]))
-    return FinalSpread.of(point, finals, recorded)
+    poses = np.array([[m["t"] / NS, m["x"], m["y"], m["theta"]] for m in truth], dtype=float).reshape(-1, 4)
+    how = "give --belief a file that pushcli fit -o wrote from at least 2 pushes"
+    return trial_spread(trial, tip, start, poses, draws, rng, how)
 
 
 def check_rate(camera_rate: float | None) -> None:
