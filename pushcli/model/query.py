@@ -14,7 +14,7 @@ from numpy.typing import ArrayLike
 
 from pushcli.model._ops import ScalarOps
 from pushcli.model.contact import ContactState, finger_contact, inside_friction_cone
-from pushcli.model.kinematics import object_twist, table_twist
+from pushcli.model.kinematics import contact_point_velocity, object_twist, table_twist
 from pushcli.model.limit_surface import start_stop_ratio
 from pushcli.model.params import ObjectModel
 from pushcli.model.shapes import touch
@@ -76,7 +76,8 @@ def query_push(
     Parameters
     ----------
     obj : ObjectModel
-        The object's parameters.
+        The object's parameters (with a centre of friction off the centroid, the contact is
+        taken about it and the twist moved back to the origin of O, as the model step does).
     p_OC : array_like, shape (2,)
         Where the finger touches, frame O (m); projected onto the closest face. Beyond a corner
         the normal is radial, from the corner towards this point (:func:`~pushcli.model.shapes.touch`).
@@ -98,16 +99,24 @@ def query_push(
     face = int(where.face)
     normal = np.array([where.nx, where.ny])
     c = np.array([where.x, where.y])
-    motion = finger_contact(c, normal, v_F, obj.rho, obj.finger.static, obj.finger.kinetic)
-    twist = object_twist(c, motion.v_C, obj.rho)
+    # The contact seen from the centre of friction (the footprint's centroid unless a fit moved
+    # it), as the model step sees it: m_max and rho are taken about that centre.
+    shifted = obj.cof != (0.0, 0.0)
+    arm = c - np.asarray(obj.cof, dtype=float) if shifted else c
+    motion = finger_contact(arm, normal, v_F, obj.rho, obj.finger.static, obj.finger.kinetic)
+    twist = object_twist(arm, motion.v_C, obj.rho)
+    if shifted:
+        # The twist of the centre of friction, moved to the origin of O (its velocity there).
+        origin = contact_point_velocity(twist, -np.asarray(obj.cof, dtype=float))
+        twist = np.array([origin[0], origin[1], twist[2]])
     pose = np.asarray(X_TO, dtype=float)
     force = None
     if F_C is not None:
         F = np.asarray(F_C, dtype=float)
         force = ForceAnswer(
             F_C=_pair(F),
-            ratio_static=float(start_stop_ratio(F, c, obj.f_max(), obj.m_max())),
-            ratio_kinetic=float(start_stop_ratio(F, c, obj.f_max(kinetic=True), obj.m_max(kinetic=True))),
+            ratio_static=float(start_stop_ratio(F, arm, obj.f_max(), obj.m_max())),
+            ratio_kinetic=float(start_stop_ratio(F, arm, obj.f_max(kinetic=True), obj.m_max(kinetic=True))),
             inside_friction_cone=bool(inside_friction_cone(F, normal, obj.finger.static)),
         )
     table = table_twist(pose[2], twist)

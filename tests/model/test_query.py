@@ -40,3 +40,22 @@ def test_query_push_wires_the_model(v_F: list[float]) -> None:
     assert answer.force.ratio_static == pytest.approx(float(start_stop_ratio(F_C, c, ICE_TEA.f_max(), ICE_TEA.m_max())))
     assert answer.force.ratio_kinetic > answer.force.ratio_static  # smaller kinetic semi-axes
     assert answer.force.inside_friction_cone  # 0.1 / 1.3 < 0.693
+
+
+@pytest.mark.parametrize("cof", [(0.0, 0.0), (0.012, -0.008)])
+def test_query_push_twist_is_the_model_step_s_with_its_centre_of_friction(cof: tuple[float, float]) -> None:
+    from pushcli.robot.predict.paper import Rows, push_steps
+
+    obj = ObjectModel(Rectangle((0.09, 0.09)), 0.419, FrictionPair(0.298, 0.269), FrictionPair(0.3, 0.3), 1.2, cof)
+    pose, v_O, radius, dt = np.array([0.3, -0.1, 0.4]), np.array([0.02, 0.012]), 0.005, 1e-7
+    answer = query_push(obj, [-0.045, 0.01], v_O, pose)
+    assert answer.state != ContactState.SEPARATE
+    c, s = np.cos(pose[2]), np.sin(pose[2])
+    R = np.array([[c, -s], [s, c]])
+    finger = pose[:2] + R @ (np.array(answer.contact) + radius * np.array(answer.normal))
+    v_T = R @ v_O
+    one = np.ones(1)
+    rows = Rows(obj.rho * one, obj.m_max(kinetic=True) * one, np.array([cof]), 0.3 * one, 0.3 * one, radius * one)
+    moved, pushing, _ = push_steps(obj.shape, rows, pose[None], finger + v_T * dt, v_T, dt)
+    assert pushing[0]
+    np.testing.assert_allclose((moved[0] - pose) / dt, answer.twist_table, rtol=1e-4, atol=1e-9)
