@@ -11,7 +11,7 @@ LOCK    := constraints.txt
 PINNED  := PIP_CONSTRAINT=$(abspath $(LOCK))
 
 .DEFAULT_GOAL := help
-.PHONY: help demo test test-all test-latest lock lint format docs bench bench-explore bench-predict bench-push bench-real bench-adapt bench-spread bench-fit bench-real-quick bench-reference readme explore clean \
+.PHONY: help demo test test-all test-latest lock lint format docs bench bench-explore bench-predict bench-push bench-real bench-adapt bench-spread bench-spread-model bench-fit bench-real-quick bench-reference readme explore clean \
 	sweep-push sweep-camera sweep-beliefs figures
 
 help:  ## List the targets
@@ -124,6 +124,9 @@ bench-adapt: $(DEV)  ## The fused filter adapting the finger friction, on real p
 
 bench-spread: $(DEV)  ## Real pushes: coverage and CRPS of replay --spread's intervals on held-out pushes (DATA=folder; ~30 min)
 	$(BIN)/python bench/spread.py --data $(DATA)
+
+bench-spread-model: $(DEV)  ## Real pushes: model --spread's straight push against replay --spread of the same push (DATA=folder; ~1 min)
+	$(BIN)/python bench/spread_model.py --data $(DATA)
 
 bench-fit: $(DEV)  ## The fit's starting points on each shipped set, and its values under each BLAS kernel (DATA=folder); bench/results/fit.md
 	$(BIN)/python bench/fitcheck.py --data $(DATA)

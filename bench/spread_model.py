@@ -1,10 +1,10 @@
 """Real pushes: does ``pushcli model --spread``'s straight push predict the spread that ``pushcli
 replay --open-loop --spread`` predicts of the same recorded push? Asserts nothing.
 
-Run with ``python bench/spread_model.py --data PATH`` (PATH the folder of the MIT push dataset
-sample). The plywood rect1 train pushes are fitted (``pushcli fit -o``: the belief with its
-variation); each val push is imported (``pushcli import mcube``) and its final pose drawn twice
-from that belief, N draws, the same seed:
+Run with ``make bench-spread-model DATA=...`` (the folder of the MIT push dataset sample). The
+plywood rect1 train pushes are fitted (``pushcli fit -o``: the belief with its variation); each
+val push is imported (``pushcli import mcube``) and its final pose drawn twice from that belief,
+N draws, the same seed:
 
 * ``replay``: ``pushcli replay LOG --open-loop --belief FIT --spread N``, the recorded fingertip
   stream from the first camera pose;
@@ -91,7 +91,7 @@ def main() -> int:
     )
     args = parser.parse_args()
     ply = args.data / "plywood-rect1"
-    tables = Tables("real-spread-model", "python bench/spread_model.py --data PATH")
+    tables = Tables("real-spread-model", "make bench-spread-model")
     with tempfile.TemporaryDirectory() as folder:
         tmp = Path(folder)
         fit = tmp / "fit.yaml"

@@ -183,9 +183,7 @@ class PredictSummary(RunSummary):
         out = {**super()._body(), "metrics": self.metrics.as_dict(), "stop_reason": self.stop_reason}
         if self.warnings:
             out["warnings"] = list(self.warnings)
-        if self.predicted_final is not None:
-            out["predicted_final"] = self.predicted_final.to_json()
-        return out
+        return out if self.predicted_final is None else {**out, "predicted_final": self.predicted_final.to_json()}
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -2,7 +2,7 @@
 
 ``replay --spread`` draws it for a log's recorded fingertip stream, ``predict --spread`` for the
 simulated run's own stream (both through :func:`trial_spread`), and ``model --spread`` for a
-straight push at a constant velocity (:func:`straight_push`, :func:`model_spread`). All three go
+straight push at a constant velocity (:func:`straight_push`, :func:`straight_final`). All three go
 through :func:`pushcli.robot.spread.sample_finals`, the batched model step of the fit, and give the
 same :class:`~pushcli.analysis.spread.FinalSpread`.
 """
