@@ -11,7 +11,7 @@ LOCK    := constraints.txt
 PINNED  := PIP_CONSTRAINT=$(abspath $(LOCK))
 
 .DEFAULT_GOAL := help
-.PHONY: help demo test test-all test-latest lock lint format docs bench bench-explore bench-predict bench-push bench-real bench-adapt bench-spread bench-fit bench-real-quick bench-reference readme explore clean \
+.PHONY: help demo test test-all test-latest lock lint format docs bench bench-explore bench-predict bench-push bench-real bench-adapt bench-spread bench-fit bench-real-quick bench-reference bench-heldout readme explore clean \
 	sweep-push sweep-camera sweep-beliefs figures
 
 help:  ## List the targets
@@ -133,6 +133,9 @@ bench-real-quick: $(DEV)  ## What import finds in the dataset, and README's real
 
 bench-reference: $(DEV)  ## Real pushes, push by push, against an independent reference model (DATA=folder; ~1 min); bench/results/real-reference.md
 	$(BIN)/python bench/real_reference.py --data $(DATA)
+
+bench-heldout: $(DEV)  ## Real pushes held out: each plywood rect1 push predicted by a fit on the other 31 (DATA=folder; ~10 min); bench/results/real-heldout.md
+	$(BIN)/python bench/heldout.py --data $(DATA)
 
 readme: $(RUNTIME)  ## Run README's console examples, then copy bench/results/ files into README.md and docs/
 	$(BIN)/python bench/console.py
