@@ -134,7 +134,7 @@ bench-real-quick: $(DEV)  ## What import finds in the dataset, and README's real
 bench-reference: $(DEV)  ## Real pushes, push by push, against an independent reference model (DATA=folder; ~1 min); bench/results/real-reference.md
 	$(BIN)/python bench/real_reference.py --data $(DATA)
 
-bench-heldout: $(DEV)  ## Real pushes held out: each plywood rect1 push predicted by a fit on the other 31 (DATA=folder; ~10 min); bench/results/real-heldout.md
+bench-heldout: $(DEV)  ## Real pushes held out: each plywood rect1 push predicted by a fit on the other 31 (DATA=folder; ~12 min); bench/results/real-heldout.md
 	$(BIN)/python bench/heldout.py --data $(DATA)
 
 readme: $(RUNTIME)  ## Run README's console examples, then copy bench/results/ files into README.md and docs/
