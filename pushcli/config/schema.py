@@ -99,7 +99,9 @@ class Variation(Strict):
     finger_mu_sigma_log: Annotated[NonNegative, Field(description="the standard deviation of its log")]
     position_std: Annotated[NonNegative, Field(description="m, the final position's own error per axis")]
     angle_std: Annotated[NonNegative, Field(description="rad, the final angle's own error")]
-    travel: Annotated[NonNegative, Field(description="m, the fingertip travel those errors are for")]
+    travel: Annotated[
+        NonNegative, Field(description="m, the fingertip travel while it pushes that those errors are for")
+    ]
     pushes: Annotated[int, Field(strict=True, ge=2, description="pushes it was estimated from")]
 
 

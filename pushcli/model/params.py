@@ -42,7 +42,7 @@ class Variation:
     finger_mu_sigma_log: float
     position_std: float  # m, each of x and y, over ``travel``
     angle_std: float  # rad, over ``travel``
-    travel: float  # m, the fingertip's mean travel over the fitted pushes
+    travel: float  # m, the fingertip's mean travel while it pushes, over the fitted pushes
     pushes: int
 
 

@@ -133,16 +133,23 @@ class Batch:
 
     def predict(self, shape: Shape, variants: Sequence[Parameters], f_k: float, contact: Contact = "geometry") -> Array:
         """Open-loop poses (n, v, k, 3) of every push under each parameter variant (v of them)."""
+        return self.predict_pushing(shape, variants, f_k, contact)[0]
+
+    def predict_pushing(
+        self, shape: Shape, variants: Sequence[Parameters], f_k: float, contact: Contact = "geometry"
+    ) -> tuple[Array, NDArray[np.bool_]]:
+        """:meth:`predict`'s poses (n, v, k, 3), and where the finger pushes in each step (n, v, k)."""
         v, k = len(variants), len(self.pushes)
         rows = _rows(shape, variants, f_k, k)
         pose = np.tile(self.start, (v, 1))
         out = np.empty((self.length, v, k, 3))
+        pushes = np.zeros((self.length, v, k), dtype=bool)
         out[0] = pose.reshape(v, k, 3)
         for i in range(1, self.length):
             active = np.tile(self.active[i], v)
             if active.any():
                 force = (f_k, np.tile(self.force[i], (v, 1))) if contact == "force" else None
-                moved, _, _ = push_steps(
+                moved, pushing, _ = push_steps(
                     shape,
                     rows,
                     pose,
@@ -152,8 +159,18 @@ class Batch:
                     force,
                 )
                 pose = np.where(active[:, None], moved, pose)
+                pushes[i] = (active & pushing).reshape(v, k)
             out[i] = pose.reshape(v, k, 3)
-        return out
+        return out, pushes
+
+    def pushed_travel(self, pushing: NDArray[np.bool_], until: Array | None = None) -> Array:
+        """Each push's fingertip travel (k,) (m) over the steps where ``pushing`` (n, k) holds, up to
+        ``until`` (k,) (s; default the whole push): the smoothed velocity times the step's
+        duration, so the travel towards the object, the travel after it and a sensor's
+        sample-to-sample jitter do not count."""
+        step = np.hypot(self.velocity[..., 0], self.velocity[..., 1]) * self.dt
+        keep = pushing if until is None else pushing & (self.time <= until[None, :])
+        return np.asarray(np.where(keep, step, 0.0).sum(axis=0), dtype=float)
 
     def at_poses(self, predicted: Array, points: int = POINTS_PER_PUSH) -> tuple[Array, Array]:
         """Predicted (v, k, points, 3) and recorded (k, points, 3) poses at each push's comparison

@@ -48,7 +48,7 @@ class Profiles:
     """Each push's open-loop fit over :data:`MU_GRID`: ``cost`` (k, g) the sum of squared pose
     residuals (m^2, the angle times the footprint's radius), ``finals`` (g, k, 3) the predicted and
     ``recorded`` (k, 3) the recorded final pose (table frame, theta unwrapped along the push),
-    ``travel`` (k,) the fingertip's path length over the push (m)."""
+    ``travel`` (k,) the fingertip's travel while it pushes in the pooled fit's prediction (m)."""
 
     cost: Array
     finals: Array
@@ -71,30 +71,22 @@ class VariationFit:
     residual_variance: float
 
 
-def travel(push: RecordedPush, until: float | None = None) -> float:
-    """The fingertip's path length (m) from the push's first object pose to ``until`` (s; default
-    its last object pose)."""
-    t, xy = push.tips[:, 0], push.tips[:, 1:3]
-    end = push.poses[-1, 0] if until is None else until
-    keep = (t >= push.poses[0, 0]) & (t <= end)
-    if keep.sum() < 2:
-        return 0.0
-    return float(np.hypot(*np.diff(xy[keep], axis=0).T).sum())
-
-
 def profiles(
     pushes: Sequence[RecordedPush], shape: Shape, f_k: float, base: Parameters, contact: Contact = "geometry"
 ) -> Profiles:
     """Every push predicted at each friction of :data:`MU_GRID`, the rest ``base`` (one batch)."""
     batch = Batch(pushes)
-    variants = [dataclasses.replace(base, finger_mu=float(mu)) for mu in MU_GRID]
-    mine, theirs = batch.at_poses(batch.predict(shape, variants, f_k, contact))
+    # base first: its steps say how far each push's fingertip travels while it pushes
+    variants = [base, *(dataclasses.replace(base, finger_mu=float(mu)) for mu in MU_GRID)]
+    predicted, pushing = batch.predict_pushing(shape, variants, f_k, contact)
+    mine, theirs = batch.at_poses(predicted[:, 1:])
     r = residuals(mine, theirs[None], shape.radius)
+    ends = np.array([p.poses[-1, 0] for p in pushes])
     return Profiles(
         cost=(r**2).sum(axis=(2, 3)).T,
         finals=mine[:, :, -1],
         recorded=theirs[:, -1],
-        travel=np.array([travel(p) for p in pushes]),
+        travel=batch.pushed_travel(pushing[:, 0], ends),
     )
 
 
@@ -224,7 +216,8 @@ def sample_finals(
     default its last fingertip sample), open loop from its first object pose.
 
     Each draw's friction comes from ``variation`` (:func:`draw_parameters`) and its pose gets the
-    model's own error, scaled with the push's fingertip travel. Angles are unwrapped about the point
+    model's own error, scaled with the fingertip's travel while it pushes in the point prediction
+    (:meth:`~pushcli.robot.fit.Batch.pushed_travel`). Angles are unwrapped about the point
     prediction's. The same ``rng`` state gives the same draws.
 
     Raises
@@ -237,13 +230,15 @@ def sample_finals(
     end = float(push.tips[-1, 0]) if until is None else until
     variants = [base, *draw_parameters(variation, base, n, rng)]
     batch = Batch([push])
-    out = batch.predict(shape, variants, f_k, contact)[:, :, 0]  # (samples, v, 3)
+    predicted, pushing = batch.predict_pushing(shape, variants, f_k, contact)
+    out = predicted[:, :, 0]  # (samples, v, 3)
     out[..., 2] = np.unwrap(out[..., 2], axis=0)
     t = batch.time[:, 0]
     at = np.array([[np.interp(end, t, out[:, v, c]) for c in range(3)] for v in range(len(variants))])
     point, finals = at[0], at[1:]
     finals[:, 2] = point[2] + wrap_angle(finals[:, 2] - point[2])
-    scale = travel(push, end) / variation.travel if variation.travel > 0 else 0.0
+    pushed = float(batch.pushed_travel(pushing[:, 0], np.array([end]))[0])
+    scale = pushed / variation.travel if variation.travel > 0 else 0.0
     noise = rng.standard_normal((n, 3))
     finals[:, :2] += variation.position_std * scale * noise[:, :2]
     finals[:, 2] += variation.angle_std * scale * noise[:, 2]

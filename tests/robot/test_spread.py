@@ -15,6 +15,7 @@ import pytest
 
 from pushcli.analysis.spread import FinalSpread, crps_gaussian, crps_samples
 from pushcli.errors import InputError
+from pushcli.model.params import Variation
 from pushcli.model.shapes import Rectangle
 from pushcli.robot.fit import Batch, Parameters, RecordedPush
 from pushcli.robot.spread import estimate_variation, sample_finals
@@ -124,3 +125,33 @@ def test_a_final_spread_reads_back_from_its_json() -> None:
     data = spread.to_json()
     assert set(data["x"]) == {"q05", "q25", "q50", "q75", "q95"}
     assert data["x"]["q05"] <= data["x"]["q25"] <= data["x"]["q50"] <= data["x"]["q75"] <= data["x"]["q95"]
+
+
+def test_the_own_error_scales_with_the_travel_while_pushing_not_the_way_there_or_jitter() -> None:
+    # A push of 1.2 s at 50 mm/s (60 mm), then the same push after a 100 mm approach from behind
+    # and with 0.3 mm of sensor jitter on every sample: the finger pushes over the same 60 mm.
+    tips = _tips(0.0, 0.0)
+    pushes = [RecordedPush("push", tips, np.array([[0.0, 0, 0, 0], [tips[-1, 0], 0, 0, 0]]))]
+    t0 = np.arange(0.0, 2.0, 0.01)  # the approach: 100 mm in 2 s, ending where the push starts
+    way = np.column_stack([t0, tips[0, 1] - 0.1 + 0.05 * t0, 0 * t0, 0 * t0, 0 * t0])
+    later = tips.copy()
+    later[:, 0] += 2.0
+    longer = np.vstack([way, later])
+    longer[:, 1:3] += 3e-4 * np.random.default_rng(3).standard_normal((len(longer), 2))
+    pushes.append(RecordedPush("approach", longer, np.array([[0.0, 0, 0, 0], [longer[-1, 0], 0, 0, 0]])))
+    travels = []
+    for push in pushes:
+        batch = Batch([push])
+        _, pushing = batch.predict_pushing(SHAPE, [BASE], 1.0)
+        travels.append(float(batch.pushed_travel(pushing[:, 0])[0]))
+        path = float(np.hypot(*np.diff(push.tips[:, 1:3], axis=0).T).sum())
+        assert travels[-1] <= path + 1e-12
+    assert travels[0] == pytest.approx(0.0595, abs=1e-3)  # the 119 steps: within CONTACT_GAP, it pushes from the first
+    assert travels[1] == pytest.approx(travels[0], abs=2e-3)
+    v = Variation(0.3, 0.0, 0.002, 0.02, travels[0], 20)  # no friction spread: the own error alone
+    widths = []
+    for push in pushes:
+        point, finals = sample_finals(push, SHAPE, 1.0, BASE, v, 4000, np.random.default_rng(0))
+        widths.append(np.std(finals - point, axis=0))
+    np.testing.assert_allclose(widths[0], [0.002, 0.002, 0.02], rtol=0.05)
+    np.testing.assert_allclose(widths[1], widths[0], rtol=0.05)
