@@ -302,12 +302,17 @@ def show_import(summary: ImportSummary | Refused) -> None:
         say(f"refused  {summary.error}")
         return
     name = Path(summary.source).name
-    dropped = sum(summary.repairs.values())
+    order = sum(n for key, n in summary.repairs.items() if key.endswith(("_out_of_order", "_duplicates")))
+    glitches = {key: n for key, n in summary.repairs.items() if n and not key.endswith(("_out_of_order", "_duplicates"))}
+    # Without implausible samples the line reads as it always has.
+    why = f"{order} out of order or repeated, " + ", ".join(f"{key} {n}" for key, n in glitches.items())
+    why = why + " implausible" if glitches else "out of order or repeated"
     outline = summary.outline
     median = outline.median_distance_m
     distance = "-" if median is None else f"{1000 * median:.1f} mm"
     say(
-        f"ok       {name}: force {summary.force}, {dropped} samples dropped (out of order or repeated), "
+        f"ok       {name}: force {summary.force}, {order + sum(glitches.values())} samples dropped "
+        f"({why}), "
         f"probe {distance} from the outline (deepest {1000 * outline.deepest_depth_m:+.1f} mm) -> {summary.log}"
     )
     for note in summary.notes:

@@ -39,12 +39,12 @@ from __future__ import annotations
 import bisect
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
-from pushcli.data import checks
+from pushcli.data import checks, glitches
 from pushcli.data.files import STREAMS, Source, find_pushes, label, load_streams, rows, stem
 from pushcli.errors import InputError
 from pushcli.model.shapes import Shape
@@ -57,6 +57,7 @@ __all__ = [
     "Source",
     "check_outline",
     "check_shape",
+    "drop_inside",
     "find_pushes",
     "fingertip_samples",
     "outline_fit",
@@ -92,7 +93,9 @@ class Push:
     obj : ndarray, shape (k, 4)
         ``[t, x, y, theta]``: the object frame's pose ``X_TO`` (s, m, m, rad), in time order.
     repairs : dict
-        ``<stream>_out_of_order`` and ``<stream>_duplicates``: samples dropped, per stream.
+        Samples dropped, per stream and kind: ``<stream>_out_of_order`` and ``<stream>_duplicates``;
+        ``<stream>_<kind>`` for each kind of :data:`pushcli.data.glitches.KINDS` (samples that cannot
+        be physical; ``object_pose_inside`` is counted by :func:`drop_inside`, 0 until then).
     force : str
         ``applied``, ``reaction`` (recorded on the probe: negated here) or ``contradicts``.
     force_check : dict
@@ -254,29 +257,39 @@ def _as_source(source: Source | str) -> Source:
     return Path(source)
 
 
-def read_push(source: Source | str) -> Push:
+def read_push(source: Source | str, glitch_checks: bool = True) -> Push:
     """Read one push file (JSON or HDF5, or a member of a zip archive), checked and repaired.
 
     Parameters
     ----------
     source : Path, str or (Path, str)
         A file, or ``(archive, member)`` as :func:`find_pushes` gives for zip archives.
+    glitch_checks : bool
+        Whether samples that cannot be physical are dropped (:func:`pushcli.data.glitches.screen`);
+        off only to compare with the checks' effect.
 
     Raises
     ------
     InputError
         Naming the file and what is wrong: missing, neither JSON nor HDF5, not this dataset's
         format (a stream missing), a row that is not four finite numbers, fewer than two rows,
-        too many samples out of time order; HDF5 without h5py installed.
+        too many samples out of time order, a step or too many glitches
+        (:func:`pushcli.data.glitches.screen`); HDF5 without h5py installed.
     """
     src = _as_source(source)
     where = label(src)
     raw = load_streams(src)
     streams: dict[str, np.ndarray] = {}
+    indices: dict[str, np.ndarray] = {}
     repairs: dict[str, int] = {}
     for key in STREAMS:
-        streams[key], counts = repair(rows(raw[key], key, where), key, where)
+        found = rows(raw[key], key, where)
+        numbered = np.column_stack([found, np.arange(len(found))])  # each row's index in the file, for messages
+        kept, counts = repair(numbered, key, where)
+        streams[key], indices[key] = kept[:, :4], kept[:, 4].astype(int)
         repairs.update(counts)
+    if glitch_checks:
+        repairs.update(glitches.screen(streams, indices, where))
     tip, obj = streams["tip_pose"][:, :3], streams["object_pose"]
     wrench = streams["ft_wrench"][:, :3].copy()
     offset, tare_check = checks.tare(wrench, tip, obj)
@@ -285,6 +298,32 @@ def read_push(source: Source | str) -> Push:
     if force == "reaction":
         wrench[:, 1:] *= -1.0
     return Push(Path(where), parse_name(stem(src)), tip, wrench, obj, repairs, force, {**force_check, **tare_check})
+
+
+def drop_inside(push: Push, shape: Shape, probe_radius: float, tolerance: float = 0.003) -> Push:
+    """The push without the object poses at which the probe centre is deeper inside the outline than
+    timing explains (:func:`pushcli.data.glitches.inside`), counted as ``object_pose_inside``.
+
+    Raises
+    ------
+    InputError
+        When more than :data:`pushcli.data.glitches.SHARE` of the poses are so deep (the outline,
+        not the poses, is wrong: :func:`check_outline` says how), naming the first.
+    """
+    mask, bound = glitches.inside(push.tip, push.obj, shape, probe_radius, tolerance)
+    if not mask.any():
+        return push
+    if mask.sum() > glitches.SHARE * len(mask):
+        check_outline(push, shape, probe_radius, tolerance)  # a wrong outline: refused with its depth
+        k = int(np.flatnonzero(mask)[0])
+        row = ", ".join(f"{v:.6g}" for v in push.obj[k])
+        raise InputError(
+            f"{push.source}: object_pose has {int(mask.sum())} of {len(mask)} poses with the probe centre more than "
+            f"{1000 * bound:.1f} mm inside the object's outline (more than {glitches.SHARE:.0%}), the first at "
+            f"t = {push.obj[k, 0] - push.start:.3f} s, [{row}]: not a recording with lone glitches"
+        )
+    repairs = {**push.repairs, "object_pose_inside": push.repairs.get("object_pose_inside", 0) + int(mask.sum())}
+    return replace(push, obj=push.obj[~mask], repairs=repairs)
 
 
 def check_outline(push: Push, shape: Shape, probe_radius: float, tolerance: float = 0.003) -> OutlineFit:

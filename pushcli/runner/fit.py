@@ -60,13 +60,17 @@ def push_from_log(path: Path) -> RecordedPush:
 def push_from_dataset(source: Any, obj: ObjectSpec | None = None, object_file: Path | None = None) -> RecordedPush:
     """A recorded push from a file of the MIT push dataset, laid out as ``import mcube`` writes it:
     fingertip samples at the force samples (the probe's position interpolated there), times from
-    the earliest sample of the three streams. With ``obj``, a file whose name names another shape
-    is refused (:func:`pushcli.data.check_shape`)."""
-    from pushcli.data.mcube import check_shape, fingertip_samples, read_push
+    the earliest sample of the three streams, samples that cannot be physical dropped
+    (docs/import-checks.md). With ``obj``, a file whose name names another shape is refused
+    (:func:`pushcli.data.check_shape`) and the poses the probe is deep inside are dropped
+    (:func:`pushcli.data.drop_inside`)."""
+    from pushcli.data.mcube import check_shape, drop_inside, fingertip_samples, read_push
 
     if obj is not None:
         check_shape(source, obj.name, object_file or obj.name)
-    push = read_push(source)
+    push = read_push(source)  # with the glitch checks, as import mcube reads it
+    if obj is not None:
+        push = drop_inside(push, obj.shape, PROBE_RADIUS)
     tips = fingertip_samples(push)
     tips[:, 0] -= push.start
     poses = push.obj.copy()

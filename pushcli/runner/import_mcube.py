@@ -1,7 +1,8 @@
 """``pushcli import mcube``: pushes of the MIT push dataset (docs/model.md#the-mit-push-dataset) as pushcli logs.
 
 Each push is matched to the object config by its file name's shape (:func:`pushcli.data.check_shape`),
-read and checked by :func:`pushcli.data.read_push` (repairs, force convention) and
+read and checked by :func:`pushcli.data.read_push` (repairs, samples that cannot be physical:
+docs/import-checks.md, force convention), :func:`pushcli.data.drop_inside` and
 :func:`pushcli.data.check_outline` (the object config's outline against the probe), then written
 with times shifted to start at 0: ``/sensors/fingertip`` at the force samples (the probe centre
 interpolated there; the force the probe applies to the object, or for a file whose force
@@ -35,6 +36,7 @@ from pushcli.data import (
     Source,
     check_outline,
     check_shape,
+    drop_inside,
     find_pushes,
     fingertip_samples,
     read_push,
@@ -196,6 +198,7 @@ def import_push(
     check_shape(source, spec.name, object_file)
     push = read_push(source)
     try:
+        push = drop_inside(push, spec.shape, probe_radius, TOLERANCE)
         fit = check_outline(push, spec.shape, probe_radius, TOLERANCE)
     except InputError as exc:
         raise InputError(f"{exc} ({spec.name}, {object_file})") from None

@@ -16,6 +16,7 @@ from mcube_files import FORCE, NAME, OFFSET, RADIUS, UNIX, direction, streams, w
 from pushcli.config import load_object, parse_override
 from pushcli.data import check_outline, check_shape, find_pushes, parse_name, read_push
 from pushcli.data.checks import PUSH_SPEED, running_median
+from pushcli.data.glitches import KINDS
 from pushcli.errors import InputError
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs" / "objects"
@@ -61,9 +62,9 @@ def test_a_clean_push_reads_back_as_written(json_push: Path) -> None:
     truth = streams()
     assert push.source == json_push
     assert push.meta == parse_name(NAME) and push.meta["v"] == 50.0
-    assert push.repairs == dict.fromkeys(
-        [f"{s}_{r}" for s in ("tip_pose", "ft_wrench", "object_pose") for r in ("out_of_order", "duplicates")], 0
-    )
+    order = [f"{s}_{r}" for s in ("tip_pose", "ft_wrench", "object_pose") for r in ("out_of_order", "duplicates")]
+    implausible = [f"{s}_{kind}" for s, kinds in KINDS.items() for kind in kinds]
+    assert push.repairs == dict.fromkeys(order + implausible, 0)
     np.testing.assert_array_equal(push.tip, truth["tip_pose"][:, :3])
     np.testing.assert_array_equal(push.obj, truth["object_pose"])
     assert push.force == "applied"
@@ -311,10 +312,13 @@ def test_a_pose_or_two_off_does_not_refuse_but_a_run_of_them_does(tmp_path: Path
     u = direction()
     glitch = data["object_pose"].copy()
     glitch[[200, 201], 1:3] -= 0.004 * u  # two poses 4 mm back into the probe (late timestamps)
-    assert check_outline(read_push(write_json(tmp_path / "g.json", {**data, "object_pose": glitch})), RECT1, RADIUS)
+    # The outline check on its own (the glitch checks would drop these poses, or refuse the run: tests/data/test_glitches.py).
+    g = write_json(tmp_path / "g.json", {**data, "object_pose": glitch})
+    assert check_outline(read_push(g, glitch_checks=False), RECT1, RADIUS)
     glitch[200:205, 1:3] -= 0.004 * u
+    r = write_json(tmp_path / "r.json", {**data, "object_pose": glitch})
     with pytest.raises(InputError, match=r"goes [4-9]\.\d mm inside"):
-        check_outline(read_push(write_json(tmp_path / "r.json", {**data, "object_pose": glitch})), RECT1, RADIUS)
+        check_outline(read_push(r, glitch_checks=False), RECT1, RADIUS)
 
 
 def test_running_median_removes_spikes_and_keeps_steps() -> None:
