@@ -302,8 +302,9 @@ def show_import(summary: ImportSummary | Refused) -> None:
         say(f"refused  {summary.error}")
         return
     name = Path(summary.source).name
-    order = sum(n for key, n in summary.repairs.items() if key.endswith(("_out_of_order", "_duplicates")))
-    glitches = {key: n for key, n in summary.repairs.items() if n and not key.endswith(("_out_of_order", "_duplicates"))}
+    in_time = ("_out_of_order", "_duplicates")
+    order = sum(n for key, n in summary.repairs.items() if key.endswith(in_time))
+    glitches = {key: n for key, n in summary.repairs.items() if n and not key.endswith(in_time)}
     # Without implausible samples the line reads as it always has.
     why = f"{order} out of order or repeated, " + ", ".join(f"{key} {n}" for key, n in glitches.items())
     why = why + " implausible" if glitches else "out of order or repeated"

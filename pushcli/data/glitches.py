@@ -5,9 +5,9 @@ Every stream is an array of rows ``[t, ...]`` (s, sorted, as :func:`pushcli.data
 leaves it). A *glitch* is a sample (or a run of at most :data:`RUN` samples) that leaves what its
 neighbours say and comes back: it is dropped and counted by kind. A jump that does not come back
 (a *step*) cannot be told from motion, and a stream with more than :data:`SHARE` of its samples
-dropped is not one with lone glitches: both are refused. :func:`screen` applies the checks to a
-file's three streams; :func:`inside` needs the object's outline and is applied by
-:func:`pushcli.data.mcube.drop_inside`.
+dropped is not one with lone glitches (held poses: :data:`FROZEN_SHARE`): both are refused.
+:func:`screen` applies the checks to a file's three streams; :func:`inside` needs the object's
+outline and is applied by :func:`pushcli.data.mcube.drop_inside`.
 
 Each bound is the push's own statistics (the probe's median speed while it moves, the object's
 median turn rate, the force's own level) times a margin, kept between a floor (what noise and
@@ -62,6 +62,9 @@ TURNING = 0.05  # rad/s: the object turns faster than this when its median turn 
 POSITION_CEILING = 1.0
 ANGLE_CEILING = 4.0 * np.pi  # rad: two turns; recorded angles keep within about +- pi
 FROZEN_RUN = 10  # poses: bit-identical in a row (40 ms); motion capture's noise never repeats a pose
+#: Held poses are repeats, not wrong values (the pose was right when held): like samples out of
+#: time order (:data:`pushcli.data.mcube.OUT_OF_ORDER_LIMIT`) a stream may hold this share of them.
+FROZEN_SHARE = 0.25
 #: N: 8 x the weight of the dataset's heaviest plate (rect3, 1.25 kg: 12.3 N): pushing it would
 #: take a friction coefficient of 8.
 FORCE_CEILING = 100.0
@@ -160,18 +163,35 @@ def force_spikes(force: Array) -> tuple[Mask, float]:
     return np.asarray(dev > bound), bound
 
 
-def first_step(t: Array, values: Array, dt: float, bound: float) -> tuple[int, float]:
-    """The first consecutive pair that moves faster than ``bound`` (per s) over its time (at least ``dt``).
+def first_step(t: Array, n: NDArray[np.int_], values: Array, dt: float, bound: float) -> tuple[int, float]:
+    """The first consecutive pair of kept samples that moves faster than ``bound`` (per s).
+
+    The time a pair spans is the larger of their time difference and their distance in the file
+    times ``dt``: timestamps jitter and bunch (a pose after a gap can be stamped 4 ms after the one
+    before), file order does not, and samples dropped between them took their time.
+
+    Parameters
+    ----------
+    t : ndarray, shape (k,)
+        The kept samples' times (s).
+    n : ndarray of int, shape (k,)
+        Their rows in the file.
+    values : ndarray, shape (k, c)
+        What must not jump (positions, an unwrapped angle).
+    dt : float
+        The stream's sample period (s).
+    bound : float
+        The largest rate (units of ``values`` per s).
 
     Returns
     -------
     index : int
-        The row that jumps (the second of the pair); -1 when none does.
+        The kept sample that jumps (the second of the pair); -1 when none does.
     rate : float
-        Its apparent speed (units of ``values`` per s).
+        Its apparent rate (units of ``values`` per s).
     """
     step = np.sqrt(np.sum(np.diff(values, axis=0) ** 2, axis=1))
-    rate = step / np.maximum(np.diff(t), dt)
+    rate = step / np.maximum(np.diff(t), np.diff(n) * dt)
     over = np.flatnonzero(rate > bound)
     return (int(over[0]) + 1, float(rate[over[0]])) if over.size else (-1, 0.0)
 
@@ -215,7 +235,7 @@ class Screen:
         """Refuse the stream when ``values`` (of its kept rows) step faster than ``bound``: a jump that
         does not come back."""
         t = self.rows[:, 0]
-        k, rate = first_step(t, values, period(t), bound)
+        k, rate = first_step(t, self.index, values, period(t), bound)
         if k >= 0:
             raise InputError(
                 f"{self.where}: {self.key}[{int(self.index[k])}] = {_row(self.rows[k])} jumps {what} at "
@@ -224,8 +244,15 @@ class Screen:
             )
 
     def refuse_share(self) -> None:
-        """Refuse the stream when more than :data:`SHARE` of its samples were dropped as glitches."""
-        dropped = sum(self.counts.values())
+        """Refuse the stream when more than :data:`SHARE` of its samples were dropped as glitches, or
+        more than :data:`FROZEN_SHARE` as repeats of a held pose."""
+        held = self.counts.get("frozen", 0)
+        if held > FROZEN_SHARE * self.size:
+            raise InputError(
+                f"{self.where}: {self.key} holds one pose for {held} of its {self.size} samples while it moves (more "
+                f"than {FROZEN_SHARE:.0%}): the motion capture lost the object"
+            )
+        dropped = sum(n for kind, n in self.counts.items() if kind != "frozen")
         if dropped > SHARE * self.size and self.first is not None:
             i, row = self.first
             kinds = ", ".join(f"{kind} {n}" for kind, n in self.counts.items() if n)

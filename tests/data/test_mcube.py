@@ -312,7 +312,8 @@ def test_a_pose_or_two_off_does_not_refuse_but_a_run_of_them_does(tmp_path: Path
     u = direction()
     glitch = data["object_pose"].copy()
     glitch[[200, 201], 1:3] -= 0.004 * u  # two poses 4 mm back into the probe (late timestamps)
-    # The outline check on its own (the glitch checks would drop these poses, or refuse the run: tests/data/test_glitches.py).
+    # The outline check on its own: the glitch checks would drop these poses, or refuse the run
+    # (tests/data/test_glitches.py).
     g = write_json(tmp_path / "g.json", {**data, "object_pose": glitch})
     assert check_outline(read_push(g, glitch_checks=False), RECT1, RADIUS)
     glitch[200:205, 1:3] -= 0.004 * u
