@@ -11,7 +11,7 @@ LOCK    := constraints.txt
 PINNED  := PIP_CONSTRAINT=$(abspath $(LOCK))
 
 .DEFAULT_GOAL := help
-.PHONY: help demo test test-all test-latest lock lint format docs bench bench-explore bench-predict bench-push bench-real bench-adapt bench-spread bench-fit bench-real-quick bench-reference readme explore clean \
+.PHONY: help demo test test-all test-latest lock lint format docs bench bench-explore bench-predict bench-push bench-real bench-adapt bench-spread bench-fit bench-real-quick bench-reference bench-import-checks readme explore clean \
 	sweep-push sweep-camera sweep-beliefs figures
 
 help:  ## List the targets
@@ -130,6 +130,9 @@ bench-fit: $(DEV)  ## The fit's starting points on each shipped set, and its val
 
 bench-real-quick: $(DEV)  ## What import finds in the dataset, and README's real-push example (import, fit, replay) as a user runs it
 	$(BIN)/python bench/real.py --data $(DATA) --quick
+
+bench-import-checks: $(DEV)  ## What the import checks drop on every push of the dataset (DATA=folder; ~2 min); bench/results/import-checks.md
+	$(BIN)/python bench/glitches.py --data $(DATA)
 
 bench-reference: $(DEV)  ## Real pushes, push by push, against an independent reference model (DATA=folder; ~1 min); bench/results/real-reference.md
 	$(BIN)/python bench/real_reference.py --data $(DATA)
