@@ -342,10 +342,10 @@ def audit(data: Path) -> list[list[str]]:
     for (surface, shape), pushes in sorted(groups.items()):
         outline = load_object(OBJECTS / SHAPES[shape]).shape
         fits = [check_outline(push, outline, PROBE_RADIUS, TOLERANCE) for push in pushes]
-        repaired = [
-            n for n in (sum(v for k, v in push.repairs.items() if k.startswith("object_pose")) for push in pushes) if n
-        ]
-        others = sum(v for push in pushes for k, v in push.repairs.items() if not k.startswith("object_pose"))
+        order = ("_out_of_order", "_duplicates")  # the time-order repairs (the plausibility checks: bench/glitches.py)
+        in_time = [{k: v for k, v in push.repairs.items() if k.endswith(order)} for push in pushes]
+        repaired = [n for n in (sum(v for k, v in r.items() if k.startswith("object_pose")) for r in in_time) if n]
+        others = sum(v for r in in_time for k, v in r.items() if not k.startswith("object_pose"))
         verdicts = {v: sum(push.force == v for push in pushes) for v in ("reaction", "applied", "contradicts")}
         shares = [push.force_check["agree_share"] for push in pushes if push.force == "reaction"]
         distance = [f.median_distance for f in fits if not math.isnan(f.median_distance)]
