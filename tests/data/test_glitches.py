@@ -6,6 +6,7 @@ the same with the checks on and off wherever nothing was dropped."""
 from __future__ import annotations
 
 import json
+import re
 from collections.abc import Callable
 from pathlib import Path
 
@@ -19,6 +20,7 @@ from pushcli.config import load_object
 from pushcli.data import check_outline, drop_inside, find_pushes, read_push
 from pushcli.data.files import load_streams
 from pushcli.data.glitches import FORCE_CEILING, FROZEN_RUN, KINDS, SHARE, deviation, frozen
+from pushcli.errors import InputError
 from pushcli.log.reader import read_log
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -190,8 +192,6 @@ def test_a_step_or_too_many_glitches_is_refused_naming_the_sample(
     assert code == 2, output
     assert "Traceback" not in output and len(output.strip().splitlines()) == 1
     assert str(path) in output
-    import re
-
     found = re.search(says, output)
     assert found, output
     stream = "tip_pose" if edit is tip_step else "object_pose"
@@ -213,7 +213,7 @@ def test_fit_reads_a_glitched_file_as_import_does(tmp_path: Path) -> None:
     assert np.abs(glitched.tips[:, 1:3] - clean.tips[:, 1:3]).max() < 1e-4
     (turned,) = read_pushes([edited(JSON_PUSH, tmp_path, turn_3rad)], obj)
     assert len(turned.poses) == len(clean.poses) - 1
-    with pytest.raises(Exception, match="does not come back"):
+    with pytest.raises(InputError, match="does not come back"):
         read_pushes([edited(JSON_PUSH, tmp_path, tip_step)], obj)
 
 
@@ -230,7 +230,7 @@ def test_the_probe_deep_inside_a_pose_is_dropped(tmp_path: Path) -> None:
     assert check_outline(kept, rect1, RADIUS).deepest_depth < 0.001
     data["object_pose"][150:250, 1:3] -= 0.012 * direction()  # a run: the outline check's refusal says why
     many = read_push(write_json(tmp_path / "many.json", data), glitch_checks=False)
-    with pytest.raises(Exception, match="mm inside the object's outline"):
+    with pytest.raises(InputError, match="mm inside the object's outline"):
         drop_inside(many, rect1, RADIUS)
 
 
@@ -277,3 +277,11 @@ def test_shared_files_read_the_same_with_and_without_the_checks_where_nothing_is
         assert drop_inside(on, outline, RADIUS) is on
         np.testing.assert_equal(vars(check_outline(on, outline, RADIUS)), vars(check_outline(off, outline, RADIUS)))
     assert untouched == 82 - 13
+
+
+def test_a_pose_held_for_much_of_the_push_is_refused(tmp_path: Path) -> None:
+    data = streams()
+    obj = data["object_pose"]
+    obj[101:250, 1:] = obj[100, 1:]  # held for 149 of 400 poses while the probe pushes on
+    with pytest.raises(InputError, match=r"object_pose holds one pose for 149 of its 400 samples while it moves"):
+        read_push(write_json(tmp_path / "held.json", data))
