@@ -26,7 +26,7 @@ $(RUNTIME): pyproject.toml $(LOCK) | $(BIN)/python
 	@touch $@
 
 $(DEV): pyproject.toml $(LOCK) | $(BIN)/python
-	$(PINNED) $(BIN)/python -m pip install --quiet -e '.[dev,cluster,data]'
+	$(PINNED) $(BIN)/python -m pip install --quiet -e '.[dev,cluster,data,gym]'
 	@touch $@ $(RUNTIME)
 
 demo: $(RUNTIME)  ## Set up, check the configs, ask the model about a push, push the ice tea box to a goal
@@ -54,7 +54,7 @@ test-latest:  ## Run the tests and mypy against the newest releases (not the loc
 	rm -rf $(LATEST)
 	$(PYTHON) -m venv $(LATEST)
 	$(LATEST)/bin/python -m pip install --quiet --upgrade pip
-	$(LATEST)/bin/python -m pip install --quiet --upgrade -e '.[dev,cluster,data]'
+	$(LATEST)/bin/python -m pip install --quiet --upgrade -e '.[dev,cluster,data,gym]'
 	@$(LATEST)/bin/python -m pip freeze --exclude pushcli --exclude-editable | sort > $(LATEST)/versions.txt
 	@grep -v '^#' $(LOCK) | sort | comm -13 - $(LATEST)/versions.txt | sed 's/^/newer than the lock: /' || true
 	$(LATEST)/bin/python -m pytest -p no:cacheprovider
@@ -65,7 +65,7 @@ lock:  ## Refresh constraints.txt, the dev/test lock, from the newest releases p
 	rm -rf .venv-lock
 	$(PYTHON) -m venv .venv-lock
 	.venv-lock/bin/python -m pip install --quiet --upgrade pip setuptools
-	.venv-lock/bin/python -m pip install --quiet '.[dev,cluster,data]'
+	.venv-lock/bin/python -m pip install --quiet '.[dev,cluster,data,gym]'
 	{ sed -n '/^#/p' $(LOCK); .venv-lock/bin/python -m pip freeze --all --exclude pushcli | sort; } > $(LOCK).new
 	mv $(LOCK).new $(LOCK)
 	rm -rf .venv-lock build

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
 
@@ -97,6 +98,7 @@ class TrialLoop:
         self._penetration_check = 0
         self._next_sense = 0
         self.now = 0  # ns: the time of the step being handled
+        self.step = 0  # the step being handled (the last, once the run ends)
         shape = trial.object.shape
         corners = [(float(x), float(y)) for x, y in shape.vertices]
         box = shape.size if isinstance(shape, Rectangle) else None
@@ -111,16 +113,36 @@ class TrialLoop:
 
     def run(self) -> RunStats:
         """Step until the robot is done and the object rests, or the time limit; return the stats."""
-        limit = self.clock.steps(self.trial.time_limit)
         started = time.perf_counter()
-        step = 0
         self.event(0, f"start: {self.trial.task} trial {self.trial.name}")
+        try:
+            for _ in self.samples():
+                pass
+        finally:
+            self.stats.steps, self.stats.end = self.step, self.clock.ns(self.step)
+            self.stats.wall_time = time.perf_counter() - started
+            self.stats.camera_captured, self.stats.camera_dropped = self.camera.captured, self.camera.dropped
+        self.event(self.stats.end, f"stop: {self.stats.stop_reason}")
+        return self.stats
+
+    def samples(self) -> Iterator[int]:
+        """The run as :meth:`run` steps it, paused at every fingertip sample: after the robot stack has
+        been handed the sample (and the joints), before it is asked for its command. Yields the
+        sample's time (ns); ends as :meth:`run` does (``stats.stop_reason`` says why), with
+        :attr:`step` the last step. What drives it between two samples (a Gymnasium environment
+        setting its stack's velocity) changes nothing of the loop: a run is the same to the last bit."""
+        limit = self.clock.steps(self.trial.time_limit)
+        step = self.step
         step_world = self.world.step
         try:
             while True:
                 t = self.now = self.clock.ns(step)
                 if step >= self._next_sense:
-                    self._sense(step, t)
+                    if self._measure(step, t):
+                        self.step = step
+                        yield t
+                        self._act(t)
+                    self._observe(step, t)
                     at_rest = self.world.object_at_rest and not self.world.arm.tip_velocity.any()
                     if self.robot.done and at_rest and not self._pokes:
                         self.stats.stop_reason = "finished: the robot is done and the object rests"
@@ -146,11 +168,7 @@ class TrialLoop:
                     step_world()
                     step += 1
         finally:
-            self.stats.steps, self.stats.end = step, self.clock.ns(step)
-            self.stats.wall_time = time.perf_counter() - started
-            self.stats.camera_captured, self.stats.camera_dropped = self.camera.captured, self.camera.dropped
-        self.event(self.clock.ns(step), f"stop: {self.stats.stop_reason}")
-        return self.stats
+            self.step = step
 
     def _change_friction(self, t: int, change: FrictionChangeSpec) -> None:
         """A trial's friction change: the world's coefficients from now on, and an event."""
@@ -173,33 +191,42 @@ class TrialLoop:
             self.record.stopped(self.stats.end, self.stats.wall_time, exc, summary)
             raise
 
-    def _sense(self, step: int, t: int) -> None:
+    def _measure(self, step: int, t: int) -> bool:
+        """The truth, and a fingertip sample with the joints handed to the robot, where they are due;
+        whether a sample was (the robot is then asked for its command: :meth:`_act`)."""
         world, record = self.world, self.record
         if self._truth_due.due(step):
             self._record_truth(t)
-        if self._tip_due.due(step):
-            tip = self.fingertip.measure(t, world.finger_position, world.sensed_force())
-            world.arm.sync()
-            q, qd = world.arm.q.tolist(), world.arm.qd.tolist()
-            joints = JointState(t, tuple(q), tuple(qd))
-            record.fingertip(tip)
-            record.joints(joints)
-            self.robot.on_joints(joints)
-            self.robot.on_fingertip(tip)
-            command = self.robot.command(t)
-            for output in self.robot.pop_outputs():
-                record.output(output)
-            for when, text in self.robot.pop_events():
-                self.event(when, text)
-            world.arm.command((command.vx, command.vy), self._period)
-            if world.arm.saturated != self._saturated:
-                self._saturated = world.arm.saturated
-                state = (
-                    "cannot follow the commanded fingertip velocity (limits or reach)"
-                    if self._saturated
-                    else "follows again"
-                )
-                self.event(t, f"arm {state}", scene.WARNING if self._saturated else scene.INFO)
+        if not self._tip_due.due(step):
+            return False
+        tip = self.fingertip.measure(t, world.finger_position, world.sensed_force())
+        world.arm.sync()
+        q, qd = world.arm.q.tolist(), world.arm.qd.tolist()
+        joints = JointState(t, tuple(q), tuple(qd))
+        record.fingertip(tip)
+        record.joints(joints)
+        self.robot.on_joints(joints)
+        self.robot.on_fingertip(tip)
+        return True
+
+    def _act(self, t: int) -> None:
+        """The robot's command after a fingertip sample, its outputs and events; the arm follows."""
+        world, record = self.world, self.record
+        command = self.robot.command(t)
+        for output in self.robot.pop_outputs():
+            record.output(output)
+        for when, text in self.robot.pop_events():
+            self.event(when, text)
+        world.arm.command((command.vx, command.vy), self._period)
+        if world.arm.saturated != self._saturated:
+            self._saturated = world.arm.saturated
+            following = "follows again"
+            state = "cannot follow the commanded fingertip velocity (limits or reach)" if self._saturated else following
+            self.event(t, f"arm {state}", scene.WARNING if self._saturated else scene.INFO)
+
+    def _observe(self, step: int, t: int) -> None:
+        """The camera's capture and deliveries, the scene, where they are due; when the next is."""
+        world, record = self.world, self.record
         if self._camera_due.due(step):
             self.camera.capture(t, world.object_pose)
         for seen in self.camera.deliveries(t):

@@ -113,6 +113,13 @@ class ArmSim:
         self._tip_y += self._vy * dt
         return self._tip_x, self._tip_y, self._vx, self._vy
 
+    @property
+    def posture(self) -> Array:
+        """The joint angles now, without bringing :attr:`q` up to date: a run does that at set times
+        only (the next command, a joint reading, the scene), so that it stays the same to the last bit."""
+        posture: Array = self.q + self.qd * self._elapsed
+        return posture
+
     def sync(self) -> None:
         """Bring the joint angles up to date (they move at ``qd`` since the last command)."""
         if self._elapsed:

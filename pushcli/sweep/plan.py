@@ -23,6 +23,7 @@ import copy
 import hashlib
 import itertools
 import json
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -30,6 +31,7 @@ from typing import Any
 import numpy as np
 
 from pushcli.config import load_trial, make_override
+from pushcli.config.overrides import Override
 from pushcli.config.types import RelativeSpec, SweepSpec, TrialSpec, VarySpec
 from pushcli.errors import ConfigError, ConfigIssue
 from pushcli.model.arm import faces_reachable
@@ -157,10 +159,12 @@ def make_trial(
     ids: tuple[int, int, int],
     values: dict[str, Any],
     derived: dict[str, float],
+    extra: Sequence[Override] = (),
 ) -> PlannedTrial:
     """Load one trial of the sweep (the base with its values, name and seed), or say why it is refused.
 
-    ``ids``: the trial's id, its sample's index, and the digits of the id in the trial's name.
+    ``ids``: the trial's id, its sample's index, and the digits of the id in the trial's name;
+    ``extra``: overrides applied after the sweep's own (a Gymnasium environment's physics rate).
     """
     trial_id, sample, width = ids
     by_key = {v.key: v for v in spec.vary}
@@ -176,6 +180,7 @@ def make_trial(
     seed = values["seed"] if "seed" in values else trial_seed(spec.seed, sample)
     if "seed" not in values:
         overrides.append(make_override("seed", seed, f"{where} (trial seed)", Path.cwd()))
+    overrides += extra
     try:
         trial = load_trial(spec.base, overrides)
     except ConfigError as exc:
@@ -219,3 +224,30 @@ def plan_sweep(spec: SweepSpec) -> Plan:
             raise ConfigError([ConfigIssue(spec.resample.where, "resample", message)])
         planned += made
     return Plan(spec, base, tuple(points), tuple(sorted(planned, key=lambda p: p.id)))
+
+
+def draw_trial(spec: SweepSpec, index: int, rng: np.random.Generator, extra: Sequence[Override] = ()) -> TrialSpec:
+    """One trial drawn from a sweep's ``vary`` (a grid's value drawn among its points too), redrawn as
+    its ``resample`` says: a Gymnasium environment's domain randomisation (docs/gym.md). ``index`` is
+    the draw's number (a ``cycle`` takes value ``index`` mod n); ``extra`` as for :func:`make_trial`.
+
+    Raises
+    ------
+    ConfigError
+        When no draw makes a trial that passes the checks in ``resample``'s attempts (one without it).
+    """
+    base = load_trial(spec.base)
+    points = grid_points(spec)
+    attempts = spec.resample.attempts if spec.resample is not None else 1
+    refused = ""
+    for _ in range(attempts):
+        sample = draw_sample(spec.vary, index, rng)
+        point = points[int(rng.integers(len(points)))]
+        values, derived = trial_values(spec.vary, point, sample)
+        planned = make_trial(spec, base, (index, index, 4), values, derived, extra)
+        if planned.trial is not None:
+            return planned.trial
+        refused = planned.error or ""
+    where = spec.resample.where if spec.resample is not None else str(spec.source or "sweep")
+    message = f"none of {attempts} draws made a trial that passes the checks; the last: {refused}"
+    raise ConfigError([ConfigIssue(where, "resample" if spec.resample is not None else "vary", message)])
