@@ -3,6 +3,7 @@
 - :mod:`~pushcli.cli.common`: the typer app, shared options, messages and the exit codes (docs/commands.md#exit-codes);
 - :mod:`~pushcli.cli.configs`: ``validate``, ``model``;
 - :mod:`~pushcli.cli.runs`: ``simulate``, ``predict``, ``push``, ``sweep``, ``explore``;
+- :mod:`~pushcli.cli.gym`: ``gym record``;
 - :mod:`~pushcli.cli.logs`: ``replay``, ``import mcube``, ``fit``, ``info``, ``analyze``, ``recover``,
   ``plot``, ``report``;
 - :mod:`~pushcli.cli.render`: how each command shows its results (lines and tables on stderr).
@@ -17,9 +18,10 @@ import importlib
 import inspect
 
 from pushcli.cli.common import app, import_app
+from pushcli.cli.gym import gym_app
 
 # Importing a command module registers its commands; the help lists the panels in this order.
-for _module in ("configs", "runs", "logs"):
+for _module in ("configs", "runs", "gym", "logs"):
     importlib.import_module(f"pushcli.cli.{_module}")
 
 __all__ = ["app", "main"]
@@ -34,7 +36,7 @@ def _unwrap(doc: str | None) -> str | None:
     return "\n\n".join(" ".join(line.strip() for line in p.splitlines()) for p in paragraphs)
 
 
-for _typer in (app, import_app):
+for _typer in (app, import_app, gym_app):
     for _command in _typer.registered_commands:
         if _command.callback is not None:
             _command.callback.__doc__ = _unwrap(_command.callback.__doc__)

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from importlib import resources
 from pathlib import Path
 from typing import Any, SupportsFloat
@@ -23,7 +23,7 @@ from gymnasium import spaces
 from numpy.typing import NDArray
 
 from pushcli.config.loader import load_trial, load_trial_text
-from pushcli.config.overrides import Override, make_override
+from pushcli.config.overrides import Override, make_override, parse_override
 from pushcli.config.sweeps import load_sweep
 from pushcli.config.types import SweepSpec, TrialSpec
 from pushcli.errors import InputError, SimulationError
@@ -65,12 +65,20 @@ def _shipped_trial() -> Path:
     return Path(str(resources.files("pushcli").joinpath(*DEFAULT_TRIAL)))
 
 
-def _overrides(given: Mapping[str, Any] | None, rate: float | None) -> list[Override]:
-    """``--set``-style overrides from a mapping of dotted keys, with the physics rate last."""
-    items = dict(given or {})
+def _overrides(given: Mapping[str, Any] | Sequence[str] | None, rate: float | None) -> list[Override]:
+    """Overrides as ``pushcli.load_trial`` takes them (a mapping of dotted keys to values, or
+    ``KEY=VALUE`` texts), with the physics rate last."""
+    if given is None:
+        made = []
+    elif isinstance(given, Mapping):
+        made = [make_override(key, value, f"overrides[{key!r}]", Path.cwd()) for key, value in given.items()]
+    elif isinstance(given, str):
+        raise InputError("overrides: a mapping of keys to values or a list of 'KEY=VALUE' texts, not one text")
+    else:
+        made = [parse_override(text) for text in given]
     if rate is not None:
-        items["sim.rate"] = rate
-    return [make_override(key, value, f"overrides[{key!r}]", Path.cwd()) for key, value in items.items()]
+        made.append(make_override("sim.rate", rate, "physics_rate", Path.cwd()))
+    return made
 
 
 class PushEnv(gymnasium.Env[Obs, NDArray[np.float32]]):
@@ -80,8 +88,9 @@ class PushEnv(gymnasium.Env[Obs, NDArray[np.float32]]):
     ----------
     trial : str, Path or TrialSpec, optional
         A push trial (its file, or loaded); by default the shipped ice tea push.
-    overrides : mapping, optional
-        ``--set``-style overrides of the trial (dotted keys to values), e.g. ``{"goal": [0.6, 0.1, 0]}``.
+    overrides : mapping or sequence of str, optional
+        Overrides of the trial as ``pushcli.load_trial`` takes them: dotted keys to values
+        (``{"goal": [0.6, 0.1, 0.0]}``) or ``--set`` texts (``["goal=[0.6, 0.1, 0.0]"]``).
     vary : str, Path or SweepSpec, optional
         A sweep file whose ``vary`` and ``resample`` are drawn at every reset (domain randomisation:
         start, goal, object, sensor noise, ...), applied to ``trial``; ``reset(options={"vary": ...})``
@@ -110,7 +119,7 @@ class PushEnv(gymnasium.Env[Obs, NDArray[np.float32]]):
         self,
         trial: str | Path | TrialSpec | None = None,
         *,
-        overrides: Mapping[str, Any] | None = None,
+        overrides: Mapping[str, Any] | Sequence[str] | None = None,
         vary: str | Path | SweepSpec | None = None,
         control_rate: float = DEFAULT_CONTROL_RATE,
         physics_rate: float | None = DEFAULT_PHYSICS_RATE,
@@ -142,6 +151,7 @@ class PushEnv(gymnasium.Env[Obs, NDArray[np.float32]]):
         self._log_keep: Keep = log_keep
         self._image_size = image_size
         self._episodes = 0
+        self._draws = 0  # draws from ``vary`` since the last seeded reset (a ``cycle``'s index)
         self._loop: TrialLoop | None = None
         self._ticks: Any = None
         self._writer: LogWriter | None = None
@@ -209,7 +219,8 @@ class PushEnv(gymnasium.Env[Obs, NDArray[np.float32]]):
             trial = load_trial_text(trial.resolved_yaml, str(trial.source or trial.name), extra)
         vary = self._sweep(options["vary"]) if "vary" in options else self._vary
         if vary is not None:
-            trial = draw_trial(vary, self._episodes, self.np_random, self._extra)
+            trial = draw_trial(vary, self._draws, self.np_random, self._extra)
+            self._draws += 1
         return trial
 
     # --- the episode ----------------------------------------------------------------------------
@@ -221,6 +232,8 @@ class PushEnv(gymnasium.Env[Obs, NDArray[np.float32]]):
         ``options``: ``vary`` (a sweep file, drawn for this episode), ``overrides`` (a mapping of
         ``--set`` keys for this episode)."""
         super().reset(seed=seed)
+        if seed is not None:
+            self._draws = 0  # a seeded reset draws as a new environment's first reset does
         self._end_episode()
         trial = self._episode_trial(options or {})
         noise = self._noise = int(self.np_random.integers(2**63))
@@ -342,6 +355,11 @@ class PushEnv(gymnasium.Env[Obs, NDArray[np.float32]]):
             v = v / largest
         action: NDArray[np.float32] = v.astype(np.float32)
         return action
+
+    @property
+    def episode_trial(self) -> TrialSpec:
+        """The trial of the current episode (drawn by ``vary``, if any)."""
+        return self._episode_trial_spec
 
     @property
     def expert_done(self) -> bool:

@@ -35,6 +35,7 @@ TRAVEL_SPEED = 0.7  # m/s, going around the object
 APPROACH_SPEED = 0.12  # m/s towards a face, until it is near
 TOUCH_SPEED = 0.01  # m/s for the last millimetres, until the force rises
 TOUCH_GAP = 0.002  # m: where the slow touch starts, by the camera
+TOUCH_OVERSHOOT = 0.001  # m the approach may carry the finger past TOUCH_GAP in one command
 CONTACT_SIGMAS = 5.0  # contact: a force above this many noise deviations
 
 
@@ -72,7 +73,8 @@ class ArmProgram:
         self._t = 0  # ns
         self._tip: Array | None = None  # the arm's tip (the finger's commanded point)
         self._finger = np.zeros(2)  # measured fingertip centre
-        self._force = np.zeros(2)  # measured force on what the finger touches
+        self._force = np.zeros(2)  # measured force on what the finger touches: the mean since the last command
+        self._force_sum = [0.0, 0.0, 0]  # fx, fy summed over the samples since the last command, and their count
         self._poses: list[tuple[float, float, float, float]] = []  # capture time s, x, y, theta
         self._program = self._run()
         self._done = False
@@ -101,7 +103,12 @@ class ArmProgram:
         """The fingertip's measured position and force."""
         self.now = msg.t / NS
         self._finger = np.array([msg.x, msg.y])
-        self._force = np.array([msg.fx, msg.fy])
+        # The force acted on is the mean over the samples since the last command: one sample when
+        # the program commands at the sensor's rate; a slower program (a 10 Hz controller) reads
+        # its whole period, not one sample's noise.
+        total = self._force_sum
+        total[0], total[1], total[2] = total[0] + msg.fx, total[1] + msg.fy, total[2] + 1
+        self._force = np.array([total[0] / total[2], total[1] / total[2]])
 
     def on_camera(self, msg: Pose2D) -> None:
         """A camera pose of the object."""
@@ -114,6 +121,7 @@ class ArmProgram:
     def command(self, t: int) -> FingerCommand:
         """The next fingertip velocity of the program."""
         self._t = t
+        self._force_sum = [0.0, 0.0, 0]
         if self._done or self._tip is None:
             return FingerCommand(t, 0.0, 0.0)
         try:
@@ -259,6 +267,11 @@ class ArmProgram:
                     retry=True,
                 )
             speed = APPROACH_SPEED if gap > TOUCH_GAP else TOUCH_SPEED
+            if gap > TOUCH_GAP and (gap - TOUCH_GAP + TOUCH_OVERSHOOT) < APPROACH_SPEED * self._period:
+                # A long command period (a 10 Hz controller) would carry the finger far past where
+                # the slow touch starts, into a light object; at most TOUCH_OVERSHOOT past it (what
+                # one 120 Hz sample at APPROACH_SPEED does).
+                speed = (gap - TOUCH_GAP + TOUCH_OVERSHOOT) / self._period
             v = inward * speed
             yield (float(v[0]), float(v[1]))
         self._say(f"touch: contact, force {float(np.hypot(*self._force)):.3f} N")
