@@ -11,7 +11,7 @@ LOCK    := constraints.txt
 PINNED  := PIP_CONSTRAINT=$(abspath $(LOCK))
 
 .DEFAULT_GOAL := help
-.PHONY: help demo test test-all test-latest lock lint format docs bench bench-explore bench-predict bench-push bench-real bench-adapt bench-spread bench-spread-model bench-fit bench-real-quick bench-reference bench-heldout bench-import-checks readme explore clean \
+.PHONY: help demo test test-all test-latest lock lint format docs bench bench-explore bench-predict bench-push bench-real bench-adapt bench-spread bench-spread-model bench-fit bench-real-quick bench-reference bench-heldout bench-import-checks bench-gym-expert readme explore clean \
 	sweep-push sweep-camera sweep-beliefs figures
 
 help:  ## List the targets
@@ -142,6 +142,9 @@ bench-reference: $(DEV)  ## Real pushes, push by push, against an independent re
 
 bench-heldout: $(DEV)  ## Real pushes held out: each plywood rect1 push predicted by a fit on the other 31 (DATA=folder; ~12 min); bench/results/real-heldout.md
 	$(BIN)/python bench/heldout.py --data $(DATA)
+
+bench-gym-expert: $(DEV)  ## The Gymnasium environment's expert on 90 held-out episodes, and a random policy (~10 min); bench/results/gym-expert.md
+	$(BIN)/python bench/gym_expert.py --results bench/results/gym-expert.md
 
 readme: $(RUNTIME)  ## Run README's console examples, then copy bench/results/ files into README.md and docs/
 	$(BIN)/python bench/console.py

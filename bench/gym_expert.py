@@ -7,17 +7,15 @@ index; the expert (``info["expert_action"]``, the pushing program on the same ob
 environment's 10 Hz) is followed until the episode ends: success (the object rests within 1 cm and
 5 deg of the goal), a failure of the simulation, or the trial's time limit. The random policy runs
 the same episodes with uniform actions. The issue's bar: the expert succeeds on >= 90 % of them.
-Episodes run on ``--workers`` processes; each figure is from this run. ``--results`` writes the
-table to a file (``make bench-gym-expert`` writes bench/results/gym-expert.md).
+Episodes run on ``--workers`` processes. ``--results`` writes the tables (``make bench-gym-expert``
+writes bench/results/gym-expert.md).
 """
 
 from __future__ import annotations
 
 import argparse
 import collections
-import os
 import statistics
-import subprocess
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -30,13 +28,12 @@ ROOT = Path(__file__).resolve().parents[1]
 SWEEP = ROOT / "bench" / "gym-heldout.yaml"
 
 
-def episode(args: tuple[int, str, float | None]) -> dict[str, Any]:
+def episode(args: tuple[int, str]) -> dict[str, Any]:
     """One episode, seeded ``index``, with the expert or a random policy."""
     import pushcli.gym
 
-    index, policy, physics_rate = args
-    kwargs: dict[str, Any] = {} if physics_rate is None else {"physics_rate": physics_rate}
-    env = pushcli.gym.PushEnv(vary=SWEEP, expert=policy == "expert", **kwargs)
+    index, policy = args
+    env = pushcli.gym.PushEnv(vary=SWEEP, expert=policy == "expert")
     _, info = env.reset(seed=index)
     env.action_space.seed(index)
     trial = env.episode_trial
@@ -63,85 +60,71 @@ def episode(args: tuple[int, str, float | None]) -> dict[str, Any]:
     }
 
 
-def table(rows: list[dict[str, Any]], policy: str) -> list[str]:
+def rows_of(rows: list[dict[str, Any]], policy: str) -> list[list[object]]:
+    """Per object and for all: episodes, successes, median final errors, failures of the simulation."""
     mine = [r for r in rows if r["policy"] == policy]
-    by_object = collections.defaultdict(list)
+    groups = collections.defaultdict(list)
     for r in mine:
-        by_object[r["object"]].append(r)
-    lines = ["| object | episodes | success | median final error (mm / deg) | failures |", "|---|---|---|---|---|"]
-    for name in sorted(by_object):
-        group = by_object[name]
+        groups[r["object"]].append(r)
+    groups["**all**"] = mine
+    out: list[list[object]] = []
+    for name, group in sorted(groups.items(), key=lambda kv: (kv[0] == "**all**", kv[0])):
         won = sum(r["success"] for r in group)
-        failures = sum(bool(r["failure"]) for r in group)
         pos = statistics.median(r["position_mm"] for r in group)
         ang = statistics.median(r["angle_deg"] for r in group)
-        lines.append(f"| {name} | {len(group)} | {won} | {pos:.1f} / {ang:.1f} | {failures} |")
-    won = sum(r["success"] for r in mine)
-    pos = statistics.median(r["position_mm"] for r in mine)
-    ang = statistics.median(r["angle_deg"] for r in mine)
-    failures = sum(bool(r["failure"]) for r in mine)
-    lines.append(
-        f"| **all** | {len(mine)} | **{won} ({100 * won / len(mine):.1f} %)** | {pos:.1f} / {ang:.1f} | {failures} |"
-    )
-    return lines
+        failures = sum(bool(r["failure"]) for r in group)
+        out.append([name, len(group), f"{won} ({100 * won / len(group):.0f} %)", f"{pos:.1f} / {ang:.1f}", failures])
+    return out
+
+
+HEADER = ("object", "episodes", "reached the goal", "median final error (mm / deg)", "simulation failures")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=90)
-    parser.add_argument("--random", type=int, default=20, help="episodes of the random policy (the first ones)")
+    parser.add_argument("--random", type=int, default=10, help="episodes of the random policy (the first ones)")
     parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--physics-rate", type=float, help="Hz (default: the environment's)")
-    parser.add_argument("--results", type=Path, help="write the tables (markdown) here")
+    parser.add_argument("--results", type=Path, help="write the tables here (bench/results/gym-expert.md)")
     args = parser.parse_args()
 
-    jobs = [(k, "expert", args.physics_rate) for k in range(args.episodes)]
-    jobs += [(k, "random", args.physics_rate) for k in range(args.random)]
-    started = time.perf_counter()
+    sys.path.insert(0, str(ROOT / "bench"))
+    from tables import Tables
+
+    tables = Tables("gym-expert", "make bench-gym-expert")
+    jobs = [(k, "expert") for k in range(args.episodes)] + [(k, "random") for k in range(args.random)]
     rows = []
     with ProcessPoolExecutor(args.workers) as pool:
         for n, row in enumerate(pool.map(episode, jobs), 1):
             rows.append(row)
             if n % 10 == 0:
                 print(f"{n} / {len(jobs)} episodes", file=sys.stderr, flush=True)
-    wall = time.perf_counter() - started
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True).stdout
     expert = [r for r in rows if r["policy"] == "expert"]
-    out = [
-        "# The Gymnasium environment's expert on held-out episodes",
-        "",
-        f"`make bench-gym-expert` (bench/gym_expert.py) at commit {commit.strip()}, {len(expert)} expert and "
-        f"{args.random} random-policy episodes drawn from bench/gym-heldout.yaml, physics "
-        f"{args.physics_rate or 'default'} Hz, {wall / 60:.1f} min on {args.workers} workers "
-        f"(load average {os.getloadavg()[0]:.2f} at the end).",
-        "",
-        "## The expert (the pushing program at 10 Hz, on the observations)",
-        "",
-        *table(rows, "expert"),
-        "",
-        f"Mean episode: {statistics.mean(r['steps'] for r in expert):.0f} env steps, "
-        f"{statistics.mean(r['sim_s'] for r in expert):.1f} s simulated. Failures: "
-        + ("; ".join(f"{r['object']} #{r['index']}: {r['failure']}" for r in expert if r["failure"]) or "none")
-        + ". Not reached: "
+    won = sum(r["success"] for r in expert)
+    tables.text(
+        f"{len(expert)} held-out episodes of `pushcli/Push-v0` drawn from bench/gym-heldout.yaml (seeds 0-"
+        f"{len(expert) - 1}; an object of bench/objects/, a random start and goal where the arm reaches every "
+        "face), the environment's defaults (360 Hz physics, 10 Hz control), the expert's action taken at every "
+        f"step: it reaches the goal on **{won} of {len(expert)} ({100 * won / len(expert):.1f} %)** (bar: >= 90 %)."
+    )
+    tables.table(HEADER, rows_of(rows, "expert"), "The expert (the pushing program at 10 Hz, on the observations).")
+    missed = [r for r in expert if not r["success"]]
+    tables.text(
+        f"Mean episode {statistics.mean(r['steps'] for r in expert):.0f} env steps "
+        f"({statistics.mean(r['sim_s'] for r in expert):.1f} s simulated). Not reached: "
         + (
-            ", ".join(
-                f"{r['object']} #{r['index']} ({r['position_mm']:.1f} mm, {r['angle_deg']:.1f} deg)"
-                for r in expert
-                if not r["success"]
+            "; ".join(
+                f"{r['object']} (seed {r['index']}): {r['failure'] or 'ended'} {r['position_mm']:.1f} mm, "
+                f"{r['angle_deg']:.1f} deg"
+                for r in missed
             )
             or "none"
         )
-        + ".",
-        "",
-        "## A random policy (uniform actions), the same first episodes",
-        "",
-        *table(rows, "random"),
-        "",
-    ]
-    text = "\n".join(out)
-    print(text)
+        + "."
+    )
+    tables.table(HEADER, rows_of(rows, "random"), f"A random policy (uniform actions), seeds 0-{args.random - 1}.")
     if args.results is not None:
-        args.results.write_text(text, encoding="utf-8")
+        tables.write(args.results)
 
 
 if __name__ == "__main__":

@@ -24,18 +24,22 @@ OWNERS = {
     "h5py": "data",
     "scipy": "robot",
     "rich": "cli",  # presentation: tables, progress
+    "gymnasium": "gym",
+    "PIL": "gym",  # the environment's rendered view
 }
 # pushcli subpackage -> pushcli subpackages it must not import (dependency direction)
 FORBIDDEN = {
-    "model": {"config", "robot", "sim", "analysis", "runner", "sweep", "log", "cli"},
-    "robot": {"sim", "runner", "sweep", "log", "cli", "config"},
-    "sim": {"robot", "runner", "sweep", "cli"},
-    "analysis": {"runner", "sweep", "cli", "sim"},
-    "log": {"runner", "sweep", "cli", "sim", "robot"},
-    "data": {"runner", "sweep", "cli", "sim", "robot", "log", "config", "analysis"},
-    "runner": {"sweep", "cli"},
-    "sweep": {"cli"},
-    "config": {"robot", "sim", "analysis", "runner", "sweep", "log", "data", "cli"},
+    "model": {"config", "robot", "sim", "analysis", "runner", "sweep", "log", "cli", "gym"},
+    "robot": {"sim", "runner", "sweep", "log", "cli", "config", "gym"},
+    "sim": {"robot", "runner", "sweep", "cli", "gym"},
+    "analysis": {"runner", "sweep", "cli", "sim", "gym"},
+    "log": {"runner", "sweep", "cli", "sim", "robot", "gym"},
+    "data": {"runner", "sweep", "cli", "sim", "robot", "log", "config", "analysis", "gym"},
+    "runner": {"sweep", "cli", "gym"},
+    "sweep": {"cli", "gym"},
+    "config": {"robot", "sim", "analysis", "runner", "sweep", "log", "data", "cli", "gym"},
+    # The Gymnasium environment drives the trial loop (runner) and draws from sweeps' specs (sweep).
+    "gym": {"cli"},
 }
 
 

@@ -44,12 +44,12 @@ def record(
     simulation, the trial's time limit, or 1 s after the expert has ended its program.
     """
     with errors(run=True):
-        try:
-            import gymnasium  # noqa: F401
-        except ImportError:
+        import importlib.util
+
+        if importlib.util.find_spec("gymnasium") is None:
             from pushcli.errors import InputError
 
-            raise InputError("pushcli gym needs the gym extra: pip install 'pushcli[gym]'") from None
+            raise InputError("pushcli gym needs the gym extra: pip install 'pushcli[gym]'")
         from pushcli.gym.env import DEFAULT_PHYSICS_RATE
         from pushcli.gym.record import record as run_record
 

@@ -43,7 +43,7 @@ Obs = dict[str, NDArray[np.float32]]
 #: The shipped trial an environment made without one pushes (``pushcli examples``' trials/push-icetea.yaml).
 DEFAULT_TRIAL = ("examples", "trials", "push-icetea.yaml")
 #: Physics steps per second unless ``physics_rate`` says otherwise: the lowest rate whose pushes stay
-#: within the simulator's oracle tolerance (docs/gym.md#physics-rate).
+#: within the simulator's oracle tolerance (docs/gym-rates.md).
 DEFAULT_PHYSICS_RATE = 360.0
 #: Agent actions per second (Push-T's 10 Hz).
 DEFAULT_CONTROL_RATE = 10.0
@@ -213,15 +213,15 @@ class PushEnv(gymnasium.Env[Obs, NDArray[np.float32]]):
         return spec
 
     def _episode_trial(self, options: Mapping[str, Any]) -> TrialSpec:
-        trial = self.trial
-        if "overrides" in options:
-            extra = _overrides(options["overrides"], None)
-            trial = load_trial_text(trial.resolved_yaml, str(trial.source or trial.name), extra)
+        extra = _overrides(options.get("overrides"), None)
         vary = self._sweep(options["vary"]) if "vary" in options else self._vary
-        if vary is not None:
-            trial = draw_trial(vary, self._draws, self.np_random, self._extra)
+        if vary is not None:  # the episode's overrides apply to the drawn trial
+            trial = draw_trial(vary, self._draws, self.np_random, [*self._extra, *extra])
             self._draws += 1
-        return trial
+            return trial
+        if extra:
+            return load_trial_text(self.trial.resolved_yaml, str(self.trial.source or self.trial.name), extra)
+        return self.trial
 
     # --- the episode ----------------------------------------------------------------------------
 
