@@ -131,7 +131,7 @@ def test_the_trial_s_time_limit_truncates() -> None:
 
 def test_a_reward_is_the_potential_s_decrease() -> None:
     env = PushEnv()
-    _, info = env.reset(seed=0)
+    env.reset(seed=0)
     rewards = [env.step(np.array([0.3, 0.0], dtype=np.float32))[1] for _ in range(5)]
     # The finger moves towards the object from its home: the gap term falls, nothing else changes.
     assert all(r > 0 for r in rewards)
@@ -146,7 +146,7 @@ def test_reset_draws_the_trial_from_a_sweep_s_vary_and_the_seed_fixes_the_draw()
         t = env.episode_trial
         drawn.append((t.object.name, t.start, t.goal))
     assert drawn[0] == drawn[2] and drawn[0] != drawn[1]
-    _, info = env.reset(options={"overrides": {"goal": [0.6, 0.1, 0.0]}})
+    env.reset(options={"overrides": {"goal": [0.6, 0.1, 0.0]}})
     assert env.episode_trial.goal == (0.6, 0.1, 0.0)
     env.close()
 
@@ -201,12 +201,12 @@ def test_an_episode_log_only_when_asked(tmp_path: Path) -> None:
     assert len(run.stream("/sensors/fingertip")) == 121  # 1 s at 120 Hz, both ends
 
 
-def test_eight_environments_step_together_in_an_async_vector_env() -> None:
+def test_environments_step_together_in_an_async_vector_env() -> None:
     envs = gymnasium.vector.AsyncVectorEnv([lambda: gymnasium.make("pushcli/Push-v0") for _ in range(2)])
-    obs, infos = envs.reset(seed=[0, 1])
+    obs, _ = envs.reset(seed=[0, 1])
     assert obs["fingertip"].shape == (2, 4)
     for _ in range(3):
-        obs, rewards, terminated, truncated, infos = envs.step(np.zeros((2, 2), dtype=np.float32))
+        obs, rewards, terminated, _, _ = envs.step(np.zeros((2, 2), dtype=np.float32))
     assert rewards.shape == (2,) and not terminated.any()
     assert not math.isclose(float(obs["camera"][0, 0]), float(obs["camera"][1, 0]))  # each its own noise
     envs.close()
