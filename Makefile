@@ -11,7 +11,7 @@ LOCK    := constraints.txt
 PINNED  := PIP_CONSTRAINT=$(abspath $(LOCK))
 
 .DEFAULT_GOAL := help
-.PHONY: help demo test test-all test-latest lock lint format docs bench bench-explore bench-predict bench-push bench-real bench-adapt bench-spread bench-spread-model bench-fit bench-real-quick bench-reference bench-heldout bench-import-checks bench-gym-expert readme explore clean \
+.PHONY: help demo test test-all test-latest lock lint format docs bench bench-explore bench-predict bench-push bench-real bench-adapt bench-spread bench-spread-model bench-fit bench-real-quick bench-reference bench-heldout bench-import-checks bench-gym-expert bench-gym-rates readme explore clean \
 	sweep-push sweep-camera sweep-beliefs figures
 
 help:  ## List the targets
@@ -145,6 +145,11 @@ bench-heldout: $(DEV)  ## Real pushes held out: each plywood rect1 push predicte
 
 bench-gym-expert: $(DEV)  ## The Gymnasium environment's expert on 90 held-out episodes, and a random policy (~10 min); bench/results/gym-expert.md
 	$(BIN)/python bench/gym_expert.py --results bench/results/gym-expert.md
+
+# Which physics rate the Gymnasium environment can run at: every case of tests/sim/test_oracle.py and
+# the shipped push with each held-out object at 600-120 Hz, and the env's speed at each (docs/gym-rates.md).
+bench-gym-rates: $(DEV)  ## The oracle cases, pushes and env speed at physics rates 600-120 Hz (~8 min); bench/results/gym-rates.md
+	$(BIN)/python bench/gym_rates.py --results
 
 readme: $(RUNTIME)  ## Run README's console examples, then copy bench/results/ files into README.md and docs/
 	$(BIN)/python bench/console.py

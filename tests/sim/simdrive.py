@@ -10,9 +10,16 @@ from pushcli.config import load_trial, parse_override
 from pushcli.config.types import TrialSpec
 from pushcli.model.se2 import rotate
 from pushcli.sim.world import World
+from pushcli.streams import Schedule
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
-COMMAND_EVERY = 5  # steps: 120 Hz commands at the default 600 Hz
+COMMAND_RATE = 120.0  # Hz: a command every 5 steps at the default 600 Hz
+
+
+def commands(world: World) -> Schedule:
+    """When the velocity commands fall, in the world's steps: 120 Hz as the trial loop schedules its
+    fingertip samples (evenly at a rate that is a multiple of it: every 5 steps at 600 Hz)."""
+    return Schedule(COMMAND_RATE, round(1.0 / world.dt, 6))
 
 
 def trial(*sets: str) -> TrialSpec:
@@ -22,10 +29,11 @@ def trial(*sets: str) -> TrialSpec:
 
 def approach(world: World, target: np.ndarray, speed: float = 0.05, settle: float = 0.3) -> None:
     """Move the fingertip to a point (table frame) and let it settle there."""
-    horizon = COMMAND_EVERY * world.dt
+    due = commands(world)
     k = 0
     while True:
-        if k % COMMAND_EVERY == 0:
+        if due.due(k):
+            horizon = (due.next - k) * world.dt  # until the next command
             d = target - world.arm.tip
             dist = float(np.hypot(*d))
             if dist < 1e-5:
@@ -47,15 +55,15 @@ def behind(spec: TrialSpec, offset: float, gap: float = 0.005) -> np.ndarray:
 
 
 def drive(world: World, velocity: np.ndarray, seconds: float) -> np.ndarray:
-    """Command a constant fingertip velocity; return samples at 120 Hz.
+    """Command a constant fingertip velocity; return samples at 120 Hz (at each command).
 
     Columns: t, object x, y, theta, finger x, y, force x, y, touching, slipping, stuck.
     """
-    horizon = COMMAND_EVERY * world.dt
+    due = commands(world)
     rows = []
     for k in range(round(seconds / world.dt)):
-        if k % COMMAND_EVERY == 0:
-            world.arm.command(velocity, horizon)
+        if due.due(k):
+            world.arm.command(velocity, (due.next - k) * world.dt)
             c = world.contact
             rows.append(
                 (
