@@ -69,6 +69,12 @@ class Outcome:
     def passes(self) -> bool:
         return self.push is not None and self.push.passes
 
+    @property
+    def within(self) -> bool:
+        """Both errors within the tests' tolerance (the other assertions aside)."""
+        pos, ang = self.fractions()
+        return pos <= 1.0 and ang <= 1.0  # False for nan
+
     def fractions(self) -> tuple[float, float]:
         """Position and angle error over the tests' tolerance (nan where there is no contact)."""
         p = self.push
@@ -237,6 +243,8 @@ def main() -> None:
             [
                 f"{rate} Hz",
                 f"{sum(o.passes for o in out)} / {len(out)}",
+                f"{sum(o.within for o in out)} / {len(out)}",
+                f"{sum(o.push is not None and o.push.touched and o.push.sticking for o in out)} / {len(out)}",
                 worst(out, 0),
                 worst(out, 1),
                 f"{sum('error' not in p for p in pushes[rate])} / {len(objects)}",
@@ -250,6 +258,8 @@ def main() -> None:
         [
             "physics rate",
             "oracle cases passed",
+            "errors within tolerance",
+            "finger sticks",
             "worst position error / tolerance",
             "worst angle error / tolerance",
             "pushes run cleanly",
@@ -272,6 +282,12 @@ def main() -> None:
         )
     else:
         tables.text("No rate measured passes every oracle case and runs every push cleanly.")
+    lenient = [r for r in rates if len(oracle[r]) == len(cases) and all(o.within for o in oracle[r]) and clean(r)]
+    if lenient and min(lenient) != chosen:
+        tables.text(
+            f"Counting the errors alone (not the tests' other assertions, the finger's sticking among them), "
+            f"the lowest rate within tolerance on every case that runs every push cleanly is {min(lenient)} Hz."
+        )
 
     header = ["case", *(f"{r} Hz" for r in rates)]
     detail = []
