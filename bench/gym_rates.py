@@ -14,7 +14,9 @@ short run). For each physics rate:
    them), pushed by the pushing program: whether it runs cleanly (no SimulationError), its success
    and final errors;
 3. ``pushcli.gym.PushEnv(physics_rate=r)``: env steps per second under seeded random actions (the
-   step calls timed; resets not), the best of interleaved rounds, relative to 600 Hz.
+   step calls timed; resets not), and replaying the pushing program's actions of an episode at 600 Hz
+   (the finger mostly in contact: physics costs more there), the best of interleaved rounds, relative
+   to 600 Hz.
 
 The recommended default is the lowest rate that passes every oracle case and runs every push cleanly.
 """
@@ -46,6 +48,7 @@ HELD_OUT = sorted((ROOT / "bench" / "objects").glob("*.yaml"))
 OBJECTS = [("icetea (shipped trial)", None), *((p.stem, p) for p in HELD_OUT)]
 SHAPE_NAMES = ("pentagon", "bar 3 x 15 cm, long side", "bar 15 x 3 cm, short side")
 ENV_STEPS = 200  # per timed run: 20 s of simulated time at 10 Hz control
+EXPERT_STEPS = 300  # at most, of the pushing program's episode (the demo's push reaches the goal in 26 s)
 
 
 @dataclass
@@ -159,6 +162,43 @@ def env_speed(rate: float, steps: int, seed: int = 0) -> tuple[float, int]:
     return steps / spent, failures
 
 
+def expert_actions(steps: int, seed: int = 0) -> list[np.ndarray]:
+    """The pushing program's actions in an episode at 600 Hz (up to ``steps``): a push in contact."""
+    from pushcli.gym import PushEnv
+
+    env = PushEnv(physics_rate=600, expert=True)
+    _, info = env.reset(seed=seed)
+    actions = []
+    for _ in range(steps):
+        action = info["expert_action"]
+        actions.append(action)
+        _, _, terminated, truncated, info = env.step(action)
+        if terminated or truncated:
+            break
+    env.close()
+    return actions
+
+
+def replay_speed(rate: float, actions: list[np.ndarray], seed: int = 0) -> tuple[float, int, int]:
+    """Env steps per second (step calls only) replaying recorded actions from the same reset; the steps
+    done (until the episode ends) and how many of them end touching the object."""
+    from pushcli.gym import PushEnv
+
+    env = PushEnv(physics_rate=rate)
+    env.reset(seed=seed)
+    spent, done, touching = 0.0, 0, 0
+    for action in actions:
+        t = time.perf_counter()
+        _, _, terminated, truncated, info = env.step(action)
+        spent += time.perf_counter() - t
+        done += 1
+        touching += bool(info["touching"])
+        if terminated or truncated:
+            break
+    env.close()
+    return done / spent, done, touching
+
+
 def damper_number(rate: float) -> float:
     """The finger's D dt / m at this rate (its explicit spring-damper is unstable above 2)."""
     from pushcli.config import load_trial
@@ -216,11 +256,17 @@ def main() -> None:
 
     speed: dict[float, float] = {}
     failures: dict[float, int] = {}
+    pushing: dict[float, float] = {}
+    replayed: dict[float, str] = {}
+    actions = expert_actions(EXPERT_STEPS)
     for _ in range(args.rounds):
         for rate in rates:
             sps, failed = env_speed(rate, args.env_steps)
             speed[rate] = max(speed.get(rate, 0.0), sps)
             failures[rate] = failed
+            sps, done, touching = replay_speed(rate, actions)
+            pushing[rate] = max(pushing.get(rate, 0.0), sps)
+            replayed[rate] = f"{done} / {touching}"
     speed_time = time.perf_counter() - started - oracle_time - push_time
     reference = speed.get(600)
 
@@ -251,6 +297,7 @@ def main() -> None:
                 f"{sum(bool(p.get('success')) for p in pushes[rate])} / {len(objects)}",
                 f"{speed[rate]:.0f}",
                 ratio(rate),
+                f"{pushing[rate] / pushing[600]:.2f}x" if 600 in pushing else "-",
                 ("**yes** (recommended)" if rate == chosen else "yes") if rate in good else "no",
             ]
         )
@@ -264,21 +311,28 @@ def main() -> None:
             "worst angle error / tolerance",
             "pushes run cleanly",
             "pushes reach the goal",
-            "env steps/s",
+            "env steps/s, random actions",
             "against 600 Hz",
+            "a push replayed, against 600 Hz",
             "passes all",
         ],
         rows,
         "Per physics rate: the oracle cases of tests/sim/test_oracle.py (a case passes when every "
         "assertion of the tests holds: both errors within tolerance, the finger sticking throughout, "
         "over 3 cm of travel), the shipped push trial with each object, and the environment's speed "
-        f"(best of {args.rounds} interleaved rounds of {args.env_steps} random-action steps).",
+        f"(best of {args.rounds} interleaved rounds of {args.env_steps} random-action steps, and of the "
+        "pushing program's actions replayed: below).",
     )
     if chosen is not None:
         tables.text(
             f"Recommended default physics rate: **{chosen} Hz**, the lowest rate that passes every oracle case "
             f"within the tests' tolerance and runs every push cleanly"
-            + (f"; its env steps are {speed[chosen] / reference:.2f}x as fast as at 600 Hz." if reference else ".")
+            + (
+                f"; its env steps are {speed[chosen] / reference:.2f}x as fast as at 600 Hz under random actions, "
+                f"{pushing[chosen] / pushing[600]:.2f}x on a push replayed."
+                if reference and 600 in pushing
+                else "."
+            )
         )
     else:
         tables.text("No rate measured passes every oracle case and runs every push cleanly.")
@@ -332,12 +386,36 @@ def main() -> None:
         "and angle error, or the SimulationError that stopped the run; 'missed': not within 1 cm and 5 deg.",
     )
     tables.table(
-        ["physics rate", "physics steps per env step", "env steps/s", "against 600 Hz", "episodes a failure ended"],
-        [[f"{r} Hz", f"{r / 10:g}", f"{speed[r]:.0f}", ratio(r), failures[r]] for r in rates],
+        [
+            "physics rate",
+            "physics steps per env step",
+            "env steps/s, random actions",
+            "against 600 Hz",
+            "episodes a failure ended",
+            "env steps/s, a push replayed",
+            "against 600 Hz",
+            "replayed steps / touching",
+        ],
+        [
+            [
+                f"{r} Hz",
+                f"{r / 10:g}",
+                f"{speed[r]:.0f}",
+                ratio(r),
+                failures[r],
+                f"{pushing[r]:.0f}",
+                f"{pushing[r] / pushing[600]:.2f}x" if 600 in pushing else "-",
+                replayed[r],
+            ]
+            for r in rates
+        ],
         f"The environment's speed: `PushEnv(physics_rate=r)`, {args.env_steps} steps of uniform random actions "
         "(numpy Generator, seed 0; the same actions at every rate) timed around `step`, the best of "
         f"{args.rounds} rounds that interleave the rates; episodes ended by a SimulationError (the random finger "
-        "sank into the object) in the last round.",
+        "sank into the object) in the last round. 'A push replayed': the pushing program's actions in "
+        f"an episode at 600 Hz ({len(actions)} steps, `PushEnv(expert=True)`, seed 0), replayed open-loop from the "
+        "same reset at each rate without the program, timed the same way, until the episode ends; how many "
+        "steps it ran and how many of them ended with the finger touching the object.",
     )
     tables.text(
         f"The run took {(time.perf_counter() - started) / 60:.1f} min (oracle {oracle_time:.0f} s, pushes "
