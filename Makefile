@@ -148,7 +148,7 @@ bench-gym-expert: $(DEV)  ## The Gymnasium environment's expert on 90 held-out e
 
 # Which physics rate the Gymnasium environment can run at: every case of tests/sim/test_oracle.py and
 # the shipped push with each held-out object at 600-120 Hz, and the env's speed at each (docs/gym-rates.md).
-bench-gym-rates: $(DEV)  ## The oracle cases, pushes and env speed at physics rates 600-120 Hz (~8 min); bench/results/gym-rates.md
+bench-gym-rates: $(DEV)  ## The oracle cases, pushes and env speed at physics rates 600-120 Hz (~6 min); bench/results/gym-rates.md
 	$(BIN)/python bench/gym_rates.py --results
 
 readme: $(RUNTIME)  ## Run README's console examples, then copy bench/results/ files into README.md and docs/
