@@ -154,20 +154,27 @@ def tip_and_jacobian(arm: ArmGeometry, q: ArrayLike) -> tuple[Array, Array]:
     """
     q = np.asarray(q, dtype=float)
     if q.ndim == 1:  # one posture, the common case in a control loop: plain floats
-        lx, ly = _link_vectors(arm, q.tolist())
-        n = len(lx)
-        sx, sy = [0.0] * n, [0.0] * n
-        x = y = 0.0
-        for k in range(n - 1, -1, -1):  # joint j moves every link from j on
-            x, y = x + lx[k], y + ly[k]
-            sx[k], sy[k] = x, y
-        return np.array([arm.base[0] + sx[0], arm.base[1] + sy[0]]), np.array([[-v for v in sy], sx])
+        tip, jx, jy = tip_and_jacobian_of(arm, q.tolist())
+        return np.array(tip), np.array([jx, jy])
     lxa, lya = _links(arm, q)
     # Joint j moves every link from j on: reverse cumulative sums; joint 0's sum is the tip.
     cx = np.cumsum(lxa[..., ::-1], axis=-1)[..., ::-1]
     cy = np.cumsum(lya[..., ::-1], axis=-1)[..., ::-1]
     p = np.stack([arm.base[0] + cx[..., 0], arm.base[1] + cy[..., 0]], axis=-1)
     return p, np.stack([-cy, cx], axis=-2)
+
+
+def tip_and_jacobian_of(arm: ArmGeometry, q: list[float]) -> tuple[tuple[float, float], list[float], list[float]]:
+    """:func:`tip_and_jacobian` of one posture in plain floats (numpy's per-call cost dominates at
+    n <= 4): the fingertip ``(x, y)`` and the Jacobian's two rows (``d x / d q``, ``d y / d q``)."""
+    lx, ly = _link_vectors(arm, q)
+    n = len(lx)
+    sx, sy = [0.0] * n, [0.0] * n
+    x = y = 0.0
+    for k in range(n - 1, -1, -1):  # joint j moves every link from j on
+        x, y = x + lx[k], y + ly[k]
+        sx[k], sy[k] = x, y
+    return (arm.base[0] + sx[0], arm.base[1] + sy[0]), [-v for v in sy], sx
 
 
 def jacobian(arm: ArmGeometry, q: ArrayLike) -> Array:

@@ -232,6 +232,11 @@ class _Shape:
         p = np.asarray(p_O, dtype=float)
         if p.ndim == 0 or p.shape[-1] != 2:
             raise GeometryError(f"points must have shape (..., 2), got {p.shape}")
+        if p.ndim == 1:  # one point: plain floats (the same arithmetic; numpy's per-call cost dominates)
+            face, qx, qy, along, distance, _, _ = closest_face(ScalarOps, self.face_table, *p.tolist())
+            return BoundaryPoint(
+                np.array([qx, qy]), np.asarray(face, dtype=np.intp), np.asarray(along), np.asarray(distance)
+            )
         face, qx, qy, along, distance, _, _ = closest_face(ArrayOps, self.face_table, p[..., 0], p[..., 1])
         shape = p.shape[:-1]
         point = np.empty((*shape, 2))

@@ -104,7 +104,7 @@ class Playback:
                     record.camera(pose)
                     robot.on_camera(pose)
                 else:
-                    record.truth_object(Pose2D(t, m["x"], m["y"], m["theta"]))
+                    record.truth_object(t, m["x"], m["y"], m["theta"])
         finally:
             stats.wall_time = time.perf_counter() - started
         stats.stop_reason = "the recording ends"

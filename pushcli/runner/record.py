@@ -58,11 +58,11 @@ class Recorder:
             self.log.write_pose(topics.CAMERA, msg.t, msg.x, msg.y, msg.theta)
         self._camera.append((msg.t / NS, msg.x, msg.y, msg.theta))
 
-    def truth_object(self, msg: Pose2D) -> None:
+    def truth_object(self, t: int, x: float, y: float, theta: float) -> None:
         """The object's true pose (``/truth/object``)."""
         if self.log is not None:
-            self.log.write_pose(topics.TRUTH_OBJECT, msg.t, msg.x, msg.y, msg.theta)
-        self._truth.append((msg.t / NS, msg.x, msg.y, msg.theta))
+            self.log.write_pose(topics.TRUTH_OBJECT, t, x, y, theta)
+        self._truth.append((t / NS, x, y, theta))
 
     def truth_finger(self, t: int, x: float, y: float) -> None:
         """The finger centre's true position (``/truth/finger``, theta 0)."""

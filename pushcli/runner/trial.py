@@ -31,7 +31,7 @@ from pushcli.robot.base import RobotStack
 from pushcli.runner.record import Recorder
 from pushcli.sim.sensors import Camera, FingertipSensor
 from pushcli.sim.world import World
-from pushcli.streams import NS, Clock, JointState, Pose2D, Schedule
+from pushcli.streams import NS, Clock, JointState, Schedule
 
 TRUTH_RATE = 120.0  # Hz, /truth/* (docs/log.md#topics)
 SCENE_RATE = 30.0  # Hz, /tf and /scene
@@ -90,6 +90,8 @@ class TrialLoop:
         self._truth_due = Schedule(TRUTH_RATE, sim_rate)
         self._scene_due = Schedule(SCENE_RATE, sim_rate)
         self._period = 1.0 / sensors.fingertip.rate
+        self._table = (trial.table.min, trial.table.max)
+        self._schedules = (self._truth_due, self._tip_due, self._camera_due, self._scene_due)
         self._pokes = sorted((self.clock.steps(p.time), p) for p in trial.perturbations)
         self._changes = sorted(((self.clock.steps(c.time), c) for c in trial.friction_changes), key=lambda sc: sc[0])
         self._touching = False
@@ -143,7 +145,7 @@ class TrialLoop:
                         yield t
                         self._act(t)
                     self._observe(step, t)
-                    at_rest = self.world.object_at_rest and not self.world.arm.tip_velocity.any()
+                    at_rest = self.world.object_at_rest and not self.world.arm.moving
                     if self.robot.done and at_rest and not self._pokes:
                         self.stats.stop_reason = "finished: the robot is done and the object rests"
                         break
@@ -200,9 +202,7 @@ class TrialLoop:
         if not self._tip_due.due(step):
             return False
         tip = self.fingertip.measure(t, world.finger_position, world.sensed_force())
-        world.arm.sync()
-        q, qd = world.arm.q.tolist(), world.arm.qd.tolist()
-        joints = JointState(t, tuple(q), tuple(qd))
+        joints = JointState(t, *world.arm.joints())
         record.fingertip(tip)
         record.joints(joints)
         self.robot.on_joints(joints)
@@ -229,9 +229,11 @@ class TrialLoop:
         world, record = self.world, self.record
         if self._camera_due.due(step):
             self.camera.capture(t, world.object_pose)
-        for seen in self.camera.deliveries(t):
-            record.camera(seen)
-            self.robot.on_camera(seen)
+        arrival = self.camera.next_delivery
+        if arrival is not None and arrival <= t:
+            for seen in self.camera.deliveries(t):
+                record.camera(seen)
+                self.robot.on_camera(seen)
         if self._scene_due.due(step):
             if record.keeps(topics.SCENE):
                 self._record_scene(t)
@@ -240,18 +242,18 @@ class TrialLoop:
                 # scene (or that has no log) does the same, so that it is the full log's run to
                 # the last bit.
                 self.world.arm.sync()
-        schedules = (self._truth_due, self._tip_due, self._camera_due, self._scene_due)
-        self._next_sense = min(s.next for s in schedules)
+        truth_due, tip_due, camera_due, scene_due = self._schedules
+        self._next_sense = min(truth_due.next, tip_due.next, camera_due.next, scene_due.next)
         arrival = self.camera.next_delivery
         if arrival is not None:
             self._next_sense = min(self._next_sense, self.clock.step_at(arrival))
 
     def _record_truth(self, t: int) -> None:
         world = self.world
-        x, y, theta = world.object_pose
-        fx, fy = world.finger_position
-        self._check(t, (x, y, theta), (fx, fy))
-        self.record.truth_object(Pose2D(t, x, y, theta))
+        x, y, theta = pose = world.object_pose
+        fx, fy = finger = world.finger_position
+        self._check(t, pose, finger)
+        self.record.truth_object(t, x, y, theta)
         self.record.truth_finger(t, fx, fy)
         contact = world.contact
         if contact.touching != self._touching:
@@ -264,13 +266,19 @@ class TrialLoop:
 
     def _check(self, t: int, pose: tuple[float, float, float], finger: tuple[float, float]) -> None:
         """Stop a diverging run: non-finite state, object off the table, finger sunk into the object."""
-        when = f"at t = {t / NS:.3f} s"
-        if not all(math.isfinite(v) for v in (*pose, *finger)):
-            raise SimulationError(f"the simulation diverged {when}: non-finite state")
-        lo, hi = self.trial.table.min, self.trial.table.max
-        if not (lo[0] <= pose[0] <= hi[0] and lo[1] <= pose[1] <= hi[1]):
+        x, y, theta = pose
+        if not (
+            math.isfinite(x)
+            and math.isfinite(y)
+            and math.isfinite(theta)
+            and math.isfinite(finger[0])
+            and math.isfinite(finger[1])
+        ):
+            raise SimulationError(f"the simulation diverged at t = {t / NS:.3f} s: non-finite state")
+        lo, hi = self._table
+        if not (lo[0] <= x <= hi[0] and lo[1] <= y <= hi[1]):
             raise SimulationError(
-                f"the object left the table {when}: its centre is at ({pose[0]:.3f}, {pose[1]:.3f}) m"
+                f"the object left the table at t = {t / NS:.3f} s: its centre is at ({x:.3f}, {y:.3f}) m"
             )
         if not self.world.contact.touching:
             return  # the finger can only sink into the object through a contact
@@ -281,7 +289,9 @@ class TrialLoop:
         gap = float(self.trial.object.shape.closest_boundary_point(finger_O).distance)
         radius = self.trial.robot.finger.radius
         if gap < 0.5 * radius:
-            raise SimulationError(f"the finger sank {1000 * (radius - gap):.1f} mm into the object {when}")
+            raise SimulationError(
+                f"the finger sank {1000 * (radius - gap):.1f} mm into the object at t = {t / NS:.3f} s"
+            )
 
     def _record_scene(self, t: int) -> None:
         world = self.world

@@ -8,12 +8,14 @@ integrates. The arm's tip is where the impedance of :mod:`pushcli.sim.world` pul
 from __future__ import annotations
 
 import math
+import operator
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
 
 from pushcli.config.types import ArmSpec
-from pushcli.model.arm import fingertip, tip_and_jacobian
+from pushcli.model.arm import fingertip, tip_and_jacobian_of
 
 Array = NDArray[np.float64]
 
@@ -26,6 +28,8 @@ SATURATION_TOLERANCE = (0.05, 1e-4)
 class ArmSim:
     """A planar arm moving under fingertip velocity commands.
 
+    Kept in plain floats: numpy's per-call cost would dominate at this size (2 x n, n <= 4).
+
     Parameters
     ----------
     spec : ArmSpec
@@ -34,15 +38,15 @@ class ArmSim:
 
     def __init__(self, spec: ArmSpec) -> None:
         self.geometry = spec.geometry
-        self.q = np.array(spec.home, dtype=float)
-        self.qd = np.zeros_like(self.q)
-        self._lower, self._upper = self.geometry.lower, self.geometry.upper
+        self._q = [float(v) for v in spec.home]
+        self._qd = [0.0] * len(self._q)
+        self._damping = DLS_DAMPING**2
         self._inv_speed = [1.0 / limit for limit in spec.joint_speed_limits]
-        self._lo, self._hi = self._lower.tolist(), self._upper.tolist()
-        self.tip = fingertip(self.geometry, self.q)
-        self.tip_velocity = np.zeros(2)
+        self._lo, self._hi = self.geometry.lower.tolist(), self.geometry.upper.tolist()
+        tip = fingertip(self.geometry, self._q)
+        self._anchor = (float(tip[0]), float(tip[1]))  # the tip at the last command
         self.saturated = False
-        self._tip_x, self._tip_y = float(self.tip[0]), float(self.tip[1])
+        self._tip_x, self._tip_y = self._anchor
         self._vx = self._vy = 0.0
         self._elapsed = 0.0  # s since the joints were last brought up to date
 
@@ -56,46 +60,42 @@ class ArmSim:
         """
         self.sync()
         vx, vy = float(v_T[0]), float(v_T[1])
-        tip, J = tip_and_jacobian(self.geometry, self.q)  # re-anchor the integrated tip
-        jx, jy = J.tolist()
-        q = self.q.tolist()
+        tip, jx, jy = tip_and_jacobian_of(self.geometry, self._q)  # re-anchor the integrated tip
+        q, lo, hi = self._q, self._lo, self._hi
         n = len(q)
-        free = [True] * n
-        damping = DLS_DAMPING**2
+        free: Sequence[int] = range(n)  # the joints not held at a limit
         qd = [0.0] * n
-        # Damped least squares, qd = J^T (J J^T + lambda^2 I)^-1 v, in plain floats (2 x n, n <= 4):
-        # numpy's per-call overhead would dominate at this size.
+        # Damped least squares, qd = J^T (J J^T + lambda^2 I)^-1 v, over the free joints.
         for _ in range(n):
-            a, b, d = damping, 0.0, damping
-            for k in range(n):
-                if free[k]:
-                    x, y = jx[k], jy[k]
-                    a, b, d = a + x * x, b + x * y, d + y * y
+            a = d = self._damping
+            b = 0.0
+            for k in free:
+                x, y = jx[k], jy[k]
+                a, b, d = a + x * x, b + x * y, d + y * y
             det = a * d - b * b
             ux, uy = (d * vx - b * vy) / det, (a * vy - b * vx) / det
-            qd = [(jx[k] * ux + jy[k] * uy) if free[k] else 0.0 for k in range(n)]
-            blocked = [
-                free[k]
-                and (
-                    (q[k] + qd[k] * horizon < self._lo[k] and qd[k] < 0)
-                    or (q[k] + qd[k] * horizon > self._hi[k] and qd[k] > 0)
-                )
-                for k in range(n)
+            qd = [0.0] * n
+            for k in free:
+                qd[k] = jx[k] * ux + jy[k] * uy
+            held = [
+                k
+                for k in free
+                if (q[k] + qd[k] * horizon < lo[k] and qd[k] < 0) or (q[k] + qd[k] * horizon > hi[k] and qd[k] > 0)
             ]
-            if not any(blocked):
+            if not held:
                 break
-            free = [free[k] and not blocked[k] for k in range(n)]
+            free = [k for k in free if k not in held]
         # Approach a limit no faster than reaching it exactly at the horizon; then the speed limits.
-        qd = [min(max(qd[k], (self._lo[k] - q[k]) / horizon), (self._hi[k] - q[k]) / horizon) for k in range(n)]
-        ratio = max(abs(qd[k]) * self._inv_speed[k] for k in range(n))
+        qd = [
+            min(max(v, (lk - qk) / horizon), (hk - qk) / horizon) for v, qk, lk, hk in zip(qd, q, lo, hi, strict=True)
+        ]
+        ratio = max([abs(v) * inv for v, inv in zip(qd, self._inv_speed, strict=True)])
         if ratio > 1.0:
             qd = [v / ratio for v in qd]
-        self.qd = np.array(qd)
-        self._vx = sum(jx[k] * qd[k] for k in range(n))
-        self._vy = sum(jy[k] * qd[k] for k in range(n))
-        self.tip = tip
-        self.tip_velocity = np.array([self._vx, self._vy])
-        self._tip_x, self._tip_y = float(tip[0]), float(tip[1])
+        self._qd = qd
+        self._vx, self._vy = sum(map(operator.mul, jx, qd)), sum(map(operator.mul, jy, qd))
+        self._anchor = tip
+        self._tip_x, self._tip_y = tip
         fraction, floor = SATURATION_TOLERANCE
         miss = math.hypot(self._vx - vx, self._vy - vy)
         self.saturated = miss > max(floor, fraction * math.hypot(vx, vy))
@@ -114,14 +114,45 @@ class ArmSim:
         return self._tip_x, self._tip_y, self._vx, self._vy
 
     @property
+    def q(self) -> Array:
+        """The joint angles (rad) as last brought up to date (:meth:`sync`)."""
+        return np.array(self._q)
+
+    @property
+    def qd(self) -> Array:
+        """The joint velocities (rad/s) since the last command."""
+        return np.array(self._qd)
+
+    @property
+    def tip(self) -> Array:
+        """The fingertip (table frame, m) at the last command (forward kinematics of its posture)."""
+        return np.array(self._anchor)
+
+    @property
+    def tip_velocity(self) -> Array:
+        """The tip's velocity (table frame, m/s) since the last command."""
+        return np.array([self._vx, self._vy])
+
+    @property
+    def moving(self) -> bool:
+        """Whether the tip has a velocity (``tip_velocity.any()``)."""
+        return bool(self._vx or self._vy)
+
+    def joints(self) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        """The joint angles and velocities now, :attr:`q` brought up to date first (:meth:`sync`)."""
+        self.sync()
+        return tuple(self._q), tuple(self._qd)
+
+    @property
     def posture(self) -> Array:
         """The joint angles now, without bringing :attr:`q` up to date: a run does that at set times
         only (the next command, a joint reading, the scene), so that it stays the same to the last bit."""
-        posture: Array = self.q + self.qd * self._elapsed
-        return posture
+        e = self._elapsed
+        return np.array([q + v * e for q, v in zip(self._q, self._qd, strict=True)])
 
     def sync(self) -> None:
         """Bring the joint angles up to date (they move at ``qd`` since the last command)."""
         if self._elapsed:
-            self.q = self.q + self.qd * self._elapsed
+            e = self._elapsed
+            self._q = [q + v * e for q, v in zip(self._q, self._qd, strict=True)]
             self._elapsed = 0.0

@@ -13,6 +13,9 @@ import numpy as np
 from pushcli.config.types import CameraSpec, FingertipSensorSpec
 from pushcli.streams import NS, Fingertip, Pose2D
 
+#: Fingertip measurements whose noise is drawn at once (numpy's per-call cost dominates one's four).
+NOISE_BLOCK = 128
+
 
 class FingertipSensor:
     """Fingertip centre and the force it applies to what it touches, table frame, with noise.
@@ -28,10 +31,16 @@ class FingertipSensor:
     def __init__(self, spec: FingertipSensorSpec, rng: np.random.Generator) -> None:
         self._scale = np.array([spec.position_noise, spec.position_noise, spec.force_noise, spec.force_noise])
         self._rng = rng
+        self._noise: list[list[float]] = []  # the noise of the coming measurements, the next last
 
     def measure(self, t: int, position: tuple[float, float], force: tuple[float, float]) -> Fingertip:
         """Return one measurement at time ``t`` (ns) of the true position (m) and force (N)."""
-        n = (self._rng.standard_normal(4) * self._scale).tolist()
+        if not self._noise:
+            # Drawn NOISE_BLOCK measurements ahead: the generator's normals come one after the
+            # other however many are asked for at once, so each measurement's are the same.
+            block = self._rng.standard_normal((NOISE_BLOCK, 4)) * self._scale
+            self._noise = block.tolist()[::-1]
+        n = self._noise.pop()
         return Fingertip(t, position[0] + n[0], position[1] + n[1], force[0] + n[2], force[1] + n[3])
 
 

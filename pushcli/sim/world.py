@@ -13,6 +13,10 @@ Top-down and gravity-free in pymunk's sense: the table is not a body; its fricti
 3. after the step, a sliding object whose motion reversed comes to rest, and a *resting* object
    (a kinematic body: exactly still) is tested against static friction with the impulse the
    finger gave it, breaking away if that exceeds the static limit.
+
+While the object rests and the finger moves clear of it, pymunk has nothing to do but integrate
+the finger: the world then does that itself, with pymunk's own arithmetic (a step the same to the
+last bit, at a fraction of the cost), and hands the finger back to pymunk before it nears the object.
 """
 
 from __future__ import annotations
@@ -44,6 +48,9 @@ SLIP_CHECK_RATE = 120.0
 #: Contact solver settings for metre-sized bodies (pymunk's defaults suit pixels).
 COLLISION_SLOP = 1e-4  # m of allowed overlap
 SOLVER_ITERATIONS = 20
+#: m of clearance between the finger's and the resting object's bounding boxes below which pymunk
+#: steps the finger (it may touch the object only where the boxes overlap).
+FREE_CLEARANCE = 1e-3
 
 
 @dataclass
@@ -88,6 +95,7 @@ class World:
         box = pymunk.Poly(self.object, [tuple(v) for v in obj.shape.vertices])
         box.collision_type = OBJECT
         box.friction = 1.0
+        self._shape = box
         self.space.add(self.object, box)
         support = support_grid(obj.shape, trial.sim.support_grid, obj.com_offset)
         self._support = support
@@ -95,6 +103,8 @@ class World:
         self._mu_stick, self._mu_slide = obj.finger.static, obj.finger.kinetic
 
         self.arm = ArmSim(robot.arm)
+        # The finger's body; while it flies free (see _fly) its position and velocity are the world's
+        # (finger_position, finger_velocity), written back before pymunk steps it again.
         self.finger = pymunk.Body(robot.finger.mass, math.inf)
         self.finger.position = tuple(self.arm.tip)
         tip = pymunk.Circle(self.finger, robot.finger.radius)
@@ -106,6 +116,18 @@ class World:
         self._stiffness = robot.finger.stiffness
         self._damping = robot.finger.damping
         self._force_limit = robot.finger.force_limit
+        self._inv_mass = 1.0 / robot.finger.mass  # as Chipmunk keeps it (cpBodySetMass)
+        self._flight_damping = self.space.damping**self.dt  # as cpSpaceStep's velocity update: 1
+        self._gravity = (self.space.gravity.x, self.space.gravity.y)
+        # The finger in free flight (pymunk steps nothing else; see _fly): its position and velocity,
+        # the body's own once pymunk steps again.
+        self.free_flight = True  # fly the finger through free steps (False: pymunk steps every step)
+        self._flying: tuple[float, float, float, float] | None = None
+        self._apart = 0  # pymunk steps since the finger last touched the object
+        # A contact lost is cached this many steps (a new contact would resume its impulses).
+        self._forgotten = self.space.collision_persistence + 1
+        self._box: tuple[float, float, float, float] | None = None  # the resting object's, widened
+        self._pose: tuple[float, float, float] | None = None  # the object's, until pymunk steps again
 
         self._mass, self._inertia, self._cog = obj.mass, inertia, obj.com_offset
         self._contact_point: pymunk.Vec2d | None = None
@@ -164,18 +186,30 @@ class World:
         self._steps += 1
         x, y, vx, vy = self.arm.step(dt)
         finger = self.finger
-        p, v = finger.position, finger.velocity
-        fx = self._stiffness * (x - p.x) + self._damping * (vx - v.x)
-        fy = self._stiffness * (y - p.y) + self._damping * (vy - v.y)
+        flying = self._flying
+        if flying is None:
+            p, v = finger.position, finger.velocity
+            px, py, ux, uy = p.x, p.y, v.x, v.y
+        else:
+            px, py, ux, uy = flying
+        fx = self._stiffness * (x - px) + self._damping * (vx - ux)
+        fy = self._stiffness * (y - py) + self._damping * (vy - uy)
         norm = math.hypot(fx, fy)
         if norm > self._force_limit:
             fx, fy = fx * self._force_limit / norm, fy * self._force_limit / norm
+        if self._frozen and self._apart >= self._forgotten and self.free_flight and self._fly(px, py, ux, uy, fx, fy):
+            return
+        if flying is not None:  # pymunk steps the finger again: from where it flew to
+            finger.position, finger.velocity = (px, py), (ux, uy)
+            self._flying = None
         _SET_FORCE(finger, (fx, fy))
         self._contact_seen = False
         self._contact_point = None
         if not self._frozen:
             self._kinetic_friction(dt)
         self.space.step(dt)
+        self._box = self._pose = None
+        self._apart = 0 if self._contact_seen else self._apart + 1
         if not self._contact_seen and self.contact.touching:
             self.contact = Contact()
             self._tip.friction = self._mu_stick
@@ -187,6 +221,30 @@ class World:
         elif self._contact_point is not None:
             impulse = pymunk.Vec2d(*self.contact.force) * dt
             self._strike(impulse, self._contact_point)
+
+    def _fly(self, px: float, py: float, ux: float, uy: float, fx: float, fy: float) -> bool:
+        """Step the finger (at ``(px, py)``, moving at ``(ux, uy)``) under force ``(fx, fy)`` as pymunk
+        would, if it stays clear of the object.
+
+        Only while the object rests (a kinematic body: pymunk leaves it where it is) and no lost
+        contact is cached any more. pymunk's step (cpSpaceStep) moves the finger first,
+        ``p += (v + v_bias) dt`` (no bias velocity without a contact), and finds the contacts there:
+        none while the bounding boxes are apart. Then ``v = v damping + (gravity + f / m) dt`` with
+        the space's damping (``1 ** dt``) and gravity (none). Whether the finger flew is returned.
+        """
+        dt = self.dt
+        px, py = px + (ux + 0.0) * dt, py + (uy + 0.0) * dt
+        box = self._box
+        if box is None:
+            bb = self._shape.bb
+            r = self._finger_radius + FREE_CLEARANCE
+            box = self._box = (bb.left - r, bb.bottom - r, bb.right + r, bb.top + r)
+        if box[0] <= px <= box[2] and box[1] <= py <= box[3]:
+            return False
+        inv_mass, damping, (gx, gy) = self._inv_mass, self._flight_damping, self._gravity
+        ux, uy = ux * damping + (gx + fx * inv_mass) * dt, uy * damping + (gy + fy * inv_mass) * dt
+        self._flying = (px, py, ux, uy)
+        return True
 
     # --- static and sliding states -------------------------------------------------------------
 
@@ -257,6 +315,7 @@ class World:
 
     def apply_impulse(self, impulse_T: tuple[float, float], point_O: tuple[float, float]) -> None:
         """Strike the object: an impulse (N s, table frame) at a point of the object (m, frame O)."""
+        self._pose = None
         point = self.object.local_to_world(point_O)
         if self.table.stuck:
             self._strike(pymunk.Vec2d(*impulse_T), point, sudden=True)
@@ -294,14 +353,26 @@ class World:
     @property
     def object_pose(self) -> tuple[float, float, float]:
         """Pose of frame O (footprint centroid) in the table frame."""
-        p = self.object.position  # pymunk's body position is its local origin: frame O
-        return (p.x, p.y, self.object.angle)
+        if self._pose is None:
+            p = self.object.position  # pymunk's body position is its local origin: frame O
+            self._pose = (p.x, p.y, self.object.angle)
+        return self._pose
 
     @property
     def finger_position(self) -> tuple[float, float]:
         """Centre of the fingertip disc, table frame (m)."""
+        if self._flying is not None:
+            return self._flying[:2]
         p = self.finger.position
         return (p.x, p.y)
+
+    @property
+    def finger_velocity(self) -> tuple[float, float]:
+        """Velocity of the fingertip disc, table frame (m/s)."""
+        if self._flying is not None:
+            return self._flying[2:]
+        v = self.finger.velocity
+        return (v.x, v.y)
 
     @property
     def object_at_rest(self) -> bool:
