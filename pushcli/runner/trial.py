@@ -135,7 +135,7 @@ class TrialLoop:
         setting its stack's velocity) changes nothing of the loop: a run is the same to the last bit."""
         limit = self.clock.steps(self.trial.time_limit)
         step = self.step
-        step_world = self.world.step
+        advance = self.world.advance
         try:
             while True:
                 t = self.now = self.clock.ns(step)
@@ -164,11 +164,9 @@ class TrialLoop:
                 until = min(self._next_sense, limit, self._pokes[0][0] if self._pokes else limit)
                 if self._changes:
                     until = min(until, self._changes[0][0])
-                step_world()
-                step += 1
-                while step < until:
-                    step_world()
-                    step += 1
+                steps = max(until - step, 1)
+                advance(steps)
+                step += steps
         finally:
             self.step = step
 

@@ -75,13 +75,12 @@ class ArmSim:
             det = a * d - b * b
             ux, uy = (d * vx - b * vy) / det, (a * vy - b * vx) / det
             qd = [0.0] * n
+            held = []
             for k in free:
-                qd[k] = jx[k] * ux + jy[k] * uy
-            held = [
-                k
-                for k in free
-                if (q[k] + qd[k] * horizon < lo[k] and qd[k] < 0) or (q[k] + qd[k] * horizon > hi[k] and qd[k] > 0)
-            ]
+                v = qd[k] = jx[k] * ux + jy[k] * uy
+                reach = q[k] + v * horizon
+                if (reach < lo[k] and v < 0) or (reach > hi[k] and v > 0):
+                    held.append(k)
             if not held:
                 break
             free = [k for k in free if k not in held]

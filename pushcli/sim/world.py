@@ -182,27 +182,39 @@ class World:
 
     def step(self) -> None:
         """Advance the world by one step of ``dt``."""
+        self.advance(1)
+
+    def advance(self, steps: int) -> None:
+        """Advance the world by ``steps`` steps of ``dt`` (:meth:`step` as many times)."""
+        dt, arm, finger = self.dt, self.arm, self.finger
+        stiffness, damping, limit = self._stiffness, self._damping, self._force_limit
+        may_fly = self._frozen and self._apart >= self._forgotten and self.free_flight
+        for _ in range(steps):
+            self._steps += 1
+            x, y, vx, vy = arm.step(dt)
+            flying = self._flying
+            if flying is None:
+                p, v = finger.position, finger.velocity
+                px, py, ux, uy = p.x, p.y, v.x, v.y
+            else:
+                px, py, ux, uy = flying
+            fx = stiffness * (x - px) + damping * (vx - ux)
+            fy = stiffness * (y - py) + damping * (vy - uy)
+            norm = math.hypot(fx, fy)
+            if norm > limit:
+                fx, fy = fx * limit / norm, fy * limit / norm
+            if may_fly and self._fly(px, py, ux, uy, fx, fy):
+                continue
+            if flying is not None:  # pymunk steps the finger again: from where it flew to
+                finger.position, finger.velocity = (px, py), (ux, uy)
+                self._flying = None
+            self._solve(fx, fy)
+            may_fly = self._frozen and self._apart >= self._forgotten and self.free_flight
+
+    def _solve(self, fx: float, fy: float) -> None:
+        """pymunk's step, the finger pulled with ``(fx, fy)``; then the object's rest or motion."""
         dt = self.dt
-        self._steps += 1
-        x, y, vx, vy = self.arm.step(dt)
-        finger = self.finger
-        flying = self._flying
-        if flying is None:
-            p, v = finger.position, finger.velocity
-            px, py, ux, uy = p.x, p.y, v.x, v.y
-        else:
-            px, py, ux, uy = flying
-        fx = self._stiffness * (x - px) + self._damping * (vx - ux)
-        fy = self._stiffness * (y - py) + self._damping * (vy - uy)
-        norm = math.hypot(fx, fy)
-        if norm > self._force_limit:
-            fx, fy = fx * self._force_limit / norm, fy * self._force_limit / norm
-        if self._frozen and self._apart >= self._forgotten and self.free_flight and self._fly(px, py, ux, uy, fx, fy):
-            return
-        if flying is not None:  # pymunk steps the finger again: from where it flew to
-            finger.position, finger.velocity = (px, py), (ux, uy)
-            self._flying = None
-        _SET_FORCE(finger, (fx, fy))
+        _SET_FORCE(self.finger, (fx, fy))
         self._contact_seen = False
         self._contact_point = None
         if not self._frozen:
