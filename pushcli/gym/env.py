@@ -30,7 +30,9 @@ from pushcli.errors import InputError, SimulationError
 from pushcli.gym.render import TopView
 from pushcli.gym.stack import ActionStack
 from pushcli.log.writer import Keep, LogWriter
-from pushcli.model.se2 import to_frame, wrap_angle
+from pushcli.model._ops import ScalarOps
+from pushcli.model.se2 import rotate_xy, wrap_angle
+from pushcli.model.shapes import closest_face
 from pushcli.runner.push import SUCCESS
 from pushcli.runner.record import Recorder
 from pushcli.runner.stacks import pusher_for, setup_for
@@ -162,7 +164,11 @@ class PushEnv(gymnasium.Env[Obs, NDArray[np.float32]]):
         self._noise = 0
         self._obs_space = self._spaces(self.trial)
         self.observation_space = self._obs_space  # type: ignore[assignment]
-        self._bounds = {k: (b.low, b.high) for k, b in self._obs_space.spaces.items() if isinstance(b, spaces.Box)}
+        self._bounds = {
+            k: (b.low.astype(float).tolist(), b.high.astype(float).tolist())
+            for k, b in self._obs_space.spaces.items()
+            if isinstance(b, spaces.Box)
+        }
         self.action_space = spaces.Box(np.float32(-1.0), np.float32(1.0), (2,), np.float32)
 
     # --- set-up ---------------------------------------------------------------------------------
@@ -298,8 +304,10 @@ class PushEnv(gymnasium.Env[Obs, NDArray[np.float32]]):
         goal = trial.goal
         position = math.hypot(x - goal[0], y - goal[1])
         angle = abs(float(wrap_angle(theta - goal[2])))
-        local = to_frame(np.array([x, y, theta]), np.array(finger))
-        gap = max(float(trial.object.shape.closest_boundary_point(local).distance) - trial.robot.finger.radius, 0.0)
+        c, s = math.cos(theta), math.sin(theta)
+        px, py = rotate_xy(c, -s, finger[0] - x, finger[1] - y)  # the finger in the object's frame
+        outline = closest_face(ScalarOps, trial.object.shape.face_table, px, py)
+        gap = max(outline.distance - trial.robot.finger.radius, 0.0)
         potential = position / SUCCESS[0] + angle / SUCCESS[1] + REACH_WEIGHT * gap / 0.01
         success = position <= SUCCESS[0] and angle <= SUCCESS[1] and world.object_at_rest
         return {
@@ -326,7 +334,10 @@ class PushEnv(gymnasium.Env[Obs, NDArray[np.float32]]):
             "goal": (trial.goal[0], trial.goal[1], float(wrap_angle(trial.goal[2]))),
         }
         # Within the bounds: a reading beyond them (many noise deviations) is clipped to them.
-        return {k: np.clip(np.array(v, dtype=np.float32), *space[k]) for k, v in values.items()}
+        return {
+            k: np.array([min(max(x, lo), hi) for x, lo, hi in zip(v, *space[k], strict=True)], dtype=np.float32)
+            for k, v in values.items()
+        }
 
     def _info(self, truth: dict[str, Any], failure: str | None) -> dict[str, Any]:
         info: dict[str, Any] = {
