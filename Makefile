@@ -11,7 +11,7 @@ LOCK    := constraints.txt
 PINNED  := PIP_CONSTRAINT=$(abspath $(LOCK))
 
 .DEFAULT_GOAL := help
-.PHONY: help demo test test-all test-latest lock lint format docs bench bench-explore bench-predict bench-push bench-real bench-adapt bench-spread bench-spread-model bench-fit bench-real-quick bench-reference bench-heldout bench-import-checks readme explore clean \
+.PHONY: help demo test test-all test-latest lock lint format docs bench bench-gym bench-explore bench-predict bench-push bench-real bench-adapt bench-spread bench-spread-model bench-fit bench-real-quick bench-reference bench-heldout bench-import-checks readme explore clean \
 	sweep-push sweep-camera sweep-beliefs figures
 
 help:  ## List the targets
@@ -93,8 +93,12 @@ $(PEER):
 	$(PEER) -m pip install --quiet gym-pusht
 
 # BEFORE=REV also times the code of a git revision (a worktree), e.g. BEFORE=db8b9e3: before the Fast core issue.
-bench: $(DEV) $(PEER)  ## Start-up, model throughput, real-time factors side by side with the Push-T peer (BEFORE=REV); bench/results/speed.md
+bench: $(DEV) $(PEER)  ## Start-up, model throughput, real-time factors side by side with the Push-T peer (BEFORE=REV); bench/results/speed.md, gym.md
 	$(BIN)/python bench/side.py --peer $(PEER) --startup $(if $(BEFORE),--before $(BEFORE))
+	$(BIN)/python bench/gym.py --peer $(PEER) --results
+
+bench-gym: $(DEV) $(PEER)  ## The Gymnasium env's steps/s side by side with gym-pusht's, and vectorised on 8 workers (~3 min); bench/results/gym.md
+	$(BIN)/python bench/gym.py --peer $(PEER) --results
 
 explore: $(RUNTIME)  ## Explore the three paper objects; logs and estimate files in logs/explore/
 	@mkdir -p logs/explore
