@@ -238,18 +238,20 @@ def single_table(tables: Tables, best: dict[str, dict[str, Any]], args: argparse
 def vector_table(tables: Tables, best: dict[str, dict[str, Any]], args: argparse.Namespace) -> None:
     one_name = next(iter(SINGLE))
     one = best[one_name]["per_s"]
-    rows = [[f"one {one_name}", f"{one:.0f}", "1.00x", f"{best[one_name]['start_s']:.2f}"]]
+    top = next(best[n]["per_s"] for n in best if "ceiling" in n)
+    rows = [[f"one {one_name}", f"{one:.0f}", "1.00x", f"{one / top:.2f}x", f"{best[one_name]['start_s']:.2f}"]]
     names = [n for n in best if "ceiling" in n] + [n for n in best if "VectorEnv" in n]
     for name in names:
         s = best[name]
-        rows.append([name, f"{s['per_s']:.0f}", f"{s['per_s'] / one:.2f}x", f"{s['start_s']:.2f}"])
+        rate = s["per_s"]
+        rows.append([name, f"{rate:.0f}", f"{rate / one:.2f}x", f"{rate / top:.2f}x", f"{s['start_s']:.2f}"])
     title = (
         f"Vectorised: {args.vector_steps} env steps a run, summed over the envs ({args.vector_steps // WORKERS} "
         f"vector steps of {WORKERS}), against one env (the first row, the same rounds); bar {WORKERS} async workers "
         f"at >= 1.7x one env on {os.cpu_count()} cores. "
         "Start-up: making the envs and their first reset (not in the rate):"
     )
-    tables.table(("run", "env steps/s", "against one env", "start-up s"), rows, title)
+    tables.table(("run", "env steps/s", "against one env", "against the ceiling", "start-up s"), rows, title)
     if args.variants:
         tables.text(
             f"The ceiling row is no vector env: one PushEnv in each of {os.cpu_count()} processes started together "
