@@ -147,7 +147,7 @@ bench-reference: $(DEV)  ## Real pushes, push by push, against an independent re
 bench-heldout: $(DEV)  ## Real pushes held out: each plywood rect1 push predicted by a fit on the other 31 (DATA=folder; ~12 min); bench/results/real-heldout.md
 	$(BIN)/python bench/heldout.py --data $(DATA)
 
-bench-gym-expert: $(DEV)  ## The Gymnasium environment's expert on 90 held-out episodes, and a random policy (~10 min); bench/results/gym-expert.md
+bench-gym-expert: $(DEV)  ## The Gymnasium environment's expert on 90 held-out episodes, and a random policy (~1 min); bench/results/gym-expert.md
 	$(BIN)/python bench/gym_expert.py --results bench/results/gym-expert.md
 
 # Which physics rate the Gymnasium environment can run at: every case of tests/sim/test_oracle.py and
