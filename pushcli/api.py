@@ -45,16 +45,9 @@ def load_trial(path: str | Path, overrides: Mapping[str, Any] | Sequence[str] | 
         For a bad config or override: every problem with its file, line and key.
     """
     from pushcli.config.loader import load_trial as load
-    from pushcli.config.overrides import make_override, parse_override
+    from pushcli.config.overrides import overrides_of
 
-    if overrides is None:
-        given = []
-    elif isinstance(overrides, Mapping):
-        given = [make_override(key, value, f"overrides[{key!r}]", Path.cwd()) for key, value in overrides.items()]
-    elif isinstance(overrides, str):
-        raise TypeError("overrides is a mapping of keys to values or a list of 'KEY=VALUE' texts, not one text")
-    else:
-        given = [parse_override(text) for text in overrides]
+    given = overrides_of(overrides)
     return load(Path(path), given)
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -82,6 +83,25 @@ def parse_override(text: str, base_dir: Path | None = None) -> Override:
     origin = Origin(source, base_dir or Path.cwd())
     parsed = parse_yaml(value_text, origin, positions=False)
     return Override(parse_key(key_text), Document(parsed.data, _origins_for(parsed.data, origin)))
+
+
+def overrides_of(given: Mapping[str, Any] | Sequence[str] | None) -> list[Override]:
+    """Overrides as the Python API takes them: a mapping of dotted keys (list indices allowed) to
+    Python values, or ``--set`` texts (``"goal=[0.6, 0.1, 0.3]"``, the value parsed as YAML); relative
+    paths in values resolve against the current folder.
+
+    Raises
+    ------
+    TypeError
+        For a single text (a list of texts was meant).
+    """
+    if given is None:
+        return []
+    if isinstance(given, Mapping):
+        return [make_override(key, value, f"overrides[{key!r}]", Path.cwd()) for key, value in given.items()]
+    if isinstance(given, str):
+        raise TypeError("overrides is a mapping of keys to values or a list of 'KEY=VALUE' texts, not one text")
+    return [parse_override(text) for text in given]
 
 
 def _origins_for(value: Any, origin: Origin) -> dict[Key, Origin]:

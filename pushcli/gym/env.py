@@ -23,7 +23,7 @@ from gymnasium import spaces
 from numpy.typing import NDArray
 
 from pushcli.config.loader import load_trial, load_trial_text
-from pushcli.config.overrides import Override, make_override, parse_override
+from pushcli.config.overrides import Override, make_override, overrides_of
 from pushcli.config.sweeps import load_sweep
 from pushcli.config.types import SweepSpec, TrialSpec
 from pushcli.errors import InputError, SimulationError
@@ -68,16 +68,8 @@ def _shipped_trial() -> Path:
 
 
 def _overrides(given: Mapping[str, Any] | Sequence[str] | None, rate: float | None) -> list[Override]:
-    """Overrides as ``pushcli.load_trial`` takes them (a mapping of dotted keys to values, or
-    ``KEY=VALUE`` texts), with the physics rate last."""
-    if given is None:
-        made = []
-    elif isinstance(given, Mapping):
-        made = [make_override(key, value, f"overrides[{key!r}]", Path.cwd()) for key, value in given.items()]
-    elif isinstance(given, str):
-        raise InputError("overrides: a mapping of keys to values or a list of 'KEY=VALUE' texts, not one text")
-    else:
-        made = [parse_override(text) for text in given]
+    """Overrides as ``pushcli.load_trial`` takes them, with the physics rate last."""
+    made = overrides_of(given)
     if rate is not None:
         made.append(make_override("sim.rate", rate, "physics_rate", Path.cwd()))
     return made

@@ -56,6 +56,3 @@ class ActionStack:
     def pop_outputs(self) -> list[Output]:
         return [] if self.expert is None else self.expert.pop_outputs()
 
-
-def _check(stack: ActionStack) -> RobotStack:
-    return stack  # ActionStack implements the protocol (mypy checks this)
