@@ -55,4 +55,3 @@ class ActionStack:
 
     def pop_outputs(self) -> list[Output]:
         return [] if self.expert is None else self.expert.pop_outputs()
-
